@@ -1,0 +1,100 @@
+"""The one exception hierarchy of mrsynth.
+
+Every error a user can provoke with bad input is a :class:`MrsynthError`.  Errors about
+input files carry the file, line and column they point at and what was expected there, so
+that the command line can print exactly one message ``file:line:column: message``.
+"""
+
+from __future__ import annotations
+
+
+class MrsynthError(Exception):
+    """Base class of every error mrsynth raises on purpose."""
+
+
+class SpecError(MrsynthError, ValueError):
+    """A specification, task or strategy file is malformed.
+
+    Parameters
+    ----------
+    message
+        What is wrong, in the user's words.
+    file, line, column
+        Where it is (1-based line and column); any of them may be unknown.
+    expected
+        What would have been accepted there, if that can be said.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        file: str | None = None,
+        line: int | None = None,
+        column: int | None = None,
+        expected: str | None = None,
+    ) -> None:
+        super().__init__(message)
+        self.message = message
+        self.file = file
+        self.line = line
+        self.column = column
+        self.expected = expected
+
+    def located(self, *, file: str | None = None, line: int | None = None,
+                column: int | None = None) -> "SpecError":
+        """Fill in location fields that are still unknown and return ``self``."""
+        if self.file is None:
+            self.file = file
+        if self.line is None:
+            self.line = line
+        if self.column is None:
+            self.column = column
+        return self
+
+    def __str__(self) -> str:
+        where = ":".join(
+            str(part)
+            for part in (self.file or "<input>", self.line, self.column)
+            if part is not None
+        )
+        text = f"{where}: {self.message}"
+        if self.expected:
+            text += f" (expected {self.expected})"
+        return text
+
+
+class FormulaSyntaxError(SpecError):
+    """A formula does not parse."""
+
+
+class UnknownNameError(SpecError):
+    """A formula names a robot, region, variable or proposition that does not exist."""
+
+
+class TemporalFormError(SpecError):
+    """A formula uses a next operator (or a variable) where GR(1) forbids it."""
+
+
+class WorkspaceError(SpecError):
+    """The workspace is not a partition into adjacent polygonal regions."""
+
+
+class UnsupportedError(SpecError):
+    """The input uses a feature of another tool that mrsynth deliberately does not support."""
+
+
+class SolverError(MrsynthError):
+    """A back end cannot solve the game it was given."""
+
+
+class GameTooLargeError(SolverError):
+    """The explicit reference solver refuses a game over its size limit."""
+
+
+class StrategyError(MrsynthError):
+    """A strategy cannot be built, read or executed."""
+
+
+class SimulationError(MrsynthError):
+    """A simulated run broke one of the checks that guard it."""
