@@ -1,0 +1,383 @@
+"""The explicit reference back end: every reachable state and transition, listed.
+
+Written to be obviously correct rather than fast; it is the oracle the SAT and SMT back ends are
+tested against.  It enumerates the states reachable from the initial states under every move of
+either player (the game restricted to them has the same winner from every one of them), lists
+every environment move ``(s, x')`` allowed by rho_e and every system reply ``(s, x', y')`` allowed
+by rho_s, and represents a set of states as a numpy Boolean mask over the reachable states.
+``cpre`` is then two reductions: a move is answered when one of its replies satisfies the target,
+a state is controllable when every one of its moves is answered.
+
+Enumeration extends partial assignments one bit at a time, vectorised with numpy, and drops a
+partial assignment as soon as a conjunct whose bits are all assigned is false.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any, Iterator
+
+import numpy as np
+
+from ..errors import GameTooLargeError
+from ..spec import ast
+from ..spec.bits import BitGame
+from .base import Backend, InSet, State
+
+log = logging.getLogger(__name__)
+
+Key = tuple[str, bool]
+
+
+def _split(formulas) -> list[ast.Formula]:
+    out: list[ast.Formula] = []
+    for f in formulas:
+        if isinstance(f, ast.And):
+            out.extend(_split(f.args))
+        elif f != ast.TRUE:
+            out.append(f)
+    return out
+
+
+def evaluate_array(f: ast.Formula, leaf, size: int) -> np.ndarray:
+    """Evaluate ``f`` elementwise; ``leaf(node)`` gives the array of a :class:`Var` or :class:`InSet`."""
+    memo: dict[int, np.ndarray] = {}
+
+    def ev(g) -> np.ndarray:
+        key = id(g)
+        if key in memo:
+            return memo[key]
+        if isinstance(g, ast.Const):
+            r = np.full(size, g.value, dtype=bool)
+        elif isinstance(g, (ast.Var, InSet)):
+            r = leaf(g)
+        elif isinstance(g, ast.Not):
+            r = ~ev(g.arg)
+        elif isinstance(g, ast.And):
+            r = np.ones(size, dtype=bool)
+            for a in g.args:
+                r = r & ev(a)
+        elif isinstance(g, ast.Or):
+            r = np.zeros(size, dtype=bool)
+            for a in g.args:
+                r = r | ev(a)
+        elif isinstance(g, ast.Implies):
+            r = ~ev(g.left) | ev(g.right)
+        elif isinstance(g, ast.Iff):
+            r = ev(g.left) == ev(g.right)
+        elif isinstance(g, ast.Xor):
+            r = ev(g.left) != ev(g.right)
+        elif isinstance(g, (ast.AtMostOne, ast.ExactlyOne)):
+            count = np.zeros(size, dtype=np.int32)
+            for a in g.args:
+                count += ev(a)
+            r = count <= 1 if isinstance(g, ast.AtMostOne) else count == 1
+        else:
+            raise TypeError(f"not a bit-level formula: {g!r}")
+        memo[key] = r
+        return r
+
+    return ev(f)
+
+
+class ExplicitBackend(Backend):
+    """Sets as Boolean masks over the explicitly enumerated reachable states.
+
+    Parameters
+    ----------
+    bitgame
+        The game.
+    max_states, max_transitions
+        Size limits; a larger game is refused with :class:`~mrsynth.errors.GameTooLargeError`.
+    """
+
+    name = "explicit"
+    description = "explicit-state reference solver (numpy masks over reachable states)"
+
+    def __init__(self, bitgame: BitGame, *, max_states: int = 400_000,
+                 max_transitions: int = 8_000_000) -> None:
+        super().__init__(bitgame)
+        self.max_states = max_states
+        self.max_transitions = max_transitions
+        self.names = bitgame.state_bits
+        self.bit_index = {n: k for k, n in enumerate(self.names)}
+        self._guard_cache: dict[ast.Formula, np.ndarray] = {}
+        self._explore()
+
+    # ------------------------------------------------------------------ enumeration
+    def _extend(self, table: dict[Key, np.ndarray], rows: int, free: list[Key],
+                conjuncts: list[ast.Formula]) -> tuple[dict[Key, np.ndarray], np.ndarray]:
+        """All extensions of ``rows`` partial assignments by the ``free`` bits satisfying ``conjuncts``.
+
+        Returns the extended table and, for each result row, the index of the row it extends.
+        """
+        position = {key: t for t, key in enumerate(free)}
+        schedule: dict[int, list[ast.Formula]] = {}
+        for c in conjuncts:
+            ready = max((position[v] for v in ast.variables(c) if v in position), default=-1)
+            schedule.setdefault(ready, []).append(c)
+        origin = np.arange(rows, dtype=np.int64)
+        table = dict(table)
+
+        def prune(level: int) -> None:
+            nonlocal origin, table
+            for c in schedule.get(level, ()):
+                n = len(origin)
+                keep = evaluate_array(c, lambda v: table[(v.name, v.primed)], n)
+                if not keep.all():
+                    origin = origin[keep]
+                    table = {k: a[keep] for k, a in table.items()}
+
+        prune(-1)
+        for t, key in enumerate(free):
+            n = len(origin)
+            if 2 * n > 4 * self.max_transitions:
+                raise GameTooLargeError(
+                    f"the explicit solver would enumerate more than {4 * self.max_transitions} "
+                    "partial assignments; use the pysat or z3 back end")
+            origin = np.repeat(origin, 2)
+            table = {k: np.repeat(a, 2) for k, a in table.items()}
+            table[key] = np.tile(np.array([False, True]), n)
+            prune(t)
+        return table, origin
+
+    def _pack(self, table: dict[Key, np.ndarray], keys: list[Key], offset: int, n: int) -> np.ndarray:
+        out = np.zeros(n, dtype=np.int64)
+        for k, key in enumerate(keys):
+            out |= table[key].astype(np.int64) << (offset + k)
+        return out
+
+    def _state_table(self, states: np.ndarray, primed: bool) -> dict[Key, np.ndarray]:
+        return {(name, primed): ((states >> k) & 1).astype(bool) for k, name in enumerate(self.names)}
+
+    def _explore(self) -> None:
+        g = self.game
+        inputs = [(n, False) for n in self.bitgame.input_bits]
+        outputs = [(n, False) for n in self.bitgame.output_bits]
+        if self.n_inputs > 24 or self.n_outputs > 24:
+            raise GameTooLargeError("the explicit solver handles at most 24 input and 24 output bits")
+        xt, x_origin = self._extend({}, 1, inputs, _split(g.env_init))
+        n_x = len(x_origin)
+        self._init_inputs = self._pack(xt, inputs, 0, n_x) if inputs else np.zeros(n_x, np.int64)
+        st, origin = self._extend(xt, n_x, outputs, _split(g.sys_init))
+        n_s = len(origin)
+        init = self._pack(st, inputs, 0, n_s) | self._pack(st, outputs, self.n_inputs, n_s)
+        init = np.unique(init)
+        states: list[int] = []
+        self.index: dict[int, int] = {}
+        for s in init.tolist():
+            self.index[s] = len(states)
+            states.append(s)
+        self._init_states = np.array([self.index[s] for s in init.tolist()], dtype=np.int64)
+        pair_src, pair_x, triple_pair, triple_dst = [], [], [], []
+        n_pairs = n_triples = 0
+        rho_e, rho_s = _split(g.env_safety), _split(g.sys_safety)
+        x_free = [(n, True) for n in self.bitgame.input_bits]
+        y_free = [(n, True) for n in self.bitgame.output_bits]
+        frontier = np.array(states, dtype=np.int64)
+        first = 0
+        while len(frontier):
+            table = self._state_table(frontier, False)
+            pt, p_origin = self._extend(table, len(frontier), x_free, rho_e)
+            n_p = len(p_origin)
+            xs = self._pack(pt, x_free, 0, n_p)
+            tt, t_origin = self._extend(pt, n_p, y_free, rho_s)
+            n_t = len(t_origin)
+            dst = xs[t_origin] | self._pack(tt, y_free, self.n_inputs, n_t)
+            pair_src.append(p_origin + first)
+            pair_x.append(xs)
+            triple_pair.append(t_origin + n_pairs)
+            n_pairs += n_p
+            n_triples += n_t
+            if n_triples > self.max_transitions:
+                raise GameTooLargeError(
+                    f"the game has more than {self.max_transitions} transitions, over the explicit "
+                    "solver's limit; use the pysat or z3 back end")
+            new = []
+            dst_idx = np.empty(n_t, dtype=np.int64)
+            index = self.index
+            for k, s in enumerate(dst.tolist()):
+                idx = index.get(s)
+                if idx is None:
+                    idx = index[s] = len(states)
+                    states.append(s)
+                    new.append(s)
+                dst_idx[k] = idx
+            triple_dst.append(dst_idx)
+            if len(states) > self.max_states:
+                raise GameTooLargeError(
+                    f"the game has more than {self.max_states} reachable states, over the explicit "
+                    "solver's limit; use the pysat or z3 back end")
+            first += len(frontier)
+            frontier = np.array(new, dtype=np.int64)
+        self.S = np.array(states, dtype=np.int64)
+        self.n = len(states)
+        cat = lambda parts: np.concatenate(parts) if parts else np.zeros(0, np.int64)
+        self.pair_src, self.pair_x = cat(pair_src), cat(pair_x)
+        self.triple_pair, self.triple_dst = cat(triple_pair), cat(triple_dst)
+        self.triple_src = self.pair_src[self.triple_pair]
+        log.info("explicit game: %d states, %d moves, %d transitions", self.n,
+                 len(self.pair_src), len(self.triple_pair))
+
+    # ------------------------------------------------------------------ helpers
+    def _bits(self, states: np.ndarray, name: str) -> np.ndarray:
+        return ((states >> self.bit_index[name]) & 1).astype(bool)
+
+    def _to_int(self, state) -> int:
+        return sum(int(b) << k for k, b in enumerate(state))
+
+    def _tuple(self, value: int, lo: int, width: int) -> tuple[int, ...]:
+        return tuple((value >> (lo + k)) & 1 for k in range(width))
+
+    def _eval_transitions(self, target: ast.Formula, idx: np.ndarray | None) -> np.ndarray:
+        """Evaluate a target on the transitions ``idx`` (all when None)."""
+        src = self.triple_src if idx is None else self.triple_src[idx]
+        dst = self.triple_dst if idx is None else self.triple_dst[idx]
+        size = len(src)
+
+        def leaf(v):
+            if isinstance(v, InSet):
+                return v.set[dst] if v.primed else v.set[src]
+            return self._bits(self.S[dst] if v.primed else self.S[src], v.name)
+
+        def ev(node) -> np.ndarray:
+            if isinstance(node, (ast.And, ast.Or, ast.Not)) and _has_inset(node):
+                if isinstance(node, ast.Not):
+                    return ~ev(node.arg)
+                parts = [ev(a) for a in node.args]
+                return np.logical_and.reduce(parts) if isinstance(node, ast.And) else np.logical_or.reduce(parts)
+            if isinstance(node, InSet):
+                return leaf(node)
+            if idx is None or len(self.triple_pair) < 4 * size:
+                full = self._guard(node)
+                return full if idx is None else full[idx]
+            return evaluate_array(node, leaf, size)
+
+        return ev(target)
+
+    def _guard(self, f: ast.Formula) -> np.ndarray:
+        cached = self._guard_cache.get(f)
+        if cached is None:
+            src, dst = self.S[self.triple_src], self.S[self.triple_dst]
+            cached = evaluate_array(
+                f, lambda v: self._bits(dst if v.primed else src, v.name), len(src))
+            self._guard_cache[f] = cached
+        return cached
+
+    # ------------------------------------------------------------------ algebra
+    def true(self):
+        return np.ones(self.n, dtype=bool)
+
+    def false(self):
+        return np.zeros(self.n, dtype=bool)
+
+    def from_formula(self, formula):
+        return evaluate_array(formula, lambda v: self._bits(self.S, v.name), self.n)
+
+    def conj(self, a, b):
+        return a & b
+
+    def disj(self, a, b):
+        return a | b
+
+    def neg(self, a):
+        return ~a
+
+    def is_empty(self, a) -> bool:
+        return not a.any()
+
+    def equal(self, a, b) -> bool:
+        return bool(np.array_equal(a, b))
+
+    def subset(self, a, b) -> bool:
+        return not (a & ~b).any()
+
+    def cpre(self, target, within=None):
+        val = self._eval_transitions(target, None)
+        answered = np.bincount(self.triple_pair, weights=val, minlength=len(self.pair_src)) > 0
+        bad = np.bincount(self.pair_src, weights=~answered, minlength=self.n) > 0
+        out = ~bad
+        return out if within is None else out & within
+
+    # ------------------------------------------------------------------ initial conditions
+    def initial_inputs(self) -> Iterator[tuple[int, ...]]:
+        for x in self._init_inputs.tolist():
+            yield self._tuple(x, 0, self.n_inputs)
+
+    def uncovered_initial_input(self, good):
+        mask = (1 << self.n_inputs) - 1
+        covered = {int(s) & mask for s in self.S[self._init_states[good[self._init_states]]]}
+        for x in self._init_inputs.tolist():
+            if x not in covered:
+                return self._tuple(x, 0, self.n_inputs)
+        return None
+
+    # ------------------------------------------------------------------ explicit queries
+    def states(self, a, *, inputs=None) -> Iterator[State]:
+        width = self.n_inputs + self.n_outputs
+        mask = (1 << self.n_inputs) - 1
+        want = None if inputs is None else self._to_int(inputs)
+        for k in np.flatnonzero(a).tolist():
+            s = int(self.S[k])
+            if want is None or (s & mask) == want:
+                yield self._tuple(s, 0, width)
+
+    def contains(self, a, state) -> bool:
+        k = self.index.get(self._to_int(state))
+        return k is not None and bool(a[k])
+
+    def _pairs(self, state) -> range:
+        k = self.index[self._to_int(state)]
+        lo = int(np.searchsorted(self.pair_src, k, "left"))
+        hi = int(np.searchsorted(self.pair_src, k, "right"))
+        return range(lo, hi)
+
+    def _pair(self, state, x_next) -> int | None:
+        x = self._to_int(x_next)
+        for p in self._pairs(state):
+            if int(self.pair_x[p]) == x:
+                return p
+        return None
+
+    def _triples(self, p: int) -> np.ndarray:
+        lo = int(np.searchsorted(self.triple_pair, p, "left"))
+        hi = int(np.searchsorted(self.triple_pair, p, "right"))
+        return np.arange(lo, hi)
+
+    def env_moves(self, state):
+        for p in self._pairs(state):
+            yield self._tuple(int(self.pair_x[p]), 0, self.n_inputs)
+
+    def sys_replies(self, state, x_next):
+        p = self._pair(state, x_next)
+        if p is None:
+            return
+        for t in self._triples(p).tolist():
+            yield self._tuple(int(self.S[self.triple_dst[t]]), self.n_inputs, self.n_outputs)
+
+    def sys_reply(self, state, x_next, target):
+        p = self._pair(state, x_next)
+        if p is None:
+            return None
+        idx = self._triples(p)
+        if not len(idx):
+            return None
+        ok = np.flatnonzero(self._eval_transitions(target, idx))
+        if not len(ok):
+            return None
+        return self._tuple(int(self.S[self.triple_dst[idx[ok[0]]]]), self.n_inputs, self.n_outputs)
+
+    def env_choice(self, state, target):
+        for p in self._pairs(state):
+            idx = self._triples(p)
+            if not len(idx) or self._eval_transitions(target, idx).all():
+                return self._tuple(int(self.pair_x[p]), 0, self.n_inputs)
+        return None
+
+    def stats(self) -> dict[str, Any]:
+        return {"states": self.n, "moves": int(len(self.pair_src)),
+                "transitions": int(len(self.triple_pair))}
+
+
+def _has_inset(node) -> bool:
+    return any(isinstance(n, InSet) for n in ast.walk(node))

@@ -1,0 +1,189 @@
+"""Explicit strategies and counterstrategies from the fixpoints, over any back end.
+
+Strategy: the standard construction (Piterman, Pnueli, Sa'ar 2006, Sec. 4; Bloem et al. 2012,
+Sec. 5): the memory is the system goal ``j`` pursued next.  In a state of rank ``k`` (the least
+``k`` with the state in ``Y_j^k``) and the least env goal ``i`` with the state in ``X_{j,k,i}``, the
+system answers an environment move ``x'`` with, in this order of preference,
+
+1. a move satisfying ``J^s_j`` into Z (then it pursues goal ``j + 1``),
+2. a move into ``Y_j^{k-1}`` (progress in rank),
+3. a move satisfying ``!J^e_i`` into ``X_{j,k,i}`` (waiting for the environment to meet ``J^e_i``).
+
+Counterstrategy: the environment's dual.  Its memory is the system goal ``j`` it denies and the
+environment goal ``i`` it pursues next; the layer (rank of the outer mu) and the ``Xb`` rank are
+read off the state.  See :func:`mrsynth.solvers.fixpoint.env_winning_region`.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections import deque
+from typing import Any
+
+from ..errors import SolverError
+from ..spec import ast
+from ..spec.game import InitSemantics
+from ..strategy import Strategy, StrategyNode
+from .base import Backend, InSet, State
+from .fixpoint import EnvFixpoint, Fixpoint
+
+log = logging.getLogger(__name__)
+
+
+def _first_index(backend: Backend, sets: list[Any], state: State) -> int | None:
+    for k, s in enumerate(sets):
+        if backend.contains(s, state):
+            return k
+    return None
+
+
+def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
+    game = backend.game
+    good = backend.conj(backend.from_formula(game.theta_s), z)
+    if game.init_semantics is InitSemantics.ROBOTICS:
+        init = backend.conj(backend.from_formula(game.theta_e), good)
+        return list(backend.states(init))
+    out = []
+    for x in backend.initial_inputs():
+        s = backend.pick(good, inputs=x)
+        if s is None:
+            raise SolverError("initial input without a winning initial output: not realizable")
+        out.append(s)
+    return out
+
+
+def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000) -> Strategy:
+    """The system's explicit strategy over the part reachable from the initial states."""
+    game = backend.game
+    sys_goals, env_goals = game.sys_goals, game.env_goals
+    n_goals = len(sys_goals)
+    ids: dict[tuple[State, int], int] = {}
+    succ: dict[int, list[int]] = {}
+    queue: deque[tuple[State, int]] = deque()
+
+    def node(state: State, j: int) -> int:
+        key = (state, j)
+        if key not in ids:
+            if len(ids) >= max_nodes:
+                raise SolverError(f"strategy exceeds {max_nodes} nodes")
+            ids[key] = len(ids)
+            queue.append(key)
+        return ids[key]
+
+    initial = tuple(dict.fromkeys(node(s, 0) for s in _strategy_initial_states(backend, fp.z)))
+    while queue:
+        state, j = queue.popleft()
+        me = ids[(state, j)]
+        ranks = fp.goals[j]
+        k = _first_index(backend, ranks.y, state)
+        if k is None:
+            raise SolverError(f"strategy reached a state outside the winning region: {state}")
+        i = _first_index(backend, ranks.x[k], state)
+        options = [(ast.conj(sys_goals[j], InSet(fp.z)), (j + 1) % n_goals)]
+        if k > 0:
+            options.append((InSet(ranks.y[k - 1]), j))
+        options.append((ast.conj(ast.neg(env_goals[i]), InSet(ranks.x[k][i])), j))
+        out: list[int] = []
+        for x_next in backend.env_moves(state):
+            for target, j_next in options:
+                y_next = backend.sys_reply(state, x_next, target)
+                if y_next is not None:
+                    out.append(node(tuple(x_next) + tuple(y_next), j_next))
+                    break
+            else:
+                raise SolverError(f"no winning reply in state {state} to input {x_next}")
+        succ[me] = out
+    nodes = {
+        nid: StrategyNode(nid, state, j, tuple(dict.fromkeys(succ[nid])))
+        for (state, j), nid in ids.items()
+    }
+    return Strategy("strategy", backend.bitgame.state_bits, backend.n_inputs, nodes, initial)
+
+
+def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
+                            max_nodes: int = 200_000) -> Strategy:
+    """The environment's explicit counterstrategy from a losing initial state."""
+    game = backend.game
+    sys_goals, env_goals = game.sys_goals, game.env_goals
+    n_env = len(env_goals)
+    meta: dict[str, Any] = {"dead_end_moves": {}}
+    ids: dict[tuple[State, int, int, int], int] = {}
+    succ: dict[int, list[int]] = {}
+    queue: deque[tuple[State, int, int, int]] = deque()
+
+    def locate(state: State) -> tuple[int, int]:
+        for m, layer in enumerate(efp.layers):
+            for j, yb in enumerate(layer.yb):
+                if backend.contains(yb, state):
+                    return m, j
+        raise SolverError(f"counterstrategy reached a state the system wins: {state}")
+
+    def node(state: State, m: int, j: int, i: int) -> int:
+        key = (state, m, j, i)
+        if key not in ids:
+            if len(ids) >= max_nodes:
+                raise SolverError(f"counterstrategy exceeds {max_nodes} nodes")
+            ids[key] = len(ids)
+            queue.append(key)
+        return ids[key]
+
+    def fresh(state: State) -> int:
+        m, j = locate(state)
+        return node(state, m, j, 0)
+
+    lose = efp.zb
+    if game.init_semantics is InitSemantics.ROBOTICS:
+        init = backend.conj(backend.conj(backend.from_formula(game.theta_e),
+                                         backend.from_formula(game.theta_s)), lose)
+        start = backend.pick(init)
+        if start is None:
+            raise SolverError("no losing initial state: the specification is realizable")
+        initial = (fresh(start),)
+    else:
+        good = backend.conj(backend.from_formula(game.theta_s), fp.z)
+        x0 = backend.uncovered_initial_input(good)
+        if x0 is None:
+            raise SolverError("every initial input is covered: the specification is realizable")
+        meta["initial_inputs"] = list(x0)
+        starts = list(backend.states(backend.from_formula(game.theta_s), inputs=x0))
+        initial = tuple(fresh(s) for s in starts)
+    while queue:
+        key = queue.popleft()
+        state, m, j, i = key
+        me = ids[key]
+        layer = efp.layers[m]
+        iterates = layer.xb[j][i]
+        l = _first_index(backend, iterates, state)
+        if l is None:
+            raise SolverError(f"counterstrategy state {state} outside its attractor")
+        lower = InSet(iterates[l - 1]) if l > 0 else ast.FALSE
+        target = ast.conj(ast.disj(ast.neg(sys_goals[j]), InSet(layer.below)),
+                          InSet(layer.yb[j]), ast.disj(env_goals[i], lower))
+        x_next = backend.env_choice(state, target)
+        if x_next is None:
+            raise SolverError(f"no winning environment move in state {state}")
+        out = []
+        for y_next in backend.sys_replies(state, x_next):
+            nxt = tuple(x_next) + tuple(y_next)
+            if backend.contains(layer.below, nxt):
+                out.append(fresh(nxt))
+                continue
+            met = _holds(env_goals[i], backend.bitgame.state_bits, state, nxt)
+            i_next = (i + 1) % n_env if met else i
+            out.append(node(nxt, m, j, i_next))
+        if not out:
+            meta["dead_end_moves"][me] = list(x_next)
+        succ[me] = out
+    nodes = {
+        nid: StrategyNode(nid, state, i, tuple(dict.fromkeys(succ[nid])))
+        for (state, m, j, i), nid in ids.items()
+    }
+    return Strategy("counterstrategy", backend.bitgame.state_bits, backend.n_inputs, nodes,
+                    tuple(dict.fromkeys(initial)), meta)
+
+
+def _holds(formula: ast.Formula, names: tuple[str, ...], state: State, nxt: State) -> bool:
+    """Evaluate a transition formula on the concrete step ``state -> nxt``."""
+    env = {(n, False): bool(v) for n, v in zip(names, state)}
+    env.update({(n, True): bool(v) for n, v in zip(names, nxt)})
+    return bool(ast.evaluate(formula, env))

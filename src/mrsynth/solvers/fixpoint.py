@@ -1,0 +1,164 @@
+"""The GR(1) fixpoints, written once over :class:`~mrsynth.solvers.base.Backend`.
+
+System (Piterman, Pnueli, Sa'ar 2006; Bloem et al. 2012), with transition-based goals::
+
+    Z = nu Z. /\\_j mu Y. \\/_i nu X. cpre( (J^s_j & Z') | Y' | (!J^e_i & X') )
+
+Environment (the complement, for counterstrategies)::
+
+    !Z = mu Zb. \\/_j nu Yb. /\\_i mu Xb. epre( (!J^s_j | Zb') & Yb' & (J^e_i | Xb') )
+
+The Z iteration updates Z after each goal (``Z := Z & Y_j``), which keeps every iterate above the
+greatest fixpoint and so reaches the same result; the nu X iterations start from the value the
+same ``(j, k, i)`` had in the previous Z iteration (slugs' fixed-point recycling), which is sound
+because every ``X_{j,k,i}`` only shrinks as Z shrinks.
+
+References
+----------
+N. Piterman, A. Pnueli, Y. Sa'ar. Synthesis of Reactive(1) Designs. VMCAI 2006.
+R. Bloem, B. Jobstmann, N. Piterman, A. Pnueli, Y. Sa'ar. Synthesis of Reactive(1) designs.
+JCSS 78(3):911-938, 2012.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..spec import ast
+from .base import Backend, InSet
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class GoalRanks:
+    """The mu-iteration of one system goal ``j`` at the fixpoint Z.
+
+    ``y[k]`` is ``Y^{k+1}`` (``Y^0`` is empty), ``x[k][i]`` the ``nu X`` of env goal ``i`` at that rank.
+    """
+
+    y: list[Any] = field(default_factory=list)
+    x: list[list[Any]] = field(default_factory=list)
+
+
+@dataclass
+class Fixpoint:
+    """The system's winning region with the ranks strategy extraction needs."""
+
+    z: Any
+    goals: list[GoalRanks]
+    iterations: dict[str, int]
+
+
+def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
+    """Compute the system's winning region Z of ``backend``'s game."""
+    game = backend.game
+    sys_goals = game.sys_goals
+    env_goals = game.env_goals
+    counts = {"z": 0, "y": 0, "x": 0}
+    memo: dict[tuple[int, int, int], Any] = {}
+    z = backend.true()
+    while True:
+        counts["z"] += 1
+        changed = False
+        goals: list[GoalRanks] = []
+        for j, js in enumerate(sys_goals):
+            ranks = GoalRanks()
+            y = backend.false()
+            k = 0
+            while True:
+                counts["y"] += 1
+                y_next = backend.false()
+                xs = []
+                for i, je in enumerate(env_goals):
+                    x = memo.get((j, k, i)) if recycle else None
+                    if x is None:
+                        x = backend.true()
+                    stay = ast.neg(je)
+                    while True:
+                        counts["x"] += 1
+                        target = ast.disj(ast.conj(js, InSet(z)), InSet(y), ast.conj(stay, InSet(x)))
+                        x_next = backend.cpre(target, within=x)
+                        if backend.equal(x_next, x):
+                            break
+                        x = x_next
+                    memo[(j, k, i)] = x
+                    xs.append(x)
+                    y_next = backend.disj(y_next, x)
+                if backend.equal(y_next, y):
+                    break
+                y = y_next
+                ranks.y.append(y)
+                ranks.x.append(xs)
+                k += 1
+            goals.append(ranks)
+            if not backend.subset(z, y):
+                z = backend.conj(z, y)
+                changed = True
+        log.debug("Z iteration %d done (changed=%s)", counts["z"], changed)
+        if not changed:
+            return Fixpoint(z=z, goals=goals, iterations=counts)
+
+
+@dataclass
+class EnvLayer:
+    """One layer of the environment's attractor: ``below`` is the union of earlier layers."""
+
+    below: Any
+    yb: list[Any]                     # per system goal j: nu Yb
+    xb: list[list[list[Any]]]         # per j, per env goal i: the mu Xb iterates
+
+
+@dataclass
+class EnvFixpoint:
+    """The environment's winning region (the complement of Z) in layers."""
+
+    zb: Any
+    layers: list[EnvLayer]
+    iterations: dict[str, int]
+
+
+def env_winning_region(backend: Backend) -> EnvFixpoint:
+    """Compute the environment's winning region with the memory a counterstrategy needs."""
+    game = backend.game
+    sys_goals = game.sys_goals
+    env_goals = game.env_goals
+    counts = {"z": 0, "y": 0, "x": 0}
+    zb = backend.false()
+    layers: list[EnvLayer] = []
+    while True:
+        counts["z"] += 1
+        zb_next = zb
+        layer = EnvLayer(below=zb, yb=[], xb=[])
+        for js in sys_goals:
+            escape = ast.disj(ast.neg(js), InSet(zb))
+            yb = backend.true()
+            while True:
+                counts["y"] += 1
+                yb_next = yb
+                xb_all = []
+                for je in env_goals:
+                    xb = backend.false()
+                    iterates = []
+                    while True:
+                        counts["x"] += 1
+                        target = ast.conj(escape, InSet(yb), ast.disj(je, InSet(xb)))
+                        xb_next = backend.epre(target)
+                        if backend.equal(xb_next, xb):
+                            break
+                        xb = xb_next
+                        iterates.append(xb)
+                    xb_all.append(iterates)
+                    yb_next = backend.conj(yb_next, xb)
+                if backend.equal(yb_next, yb):
+                    break
+                yb = yb_next
+            layer.yb.append(yb)
+            layer.xb.append(xb_all)
+            zb_next = backend.disj(zb_next, yb)
+        if backend.equal(zb_next, zb):
+            return EnvFixpoint(zb=zb, layers=layers, iterations=counts)
+        layers.append(layer)
+        zb = zb_next

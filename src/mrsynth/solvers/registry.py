@@ -1,0 +1,51 @@
+"""The registry of back ends: name -> class, imported lazily.
+
+Each entry names the module and class; :func:`get_backend` imports it on first use, so a missing
+optional solver library only matters when that back end is asked for.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Type
+
+from ..errors import SolverError
+from .base import Backend
+
+_BACKENDS: dict[str, tuple[str, str]] = {
+    "explicit": ("mrsynth.solvers.explicit_backend", "ExplicitBackend"),
+    "pysat": ("mrsynth.solvers.pysat_backend", "PysatBackend"),
+    "z3": ("mrsynth.solvers.z3_backend", "Z3Backend"),
+}
+
+SOLVERS: tuple[str, ...] = tuple(_BACKENDS)
+
+
+def get_backend(name: str) -> Type[Backend]:
+    """The back-end class registered under ``name``.
+
+    Raises
+    ------
+    SolverError
+        For an unknown name or a back end whose library does not import.
+    """
+    try:
+        module, cls = _BACKENDS[name]
+    except KeyError:
+        raise SolverError(f"unknown solver {name!r} (choose from {', '.join(SOLVERS)})") from None
+    try:
+        return getattr(importlib.import_module(module), cls)
+    except ImportError as exc:
+        raise SolverError(f"back end {name!r} is not available: {exc}") from exc
+
+
+def available() -> list[str]:
+    """The names of the back ends that import cleanly."""
+    out = []
+    for name in SOLVERS:
+        try:
+            get_backend(name)
+        except SolverError:
+            continue
+        out.append(name)
+    return out
