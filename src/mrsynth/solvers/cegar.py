@@ -1,0 +1,268 @@
+"""The controllable predecessor by counterexample-guided cube learning, over any incremental solver.
+
+This lifts the learning algorithm of Bloem, Koenighofer and Seidl ("SAT-based synthesis methods
+for safety specs", VMCAI 2014) from safety games to every ``cpre`` of the GR(1) fixpoint.
+``within & cpre(T)`` is computed by removing from ``within`` every state that some environment
+move drives out of ``T``:
+
+1. the *environment solver* (rho_e, the candidate set, clauses learned in this call) proposes a
+   state ``s`` in the candidate set and a move ``x'`` allowed by rho_e;
+2. the *system solver* (rho_s and the target) looks for a reply ``y'`` under the assumptions
+   ``s, x'``;
+3. if there is one, the pair is generalised to a cube over ``(s, x')`` on which the same ``y'``
+   answers (the unsatisfiable core of "``y'`` fails here"), and that cube of pairs is excluded
+   from further proposals in this call;
+4. if there is none, ``s`` is losing; it is generalised to a cube of states from the unsatisfiable
+   cores of the system solver (no reply to ``x'`` anywhere in the cube) and of the environment
+   solver (``x'`` is allowed everywhere in the cube); the cube is removed from the result.
+
+The loop ends when the environment solver finds no candidate.  Neither the state space nor the
+environment's moves are enumerated: each step removes a cube.  Solvers are created once per
+back end and reused by every call; what a call learns about its target is kept under an
+activation literal that is retired at the end of the call, while the definitions of the sets
+(the only clauses shared between calls) stay valid for ever.
+
+Back ends provide the literal-level hooks (:class:`CegarBackend` is abstract): pysat on a
+Tseitin-encoded circuit, z3 on its own terms.
+"""
+
+from __future__ import annotations
+
+import abc
+import logging
+from typing import Any, Iterator, Sequence
+
+from ..errors import SolverError
+from ..spec import ast
+from .base import Backend, State
+
+log = logging.getLogger(__name__)
+
+ENV, SYS, SETS = "env", "sys", "sets"
+
+
+class CegarBackend(Backend):
+    """The CEGAR ``cpre`` and the explicit queries, over abstract literal-level hooks.
+
+    Parameters
+    ----------
+    bitgame
+        The game.
+    minimize
+        Drop literals from each learned cube while it stays losing (more solver calls per cube,
+        fewer cubes).
+    """
+
+    options = {"minimize": "drop literals from learned cubes one by one (default: True)"}
+
+    def __init__(self, bitgame, *, minimize: bool = True) -> None:
+        super().__init__(bitgame)
+        self.minimize = minimize
+        self.names = bitgame.state_bits
+        self.inputs = bitgame.input_bits
+        self.outputs = bitgame.output_bits
+        self.counts = {"cpre_calls": 0, "sat_calls": 0, "losing_cubes": 0, "answered_cubes": 0,
+                       "literals_dropped": 0}
+        self.rho_e = ast.conj(*self.game.env_safety)
+        self.rho_s = ast.conj(*self.game.sys_safety)
+
+    # ------------------------------------------------------------------ hooks
+    @abc.abstractmethod
+    def _bit(self, name: str, primed: bool) -> Any:
+        """The positive literal of a state bit."""
+
+    @abc.abstractmethod
+    def _negate(self, lit: Any) -> Any: ...
+
+    @abc.abstractmethod
+    def _indicator(self, role: str, node: Any, primed: bool = False) -> Any:
+        """A literal of solver ``role`` equivalent to a set (read now or, ``primed``, next) or a formula."""
+
+    @abc.abstractmethod
+    def _add_clause(self, role: str, lits: Sequence[Any]) -> None: ...
+
+    @abc.abstractmethod
+    def _fresh(self, role: str) -> Any:
+        """A new literal, to activate clauses that are retired later."""
+
+    @abc.abstractmethod
+    def _solve_raw(self, role: str, assumptions: Sequence[Any]) -> bool: ...
+
+    @abc.abstractmethod
+    def _values(self, role: str, keys: Sequence[tuple[str, bool]]) -> tuple[int, ...]:
+        """The model's values of bits ``(name, primed)`` after a satisfiable call."""
+
+    @abc.abstractmethod
+    def _core(self, role: str, assumptions: Sequence[Any]) -> set[int]:
+        """Positions in ``assumptions`` of the unsatisfiable core of the last call."""
+
+    @abc.abstractmethod
+    def _remove_cubes(self, base: Any, cubes: list[list[tuple[str, int]]]) -> Any:
+        """The set ``base`` minus every cube (a cube: current-bit values)."""
+
+    # ------------------------------------------------------------------ small helpers
+    def _solve(self, role: str, assumptions: Sequence[Any]) -> bool:
+        self.counts["sat_calls"] += 1
+        return self._solve_raw(role, assumptions)
+
+    def _lits(self, keys: Sequence[tuple[str, bool]], values: Sequence[int]) -> list[Any]:
+        return [self._bit(n, p) if v else self._negate(self._bit(n, p))
+                for (n, p), v in zip(keys, values)]
+
+    def _keys(self, names: Sequence[str], primed: bool) -> list[tuple[str, bool]]:
+        return [(n, primed) for n in names]
+
+    # ------------------------------------------------------------------ algebra
+    def is_empty(self, a) -> bool:
+        return not self._solve(SETS, [self._indicator(SETS, a)])
+
+    def subset(self, a, b) -> bool:
+        return not self._solve(SETS, [self._indicator(SETS, a),
+                                      self._negate(self._indicator(SETS, b))])
+
+    def cpre(self, target: ast.Formula, within: Any | None = None):
+        self.counts["cpre_calls"] += 1
+        base = self.true() if within is None else within
+        w = self._indicator(ENV, base)
+        e = self._indicator(ENV, self.rho_e)
+        goal = self._indicator(SYS, ast.conj(self.rho_s, target))
+        act = self._fresh(ENV)
+        s_keys = self._keys(self.names, False)
+        x_keys = self._keys(self.inputs, True)
+        y_keys = self._keys(self.outputs, True)
+        cubes: list[list[tuple[str, int]]] = []
+        while self._solve(ENV, [w, e, act]):
+            s = self._values(ENV, s_keys)
+            x = self._values(ENV, x_keys)
+            s_lits, x_lits = self._lits(s_keys, s), self._lits(x_keys, x)
+            assumptions = s_lits + x_lits + [goal]
+            if self._solve(SYS, assumptions):
+                y = self._values(SYS, y_keys)
+                probe = s_lits + x_lits + self._lits(y_keys, y) + [self._negate(goal)]
+                if self._solve(SYS, probe):
+                    raise SolverError("internal: a reply both satisfies and falsifies the target")
+                core = self._core(SYS, probe)
+                keep = [probe[k] for k in sorted(core) if k < len(s_lits) + len(x_lits)]
+                self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in keep])
+                self.counts["answered_cubes"] += 1
+                continue
+            core = self._core(SYS, assumptions)
+            chosen = {k for k in core if k < len(s_lits)}
+            if self._solve(ENV, [s_lits[k] for k in sorted(chosen)] + x_lits + [self._negate(e)]):
+                probe = s_lits + x_lits + [self._negate(e)]
+                if self._solve(ENV, probe):
+                    raise SolverError("internal: the proposed move violates rho_e")
+                chosen |= {k for k in self._core(ENV, probe) if k < len(s_lits)}
+            if self.minimize:
+                chosen = self._shrink(sorted(chosen), s_lits, x_lits, goal, e)
+            cube = [(s_keys[k][0], s[k]) for k in sorted(chosen)]
+            cubes.append(cube)
+            self.counts["losing_cubes"] += 1
+            self._add_clause(ENV, [self._negate(act)] + [self._negate(s_lits[k]) for k in sorted(chosen)])
+        self._add_clause(ENV, [self._negate(act)])
+        if not cubes:
+            return base
+        return self._remove_cubes(base, cubes)
+
+    def _shrink(self, chosen: list[int], s_lits, x_lits, goal, e) -> set[int]:
+        """Drop literals from a losing cube while ``x'`` stays allowed and unanswered on it."""
+        keep = list(chosen)
+        for k in list(chosen):
+            trial = [s_lits[t] for t in keep if t != k]
+            if self._solve(SYS, trial + x_lits + [goal]):
+                continue
+            if self._solve(ENV, trial + x_lits + [self._negate(e)]):
+                continue
+            keep.remove(k)
+            self.counts["literals_dropped"] += 1
+        return set(keep)
+
+    # ------------------------------------------------------------------ initial conditions
+    def uncovered_initial_input(self, good):
+        theta_e = self._indicator(SETS, self.from_formula(self.game.theta_e))
+        g = self._indicator(SETS, good)
+        act = self._fresh(SETS)
+        x_keys = self._keys(self.inputs, False)
+        y_keys = self._keys(self.outputs, False)
+        try:
+            while self._solve(SETS, [theta_e, act]):
+                x = self._values(SETS, x_keys)
+                x_lits = self._lits(x_keys, x)
+                if not self._solve(SETS, x_lits + [g]):
+                    return x
+                y = self._values(SETS, y_keys)
+                probe = x_lits + self._lits(y_keys, y) + [self._negate(g)]
+                if self._solve(SETS, probe):
+                    raise SolverError("internal: an initial output both is and is not good")
+                core = self._core(SETS, probe)
+                self._add_clause(SETS, [self._negate(act)] +
+                                 [self._negate(x_lits[k]) for k in sorted(core) if k < len(x_lits)])
+            return None
+        finally:
+            self._add_clause(SETS, [self._negate(act)])
+
+    def initial_inputs(self) -> Iterator[tuple[int, ...]]:
+        yield from self._enumerate(SETS, [self._indicator(SETS, self.from_formula(self.game.theta_e))],
+                                   self._keys(self.inputs, False))
+
+    # ------------------------------------------------------------------ explicit queries
+    def _enumerate(self, role: str, assumptions: list, keys) -> Iterator[tuple[int, ...]]:
+        """Every assignment of ``keys`` satisfiable with ``assumptions``, in solver order."""
+        act = self._fresh(role)
+        try:
+            while self._solve(role, assumptions + [act]):
+                v = self._values(role, keys)
+                yield v
+                self._add_clause(role, [self._negate(act)] +
+                                 [self._negate(l) for l in self._lits(keys, v)])
+        finally:
+            self._add_clause(role, [self._negate(act)])
+
+    def states(self, a, *, inputs=None) -> Iterator[State]:
+        assumptions = [self._indicator(SETS, a)]
+        if inputs is not None:
+            assumptions += self._lits(self._keys(self.inputs, False), inputs)
+        # Collected eagerly: callers may issue other queries on the same solver meanwhile.
+        found = sorted(self._enumerate(SETS, assumptions, self._keys(self.names, False)))
+        yield from found
+
+    def pick(self, a, *, inputs=None):
+        assumptions = [self._indicator(SETS, a)]
+        if inputs is not None:
+            assumptions += self._lits(self._keys(self.inputs, False), inputs)
+        if not self._solve(SETS, assumptions):
+            return None
+        return self._values(SETS, self._keys(self.names, False))
+
+    def contains(self, a, state) -> bool:
+        return self._solve(SETS, [self._indicator(SETS, a)] +
+                           self._lits(self._keys(self.names, False), state))
+
+    def env_moves(self, state):
+        assumptions = [self._indicator(ENV, self.rho_e)] + self._lits(self._keys(self.names, False), state)
+        return iter(sorted(self._enumerate(ENV, assumptions, self._keys(self.inputs, True))))
+
+    def sys_replies(self, state, x_next):
+        assumptions = ([self._indicator(SYS, self.rho_s)]
+                       + self._lits(self._keys(self.names, False), state)
+                       + self._lits(self._keys(self.inputs, True), x_next))
+        return iter(sorted(self._enumerate(SYS, assumptions, self._keys(self.outputs, True))))
+
+    def sys_reply(self, state, x_next, target):
+        assumptions = ([self._indicator(SYS, ast.conj(self.rho_s, target))]
+                       + self._lits(self._keys(self.names, False), state)
+                       + self._lits(self._keys(self.inputs, True), x_next))
+        if not self._solve(SYS, assumptions):
+            return None
+        return self._values(SYS, self._keys(self.outputs, True))
+
+    def env_choice(self, state, target):
+        bad = self._indicator(SYS, ast.conj(self.rho_s, ast.neg(target)))
+        s_lits = self._lits(self._keys(self.names, False), state)
+        for x in self.env_moves(state):
+            if not self._solve(SYS, s_lits + self._lits(self._keys(self.inputs, True), x) + [bad]):
+                return x
+        return None
+
+    def stats(self):
+        return dict(self.counts)

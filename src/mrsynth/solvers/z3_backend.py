@@ -1,0 +1,214 @@
+"""The SMT back end: sets as z3 Boolean terms over the state bits.
+
+A set of states is a z3 term over the current-state constants; a set read in the next step is the
+same term with :func:`z3.substitute` onto the next-state constants (built once per set).  Two ways
+to compute ``cpre``, chosen with ``cpre_method``:
+
+``cegar`` (default)
+    The counterexample-guided cube learning of :mod:`mrsynth.solvers.cegar` on three incremental
+    z3 solvers; sets become ``within & /\\_k !cube_k``.
+``qe``
+    ``forall x'. rho_e -> exists y'. rho_s & T`` handed to z3's quantifier-elimination tactic
+    (``qe``, then ``simplify``); the result is the quantifier-free term z3 returns.
+
+Terms are built once and reused: every term that reaches a solver gets one indicator constant per
+solver, defined the first time it is needed, and queries are asked under assumptions.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+from typing import Any
+
+import z3
+
+from ..errors import SolverError
+from ..spec import ast
+from .base import InSet
+from .cegar import CegarBackend
+
+log = logging.getLogger(__name__)
+
+CPRE_METHODS = ("cegar", "qe")
+
+
+class Z3Backend(CegarBackend):
+    """SMT back end (z3): term sets, cpre by CEGAR on z3 solvers or by z3's quantifier elimination.
+
+    Parameters
+    ----------
+    bitgame
+        The game.
+    cpre_method
+        ``cegar`` or ``qe`` (see the module docstring).
+    minimize
+        See :class:`~mrsynth.solvers.cegar.CegarBackend`.
+    """
+
+    name = "z3"
+    description = "SMT (z3): term sets; cpre by cube learning on z3 solvers or z3 quantifier elimination"
+    options = {**CegarBackend.options, "cpre_method": "cegar (default) or qe"}
+
+    def __init__(self, bitgame, *, cpre_method: str = "cegar", minimize: bool = True) -> None:
+        if cpre_method not in CPRE_METHODS:
+            raise SolverError(f"unknown cpre method {cpre_method!r} (choose from {', '.join(CPRE_METHODS)})")
+        super().__init__(bitgame, minimize=minimize)
+        self.cpre_method = cpre_method
+        self.ctx = z3.Context()
+        self.cur = {n: z3.Bool(n, self.ctx) for n in self.names}
+        self.nxt = {n: z3.Bool(n + "'", self.ctx) for n in self.names}
+        self._prime_pairs = [(self.cur[n], self.nxt[n]) for n in self.names]
+        self.solvers = {role: z3.Solver(ctx=self.ctx) for role in ("env", "sys", "sets")}
+        self._indicators: dict[str, dict[int, tuple[Any, Any]]] = {r: {} for r in self.solvers}
+        self._primed: dict[int, tuple[Any, Any]] = {}
+        self._fixed: dict[int, Any] = {}
+        self._fresh_ids = itertools.count()
+        self._true = z3.BoolVal(True, self.ctx)
+        self._false = z3.BoolVal(False, self.ctx)
+
+    # ------------------------------------------------------------------ formulas -> terms
+    def compile(self, f: Any) -> z3.BoolRef:
+        memo: dict[int, Any] = {}
+        ctx = self.ctx
+
+        def go(g):
+            key = id(g)
+            if key in memo:
+                return memo[key]
+            if isinstance(g, InSet):
+                r = self._prime(g.set) if g.primed else g.set
+            elif isinstance(g, ast.Const):
+                r = z3.BoolVal(g.value, ctx)
+            elif isinstance(g, ast.Var):
+                r = (self.nxt if g.primed else self.cur)[g.name]
+            elif isinstance(g, ast.Not):
+                r = z3.Not(go(g.arg))
+            elif isinstance(g, ast.And):
+                r = z3.And([go(a) for a in g.args])
+            elif isinstance(g, ast.Or):
+                r = z3.Or([go(a) for a in g.args])
+            elif isinstance(g, ast.Implies):
+                r = z3.Implies(go(g.left), go(g.right))
+            elif isinstance(g, ast.Iff):
+                r = go(g.left) == go(g.right)
+            elif isinstance(g, ast.Xor):
+                r = z3.Xor(go(g.left), go(g.right))
+            elif isinstance(g, ast.AtMostOne):
+                kids = [go(a) for a in g.args]
+                r = z3.AtMost(*kids, 1) if len(kids) > 1 else z3.BoolVal(True, ctx)
+            elif isinstance(g, ast.ExactlyOne):
+                kids = [go(a) for a in g.args]
+                r = z3.PbEq([(k, 1) for k in kids], 1) if len(kids) > 1 else kids[0]
+            else:
+                raise SolverError(f"not a bit-level formula: {g!r}")
+            memo[key] = r
+            return r
+
+        return go(f)
+
+    def _prime(self, term):
+        key = term.get_id()
+        hit = self._primed.get(key)
+        if hit is None:
+            hit = (term, z3.substitute(term, *self._prime_pairs))
+            self._primed[key] = hit
+        return hit[1]
+
+    # ------------------------------------------------------------------ algebra
+    def true(self):
+        return self._true
+
+    def false(self):
+        return self._false
+
+    def from_formula(self, formula):
+        return self.compile(formula)
+
+    def conj(self, a, b):
+        return z3.And(a, b)
+
+    def disj(self, a, b):
+        return z3.Or(a, b)
+
+    def neg(self, a):
+        return z3.Not(a)
+
+    def equal(self, a, b) -> bool:
+        return a.eq(b) or super().equal(a, b)
+
+    def subset(self, a, b) -> bool:
+        return a.eq(b) or super().subset(a, b)
+
+    def cpre(self, target, within=None):
+        if self.cpre_method == "cegar":
+            return super().cpre(target, within)
+        self.counts["cpre_calls"] += 1
+        body = z3.And(self._formula_term(self.rho_s), self.compile(target))
+        xs = [self.nxt[n] for n in self.inputs]
+        ys = [self.nxt[n] for n in self.outputs]
+        inner = z3.Exists(ys, body) if ys else body
+        q = z3.Implies(self._formula_term(self.rho_e), inner)
+        q = z3.ForAll(xs, q) if xs else q
+        goal = z3.Goal(ctx=self.ctx)
+        goal.add(q)
+        result = z3.Then(z3.Tactic("qe", ctx=self.ctx), z3.Tactic("simplify", ctx=self.ctx))(goal)
+        forms = [f for sub in result for f in sub]
+        term = z3.And(forms) if forms else self._true
+        self.counts["qe_calls"] = self.counts.get("qe_calls", 0) + 1
+        return term if within is None else z3.And(within, term)
+
+    # ------------------------------------------------------------------ hooks
+    def _formula_term(self, f):
+        if f is self.rho_e or f is self.rho_s:
+            hit = self._fixed.get(id(f))
+            if hit is None:
+                hit = self._fixed[id(f)] = self.compile(f)
+            return hit
+        return self.compile(f)
+
+    def _bit(self, name, primed):
+        return (self.nxt if primed else self.cur)[name]
+
+    def _negate(self, lit):
+        return lit.arg(0) if z3.is_not(lit) else z3.Not(lit)
+
+    def _indicator(self, role, node, primed=False):
+        term = node if isinstance(node, z3.ExprRef) else self._formula_term(node)
+        if primed:
+            term = self._prime(term)
+        if z3.is_const(term) and not z3.is_true(term) and not z3.is_false(term):
+            return term
+        table = self._indicators[role]
+        hit = table.get(term.get_id())
+        if hit is None:
+            ind = z3.Bool(f"!{role}{next(self._fresh_ids)}", self.ctx)
+            self.solvers[role].add(ind == term)
+            hit = table[term.get_id()] = (term, ind)
+        return hit[1]
+
+    def _add_clause(self, role, lits):
+        self.solvers[role].add(z3.Or(list(lits)) if lits else self._false)
+
+    def _fresh(self, role):
+        return z3.Bool(f"!act{next(self._fresh_ids)}", self.ctx)
+
+    def _solve_raw(self, role, assumptions):
+        r = self.solvers[role].check(*assumptions)
+        if r == z3.unknown:
+            raise SolverError(f"z3 answered unknown: {self.solvers[role].reason_unknown()}")
+        return r == z3.sat
+
+    def _values(self, role, keys):
+        m = self.solvers[role].model()
+        return tuple(1 if z3.is_true(m.eval((self.nxt if p else self.cur)[n], model_completion=True))
+                     else 0 for n, p in keys)
+
+    def _core(self, role, assumptions):
+        core = {c.get_id() for c in self.solvers[role].unsat_core()}
+        return {k for k, lit in enumerate(assumptions) if lit.get_id() in core}
+
+    def _remove_cubes(self, base, cubes):
+        blocks = [z3.Or([z3.Not(self.cur[n]) if v else self.cur[n] for n, v in cube])
+                  if cube else self._false for cube in cubes]
+        return z3.And([base] + blocks)
