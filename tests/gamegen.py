@@ -1,0 +1,83 @@
+"""Hypothesis strategies for random small GR(1) games.
+
+Games have one to three Boolean inputs and outputs, optionally a small integer variable on
+either side (range 0..2, so that its binary encoding needs a range constraint), primed variables
+in safety and liveness, and empty or non-empty assumption and guarantee lists.
+"""
+
+from __future__ import annotations
+
+from hypothesis import strategies as st
+
+from mrsynth.spec import ast
+from mrsynth.spec.bits import int_variable
+from mrsynth.spec.game import Game, InitSemantics, Variable
+
+
+def _atoms(bools: list[tuple[str, bool]], ints: list[tuple[str, bool, int, int]]):
+    options = [st.sampled_from([ast.Var(n, p) for n, p in bools])] if bools else []
+    if ints:
+        term = st.sampled_from([ast.IntVar(n, p) for n, p, _, _ in ints])
+        const = st.integers(0, 2).map(ast.IntConst)
+        options.append(st.builds(lambda op, a, b: ast.Compare(op, a, b),
+                                 st.sampled_from(["=", "!=", "<", "<="]), term, st.one_of(term, const)))
+    options.append(st.sampled_from([ast.TRUE, ast.FALSE]))
+    return st.one_of(*options)
+
+
+def formulas(bools, ints, *, max_leaves: int = 6):
+    """Random formulas over the given ``(name, primed)`` atoms."""
+    leaf = _atoms(bools, ints)
+
+    def extend(children):
+        return st.one_of(
+            children.map(ast.neg),
+            st.lists(children, min_size=2, max_size=3).map(lambda a: ast.And(tuple(a))),
+            st.lists(children, min_size=2, max_size=3).map(lambda a: ast.Or(tuple(a))),
+            st.tuples(children, children).map(lambda p: ast.Implies(*p)),
+            st.tuples(children, children).map(lambda p: ast.Iff(*p)),
+            st.tuples(children, children).map(lambda p: ast.Xor(*p)),
+        )
+
+    return st.recursive(leaf, extend, max_leaves=max_leaves)
+
+
+@st.composite
+def games(draw, *, max_bools: int = 2, integers: bool = True, semantics: bool = True) -> Game:
+    """A random GR(1) game in finite-domain form (validates against :meth:`Game.validate`)."""
+    n_in = draw(st.integers(1, max_bools))
+    n_out = draw(st.integers(1, max_bools))
+    inputs = [Variable(f"x{k}", "env") for k in range(n_in)]
+    outputs = [Variable(f"y{k}", "sys") for k in range(n_out)]
+    if integers and draw(st.booleans()):
+        inputs.append(int_variable("e", "env", 0, 2))
+    if integers and draw(st.booleans()):
+        outputs.append(int_variable("s", "sys", 0, 2))
+
+    def atoms(vs, primed):
+        b = [(v.name, primed) for v in vs if v.is_bool]
+        i = [(v.name, primed, v.domain.lo, v.domain.hi) for v in vs if not v.is_bool]
+        return b, i
+
+    def over(*groups):
+        b, i = [], []
+        for vs, primed in groups:
+            gb, gi = atoms(vs, primed)
+            b += gb
+            i += gi
+        return formulas(b, i)
+
+    def section(strategy, max_size):
+        return tuple(draw(st.lists(strategy, max_size=max_size)))
+
+    env_init = section(over((inputs, False)), 1)
+    sys_init = section(over((inputs, False), (outputs, False)), 1)
+    env_safety = section(over((inputs, False), (outputs, False), (inputs, True)), 2)
+    sys_safety = section(over((inputs, False), (outputs, False), (inputs, True), (outputs, True)), 2)
+    live = over((inputs, False), (outputs, False), (inputs, True), (outputs, True))
+    env_liveness = section(live, 2)
+    sys_liveness = section(live, 2)
+    init = draw(st.sampled_from(list(InitSemantics))) if semantics else InitSemantics.FORALL_EXISTS
+    return Game(tuple(inputs), tuple(outputs), env_init=env_init, sys_init=sys_init,
+                env_safety=env_safety, sys_safety=sys_safety, env_liveness=env_liveness,
+                sys_liveness=sys_liveness, init_semantics=init, name="random").validate()

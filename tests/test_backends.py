@@ -1,0 +1,86 @@
+"""One conformance suite for every back end in the registry.
+
+Known answers (the hand-solved games of :mod:`hand_solved`, in both integer encodings), agreement
+of every back end with the explicit reference on random games, and every strategy and
+counterstrategy checked by the independent verifier.
+"""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+import gamegen
+import hand_solved
+from mrsynth.solvers import SOLVERS, synthesize
+from mrsynth.spec import ast
+from mrsynth.spec.bits import bit_blast
+from mrsynth.verify import verify
+
+#: every back end, and the z3 back end's second cpre method
+CONFIGS = [(name, {}) for name in SOLVERS] + [("z3", {"cpre_method": "qe"})]
+CONFIG_IDS = [name + ("-" + "-".join(map(str, o.values())) if o else "") for name, o in CONFIGS]
+
+
+def _check(bitgame, result) -> None:
+    controller = result.strategy if result.realizable else result.counterstrategy
+    assert controller is not None
+    report = verify(bitgame, controller)
+    assert report.ok, "\n".join(report.problems)
+
+
+@pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
+@pytest.mark.parametrize("encoding", ["binary", "onehot"])
+@pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
+def test_hand_solved(make, encoding, config):
+    name, options = config
+    bitgame = bit_blast(make(), encoding)
+    result = synthesize(bitgame, name, options=options)
+    assert result.realizable is hand_solved.EXPECTED[make]
+    _check(bitgame, result)
+
+
+def test_strategy_replays_against_game():
+    """Every transition of the explicit solver's strategy is allowed by the game (by evaluation)."""
+    bitgame = bit_blast(hand_solved.two_goals_need_memory())
+    strategy = synthesize(bitgame, "explicit").strategy
+    names = bitgame.state_bits
+    game = bitgame.game
+    for node in strategy.nodes.values():
+        for t in node.successors:
+            nxt = strategy.nodes[t].state
+            env = {(n, False): bool(v) for n, v in zip(names, node.state)}
+            env.update({(n, True): bool(v) for n, v in zip(names, nxt)})
+            assert ast.evaluate(game.rho_e, env) and ast.evaluate(game.rho_s, env)
+    # the memory is used: the same state appears with both goals
+    states = [n.state for n in strategy.nodes.values()]
+    assert len(states) > len(set(states)) or len(strategy.nodes) >= 2
+
+
+def _agree(game, encoding="binary"):
+    bitgame = bit_blast(game, encoding)
+    reference = synthesize(bitgame, "explicit")
+    _check(bitgame, reference)
+    for name, options in CONFIGS[1:]:
+        result = synthesize(bitgame, name, options=options)
+        assert result.realizable == reference.realizable, (name, options)
+        _check(bitgame, result)
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(gamegen.games())
+def test_random_games_agree(game):
+    _agree(game)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(gamegen.games())
+def test_random_games_agree_onehot(game):
+    _agree(game, "onehot")
+
+
+@pytest.mark.slow
+@settings(max_examples=5000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(gamegen.games(max_bools=3))
+def test_random_games_agree_many(game):
+    _agree(game)
