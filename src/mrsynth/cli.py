@@ -1,0 +1,281 @@
+"""The ``mrsynth`` command line.
+
+``mrsynth synth SPEC`` prints ``REALIZABLE`` or ``UNREALIZABLE`` as its first line and exits 10 or
+20 (the SYNTCOMP convention); bad input prints one message ``file:line:column: ...`` on stderr and
+exits 2.  Every subcommand explains itself with ``--help``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+from . import __version__
+from .errors import MrsynthError, SpecError
+
+log = logging.getLogger(__name__)
+
+EXIT_REALIZABLE, EXIT_UNREALIZABLE, EXIT_ERROR = 10, 20, 2
+
+DESCRIPTION = """\
+Synthesize correct-by-construction controllers for robot teams from GR(1) tasks
+(Raman & Kress-Gazit, ICRA 2014), or prove that none exists.
+
+SPEC is a task file (.yaml: workspace, robots, GR(1) formulas over robot propositions)
+or a slugs file (.structuredslugs, .slugsin)."""
+
+EPILOG = """\
+exit status: 10 realizable, 20 unrealizable (SYNTCOMP), 2 bad input, 0/1 for verify
+examples:
+  mrsynth synth examples/example2.yaml --encoding one-at-a-time
+  mrsynth synth examples/example1.yaml --solver z3 -o ex1.json
+  mrsynth verify examples/example1.yaml ex1.json"""
+
+
+def _add_spec_options(p: argparse.ArgumentParser) -> None:
+    from .encodings import FAIRNESS, MOTIONS
+    from .spec.bits import ENCODINGS
+
+    p.add_argument("spec", metavar="SPEC", help="task file (.yaml) or slugs file")
+    p.add_argument("--encoding", choices=MOTIONS, default="interleaved",
+                   help="motion model of a task file: activation and completion as separate "
+                        "events (interleaved, default) or instantaneous motion of one robot per "
+                        "step (one-at-a-time)")
+    p.add_argument("--region-encoding", choices=ENCODINGS, default="binary",
+                   help="region (and integer) variables as ceil(log2 n) bits with a range "
+                        "constraint (binary, default) or one bit per value (onehot)")
+    p.add_argument("--allow-simultaneous-completion", action="store_true",
+                   help="interleaved: drop the assumption that at most one robot completes a "
+                        "motion per step")
+    p.add_argument("--fairness", choices=FAIRNESS, default="per-robot",
+                   help="interleaved: one completion-fairness goal per robot (default) or the "
+                        "paper's one per robot and region")
+    p.add_argument("--robotics-semantics", action="store_true",
+                   help="every state satisfying both initial conditions must be winning "
+                        "(slugs' --sysInitRoboticsSemantics); default: for every initial input "
+                        "some initial output wins")
+
+
+def load_options(args: argparse.Namespace):
+    """The :class:`~mrsynth.loading.LoadOptions` of parsed spec options."""
+    from .loading import LoadOptions
+
+    return LoadOptions(motion=args.encoding, region_encoding=args.region_encoding,
+                       at_most_one_completion=not args.allow_simultaneous_completion,
+                       fairness=args.fairness, robotics_semantics=args.robotics_semantics)
+
+
+def game_summary(bitgame) -> dict[str, Any]:
+    """Variable and bit counts of a game, for reports."""
+    src = bitgame.source
+    return {
+        "name": src.name,
+        "variables": len(src.variables),
+        "inputs": len(src.inputs),
+        "outputs": len(src.outputs),
+        "bits": len(bitgame.state_bits),
+        "input_bits": len(bitgame.input_bits),
+        "output_bits": len(bitgame.output_bits),
+        "env_goals": len(src.env_liveness),
+        "sys_goals": len(src.sys_liveness),
+    }
+
+
+# ---------------------------------------------------------------------------- synth
+
+
+def _add_synth(sub) -> None:
+    from .solvers import SOLVERS
+
+    p = sub.add_parser(
+        "synth", help="decide realizability; build a strategy or counterstrategy",
+        description="Decide whether SPEC is realizable and build a controller (a strategy) or, "
+                    "when it is not, the environment's counterstrategy. The first line of output "
+                    "is REALIZABLE or UNREALIZABLE; exit status 10 or 20.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_spec_options(p)
+    p.add_argument("--solver", choices=SOLVERS, default="pysat",
+                   help="back end: explicit (reference, enumerates states), pysat (SAT, default), "
+                        "z3 (SMT)")
+    p.add_argument("--cpre-method", choices=("cegar", "qe"), default=None,
+                   help="z3 only: cube learning on z3 solvers (cegar, default) or z3's "
+                        "quantifier elimination (qe)")
+    p.add_argument("--bounded", action="store_true",
+                   help="find the smallest controller by bounded synthesis")
+    p.add_argument("--max-states", type=int, default=None, metavar="K",
+                   help="with --bounded: largest controller size to try")
+    p.add_argument("--json", action="store_true",
+                   help="print exactly one JSON object (realizable, encoding, solver, seconds, "
+                        "game, strategy_states, stats, verified)")
+    p.add_argument("-o", "--output", metavar="FILE",
+                   help="write the strategy or counterstrategy as slugs-style JSON")
+    p.add_argument("--no-verify", action="store_true",
+                   help="skip the independent check of the strategy or counterstrategy")
+    p.set_defaults(run=_run_synth)
+
+
+def _run_synth(args: argparse.Namespace) -> int:
+    from .loading import load_bitgame
+    from .solvers import synthesize
+    from .verify import verify
+
+    bitgame = load_bitgame(args.spec, load_options(args))
+    options: dict[str, Any] = {}
+    if args.cpre_method:
+        if args.solver != "z3":
+            raise MrsynthError("--cpre-method applies to --solver z3 only")
+        options["cpre_method"] = args.cpre_method
+    if args.bounded:
+        from .bounded import bounded_synthesize
+
+        result = bounded_synthesize(bitgame, solver=args.solver, max_states=args.max_states)
+    else:
+        result = synthesize(bitgame, args.solver, options=options)
+    controller = result.strategy if result.realizable else result.counterstrategy
+    verified = None
+    if controller is not None:
+        controller.meta.update({"spec": str(args.spec), "encoding": args.encoding,
+                                "region_encoding": args.region_encoding})
+        if not args.no_verify:
+            report = verify(bitgame, controller)
+            verified = report.ok
+            if not report.ok:
+                log.error("verification failed: %s", "; ".join(report.problems[:5]))
+    if args.output and controller is not None:
+        from .interop.strategy_json import write_strategy_json
+
+        Path(args.output).write_text(write_strategy_json(controller))
+    answer = "REALIZABLE" if result.realizable else "UNREALIZABLE"
+    record = {
+        "realizable": result.realizable,
+        "answer": answer,
+        "spec": str(args.spec),
+        "encoding": args.encoding,
+        "region_encoding": args.region_encoding,
+        "solver": result.solver,
+        "seconds": round(result.seconds, 6),
+        "game": game_summary(bitgame),
+        "stats": result.stats,
+        "verified": verified,
+    }
+    if controller is not None:
+        record["strategy_states"] = len(controller)
+        record["strategy_kind"] = controller.kind
+    if args.json:
+        print(json.dumps(record, sort_keys=True, default=str))
+    else:
+        print(answer)
+        g = record["game"]
+        print(f"spec: {args.spec} ({args.encoding}, {args.region_encoding} regions)")
+        print(f"game: {g['variables']} variables, {g['bits']} state bits "
+              f"({g['input_bits']} input, {g['output_bits']} output)")
+        print(f"solver: {result.solver}, {result.seconds:.3f} s")
+        if controller is not None:
+            check = {True: "verified", False: "VERIFICATION FAILED", None: "not verified"}[verified]
+            print(f"{controller.kind}: {len(controller)} states, {check}")
+            if args.output:
+                print(f"written to {args.output}")
+    if verified is False:
+        return EXIT_ERROR
+    return EXIT_REALIZABLE if result.realizable else EXIT_UNREALIZABLE
+
+
+# ---------------------------------------------------------------------------- verify
+
+
+def _add_verify(sub) -> None:
+    p = sub.add_parser(
+        "verify", help="check a strategy or counterstrategy against a specification",
+        description="Check STRATEGY (slugs-style JSON, from mrsynth or slugs) against SPEC with "
+                    "the independent verifier. Exit 0 when it holds, 1 when it does not.")
+    _add_spec_options(p)
+    p.add_argument("strategy", metavar="STRATEGY", help="strategy JSON file")
+    p.add_argument("--json", action="store_true", help="print the report as one JSON object")
+    p.set_defaults(run=_run_verify)
+
+
+def _run_verify(args: argparse.Namespace) -> int:
+    from .interop.strategy_json import read_strategy_json
+    from .loading import load_bitgame
+    from .verify import format_report, verify
+
+    bitgame = load_bitgame(args.spec, load_options(args))
+    strategy = read_strategy_json(args.strategy, bitgame)
+    report = verify(bitgame, strategy)
+    if args.json:
+        print(json.dumps({"ok": report.ok, "kind": strategy.kind, "states": len(strategy),
+                          "problems": list(report.problems), "checked": report.checked},
+                         sort_keys=True, default=str))
+    else:
+        print("VERIFIED" if report.ok else "NOT VERIFIED")
+        print(format_report(report))
+    return 0 if report.ok else 1
+
+
+# ---------------------------------------------------------------------------- main
+
+#: subcommands: each adds its parser (and sets ``run``) on the subparsers object
+COMMANDS: list[str] = [
+    "mrsynth.cli:_add_synth",
+    "mrsynth.cli:_add_verify",
+    "mrsynth.interop.cli:add_parser",
+    "mrsynth.compare.cli:add_parser",
+    "mrsynth.sim.cli:add_parser",
+]
+
+
+def _load(ref: str) -> Callable | None:
+    import importlib
+
+    module, name = ref.split(":")
+    try:
+        return getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError) as exc:
+        log.debug("subcommand %s unavailable: %s", ref, exc)
+        return None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="mrsynth", description=DESCRIPTION, epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"mrsynth {__version__}")
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="log progress (-v) or details (-vv) on stderr")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for ref in COMMANDS:
+        add = _load(ref)
+        if add is not None:
+            add(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=[logging.WARNING, logging.INFO, logging.DEBUG][min(args.verbose, 2)],
+                        format="%(levelname)s %(name)s: %(message)s")
+    if not getattr(args, "run", None):
+        parser.print_help()
+        return EXIT_ERROR
+    try:
+        return args.run(args)
+    except SpecError as err:
+        print(str(err), file=sys.stderr)
+        return EXIT_ERROR
+    except MrsynthError as err:
+        print(f"mrsynth: error: {err}", file=sys.stderr)
+        return EXIT_ERROR
+    except OSError as err:
+        name = getattr(err, "filename", None) or ""
+        print(f"mrsynth: {name}: {err.strerror or err}", file=sys.stderr)
+        return EXIT_ERROR
+
+
+if __name__ == "__main__":
+    sys.exit(main())
