@@ -1,46 +1,320 @@
 """Regions as polygons, the workspace, and the grid shorthand.
 
 Two regions are adjacent when they share a boundary segment of positive length
-(SEMANTICS.md section 2).  (Skeleton: the adjacency computation and validation are filled in
-by the workspace module's implementation.)
+(SEMANTICS.md section 2); regions that meet only at a corner are not adjacent.  A
+:class:`Workspace` is validated when it is made: every region is a simple polygon of positive
+area, no two regions overlap in area, and the adjacency graph is connected.
+
+Coordinates are plane coordinates with the y axis pointing up.  :func:`grid_workspace` puts
+``r1`` at the top-left corner, so row 1 of a grid is the row with the largest y.
+
+Examples
+--------
+>>> ws = grid_workspace(2, 2)
+>>> sorted(ws.adjacency().edges())
+[('r1', 'r2'), ('r1', 'r3'), ('r2', 'r4'), ('r3', 'r4')]
+>>> ws.region_at((0.5, 1.5))
+'r1'
 """
 
 from __future__ import annotations
 
+import logging
+import math
+import re
 from dataclasses import dataclass
+from functools import cached_property
+from typing import Iterable, Sequence
 
 import networkx as nx
 
+from ..errors import WorkspaceError
+from . import geometry
+
+log = logging.getLogger(__name__)
+
 Point = tuple[float, float]
+Segment = tuple[Point, Point]
+
+#: Relative tolerance: coordinates closer than this times the workspace's size are equal.
+RELATIVE_TOLERANCE = 1e-9
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def _as_point(p, region: str, k: int) -> Point:
+    try:
+        x, y = p
+        point = (float(x), float(y))
+    except (TypeError, ValueError):
+        raise WorkspaceError(f"vertex {k + 1} of region {region!r} is not a point [x, y]",
+                             expected="two numbers") from None
+    if not all(math.isfinite(c) for c in point):
+        raise WorkspaceError(f"vertex {k + 1} of region {region!r} is not finite",
+                             expected="finite coordinates")
+    return point
 
 
 @dataclass(frozen=True)
 class Region:
+    """A named simple polygon.
+
+    ``polygon`` is the boundary's vertices in order (either orientation), without repeating the
+    first vertex at the end; a repeated closing vertex is dropped and coordinates become floats.
+    """
+
     name: str
     polygon: tuple[Point, ...]
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not _NAME.match(self.name):
+            raise WorkspaceError(f"invalid region name {self.name!r}",
+                                 expected="a name of letters, digits and '_' such as r1")
+        try:
+            vertices = list(self.polygon)
+        except TypeError:
+            raise WorkspaceError(f"the polygon of region {self.name!r} is not a list of points",
+                                 expected="a list of [x, y] vertices") from None
+        pts = [_as_point(p, self.name, k) for k, p in enumerate(vertices)]
+        if len(pts) > 1 and pts[0] == pts[-1]:
+            pts.pop()
+        object.__setattr__(self, "polygon", tuple(pts))
+
+    @property
+    def area(self) -> float:
+        """The area of the region."""
+        return abs(geometry.signed_area(self.polygon))
 
 
 @dataclass(frozen=True)
 class Workspace:
-    """Named polygonal regions, in a fixed order (the order of the region enumeration)."""
+    """Named polygonal regions, in a fixed order (the order of the region enumeration).
+
+    Raises
+    ------
+    WorkspaceError
+        When made from regions that are not simple polygons of positive area, that overlap,
+        that share a name, or whose adjacency graph is not connected.
+    """
 
     regions: tuple[Region, ...]
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "regions", tuple(self.regions))
+        self.validate()
+
+    # ------------------------------------------------------------------ lookups
     @property
     def names(self) -> tuple[str, ...]:
+        """The region names in workspace order."""
         return tuple(r.name for r in self.regions)
 
     def region(self, name: str) -> Region:
+        """The region called ``name`` (``KeyError`` when there is none)."""
         for r in self.regions:
             if r.name == name:
                 return r
         raise KeyError(name)
 
+    def index(self, name: str) -> int:
+        """The position of region ``name`` in workspace order (its enumeration value)."""
+        return self.names.index(name)
+
+    @cached_property
+    def tolerance(self) -> float:
+        """The absolute tolerance of geometric tests: :data:`RELATIVE_TOLERANCE` times the size."""
+        xmin, ymin, xmax, ymax = self.bounds()
+        return RELATIVE_TOLERANCE * max(xmax - xmin, ymax - ymin, 1.0)
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)`` of all regions together."""
+        boxes = [geometry.bbox(r.polygon) for r in self.regions]
+        return (min(b[0] for b in boxes), min(b[1] for b in boxes),
+                max(b[2] for b in boxes), max(b[3] for b in boxes))
+
+    # ------------------------------------------------------------------ adjacency
+    @cached_property
+    def _shared(self) -> dict[frozenset[str], tuple[Segment, ...]]:
+        """Region pair -> the merged boundary segments the two regions share."""
+        eps = self.tolerance
+        boxes = [geometry.bbox(r.polygon) for r in self.regions]
+        shared: dict[frozenset[str], tuple[Segment, ...]] = {}
+        for i, a in enumerate(self.regions):
+            for j in range(i + 1, len(self.regions)):
+                b = self.regions[j]
+                ba, bb = boxes[i], boxes[j]
+                if ba[0] > bb[2] + eps or bb[0] > ba[2] + eps or ba[1] > bb[3] + eps \
+                        or bb[1] > ba[3] + eps:
+                    continue
+                pieces = []
+                for s in geometry.edges(a.polygon):
+                    for t in geometry.edges(b.polygon):
+                        common = geometry.collinear_overlap(s, t, eps)
+                        if common is not None:
+                            pieces.append(common)
+                if pieces:
+                    shared[frozenset((a.name, b.name))] = tuple(
+                        geometry.merge_collinear(pieces, eps))
+        return shared
+
     def adjacency(self) -> nx.Graph:
-        """The region adjacency graph (nodes in region order)."""
-        raise NotImplementedError
+        """The region adjacency graph (nodes in region order); a fresh graph on every call.
+
+        Each edge carries ``length``, the total length of the shared boundary.
+        """
+        graph = nx.Graph()
+        graph.add_nodes_from(self.names)
+        names = self.names
+        for i, name_a in enumerate(names):
+            for name_b in names[i + 1:]:
+                key = frozenset((name_a, name_b))
+                if key in self._shared:
+                    length = sum(math.dist(p, q) for p, q in self._shared[key])
+                    graph.add_edge(name_a, name_b, length=length)
+        return graph
+
+    def neighbours(self, name: str) -> tuple[str, ...]:
+        """The regions adjacent to ``name``, in workspace order."""
+        self.region(name)
+        return tuple(n for n in self.names if n != name and frozenset((name, n)) in self._shared)
+
+    def adjacent(self, a: str, b: str) -> bool:
+        """True when regions ``a`` and ``b`` share a boundary segment of positive length."""
+        return a != b and frozenset((a, b)) in self._shared
+
+    def shared_edge(self, a: str, b: str) -> Segment:
+        """The boundary segment regions ``a`` and ``b`` share (the longest one if several).
+
+        Raises
+        ------
+        WorkspaceError
+            If the two regions are not adjacent.
+        """
+        pieces = self._shared.get(frozenset((a, b))) if a != b else None
+        if not pieces:
+            raise WorkspaceError(f"regions {a!r} and {b!r} are not adjacent")
+        return max(pieces, key=lambda s: math.dist(*s))
+
+    # ------------------------------------------------------------------ points
+    def centroid(self, name: str) -> Point:
+        """The area centroid of region ``name`` (outside the region for some non-convex ones)."""
+        return geometry.centroid(self.region(name).polygon)
+
+    def interior_point(self, name: str) -> Point:
+        """A point inside region ``name``: the centroid when it is inside, else the centroid
+        of the largest triangle of a triangulation."""
+        poly = self.region(name).polygon
+        c = geometry.centroid(poly)
+        eps = self.tolerance
+        if geometry.contains_point(poly, c, eps) and not any(
+                geometry.point_segment_distance(c, s) <= eps for s in geometry.edges(poly)):
+            return c
+        tri = max(geometry.triangulate(poly, eps), key=lambda t: abs(geometry.signed_area(t)))
+        return geometry.centroid(tri)
+
+    def region_at(self, point: Sequence[float]) -> str | None:
+        """The region containing ``point``, or ``None`` outside every region.
+
+        A point on a boundary shared by several regions belongs to the first of them in
+        workspace order.
+        """
+        p = (float(point[0]), float(point[1]))
+        for r in self.regions:
+            if geometry.contains_point(r.polygon, p, self.tolerance):
+                return r.name
+        return None
+
+    # ------------------------------------------------------------------ validation
+    def validate(self) -> "Workspace":
+        """Check the regions form a connected partition of part of the plane; return ``self``.
+
+        Raises
+        ------
+        WorkspaceError
+            The first problem found, naming the region(s) concerned.
+        """
+        if not self.regions:
+            raise WorkspaceError("the workspace has no regions", expected="at least one region")
+        seen: set[str] = set()
+        for r in self.regions:
+            if not isinstance(r, Region):
+                raise WorkspaceError(f"not a region: {r!r}")
+            if r.name in seen:
+                raise WorkspaceError(f"region {r.name!r} is defined twice")
+            seen.add(r.name)
+        for r in self.regions:
+            check_polygon(r, self.tolerance)
+        pair = find_overlap(self.regions, self.tolerance)
+        if pair is not None:
+            raise WorkspaceError(f"regions {pair[0]!r} and {pair[1]!r} overlap",
+                                 expected="regions that meet only along their boundaries")
+        graph = self.adjacency()
+        if not nx.is_connected(graph):
+            parts = sorted((sorted(c, key=self.names.index) for c in nx.connected_components(graph)),
+                           key=lambda c: self.names.index(c[0]))
+            text = " | ".join(", ".join(c) for c in parts)
+            raise WorkspaceError(f"the workspace is not connected: {text}",
+                                 expected="regions that share boundary segments")
+        log.debug("workspace of %d regions, %d adjacencies", len(self.regions),
+                  graph.number_of_edges())
+        return self
+
+
+def check_polygon(region: Region, eps: float) -> None:
+    """Raise :class:`~mrsynth.errors.WorkspaceError` unless ``region`` is a simple polygon."""
+    problem = geometry.simplicity_problem(region.polygon, eps)
+    if problem is not None:
+        raise WorkspaceError(f"region {region.name!r} is not a simple polygon: {problem}",
+                             expected="at least 3 vertices of a non-self-intersecting boundary")
+
+
+def find_overlap(regions: Iterable[Region], eps: float) -> tuple[str, str] | None:
+    """The first pair of regions (in order) whose interiors overlap, or ``None``.
+
+    Each polygon is triangulated by ear clipping and the areas of the pairwise intersections
+    of the triangles (Sutherland-Hodgman clipping) are summed; regions overlap when that
+    area exceeds ``eps`` times the size of the smaller region.
+    """
+    regions = list(regions)
+    triangles = [geometry.triangulate(r.polygon, eps) for r in regions]
+    boxes = [geometry.bbox(r.polygon) for r in regions]
+    for i, a in enumerate(regions):
+        for j in range(i + 1, len(regions)):
+            ba, bb = boxes[i], boxes[j]
+            if not (ba[0] < bb[2] - eps and bb[0] < ba[2] - eps
+                    and ba[1] < bb[3] - eps and bb[1] < ba[3] - eps):
+                continue
+            area = geometry.overlap_area(triangles[i], triangles[j], eps)
+            if area > eps * max(math.sqrt(min(a.area, regions[j].area)), eps):
+                return (a.name, regions[j].name)
+    return None
 
 
 def grid_workspace(rows: int, cols: int, *, size: float = 1.0) -> Workspace:
-    """Unit cells ``r1..rN`` named row by row from the top-left corner."""
-    raise NotImplementedError
+    """Square cells ``r1..rN`` named row by row from the top-left corner.
+
+    Cell ``(i, j)`` (row ``i`` from the top, column ``j`` from the left, both from 0) is
+    ``r{i*cols + j + 1}``, the square ``[j*size, (j+1)*size] x [(rows-1-i)*size, (rows-i)*size]``
+    with the y axis pointing up.
+
+    Raises
+    ------
+    WorkspaceError
+        If ``rows`` or ``cols`` is not a positive integer or ``size`` is not positive.
+    """
+    for what, value in (("rows", rows), ("cols", cols)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise WorkspaceError(f"grid {what} must be a positive integer, got {value!r}",
+                                 expected="an integer >= 1")
+    if isinstance(size, bool) or not isinstance(size, (int, float)) or not size > 0 \
+            or not math.isfinite(size):
+        raise WorkspaceError(f"grid cell size must be a positive number, got {size!r}",
+                             expected="a number > 0")
+    regions = []
+    for i in range(rows):
+        for j in range(cols):
+            x0, y0 = j * size, (rows - 1 - i) * size
+            regions.append(Region(f"r{i * cols + j + 1}",
+                                  ((x0, y0), (x0 + size, y0), (x0 + size, y0 + size),
+                                   (x0, y0 + size))))
+    return Workspace(tuple(regions))
