@@ -76,7 +76,8 @@ class CegarBackend(Backend):
 
     @abc.abstractmethod
     def _indicator(self, role: str, node: Any, primed: bool = False) -> Any:
-        """A literal of solver ``role`` equivalent to a set (read now or, ``primed``, next) or a formula."""
+        """A literal of solver ``role`` equivalent to a set (read now or, ``primed``, next), a formula,
+        or the conjunction of a tuple of those."""
 
     @abc.abstractmethod
     def _add_clause(self, role: str, lits: Sequence[Any]) -> None: ...
@@ -125,7 +126,7 @@ class CegarBackend(Backend):
         base = self.true() if within is None else within
         w = self._indicator(ENV, base)
         e = self._indicator(ENV, self.rho_e)
-        goal = self._indicator(SYS, ast.conj(self.rho_s, target))
+        goal = self._indicator(SYS, (self.rho_s, target))
         act = self._fresh(ENV)
         s_keys = self._keys(self.names, False)
         x_keys = self._keys(self.inputs, True)
@@ -249,15 +250,31 @@ class CegarBackend(Backend):
         return iter(sorted(self._enumerate(SYS, assumptions, self._keys(self.outputs, True))))
 
     def sys_reply(self, state, x_next, target):
-        assumptions = ([self._indicator(SYS, ast.conj(self.rho_s, target))]
-                       + self._lits(self._keys(self.names, False), state)
-                       + self._lits(self._keys(self.inputs, True), x_next))
-        if not self._solve(SYS, assumptions):
-            return None
+        """A reply satisfying ``target``, preferring outputs at 0 (a canonical choice keeps
+        strategies small: equal situations get equal replies)."""
+        base = ([self._indicator(SYS, (self.rho_s, target))]
+                + self._lits(self._keys(self.names, False), state)
+                + self._lits(self._keys(self.inputs, True), x_next))
+        prefs = [self._negate(self._bit(n, True)) for n in self.outputs]
+        checked = False
+        while prefs:
+            assumptions = base + prefs
+            if self._solve(SYS, assumptions):
+                break
+            core = self._core(SYS, assumptions)
+            blamed = {k - len(base) for k in core if k >= len(base)}
+            if not checked:
+                if not self._solve(SYS, base):
+                    return None
+                checked = True
+            prefs = [p for k, p in enumerate(prefs) if k not in blamed] if blamed else []
+        else:
+            if not self._solve(SYS, base):
+                return None
         return self._values(SYS, self._keys(self.outputs, True))
 
     def env_choice(self, state, target):
-        bad = self._indicator(SYS, ast.conj(self.rho_s, ast.neg(target)))
+        bad = self._indicator(SYS, (self.rho_s, ast.neg(target)))
         s_lits = self._lits(self._keys(self.names, False), state)
         for x in self.env_moves(state):
             if not self._solve(SYS, s_lits + self._lits(self._keys(self.inputs, True), x) + [bad]):

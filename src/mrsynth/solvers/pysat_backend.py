@@ -264,15 +264,22 @@ class PysatBackend(CegarBackend):
     def _negate(self, lit):
         return -lit
 
-    def _indicator(self, role, node, primed=False):
+    def _term(self, node) -> int:
         if isinstance(node, int):
-            lit = self.c.rename(node, self._prime_map) if primed else node
-        elif node is self.rho_e or node is self.rho_s:
+            return node
+        if isinstance(node, tuple):
+            return self.c.AND([self._term(n) for n in node])
+        if node is self.rho_e or node is self.rho_s:
             lit = self._fixed.get(id(node))
             if lit is None:
                 lit = self._fixed[id(node)] = self.compile(node)
-        else:
-            lit = self.compile(node)
+            return lit
+        return self.compile(node)
+
+    def _indicator(self, role, node, primed=False):
+        lit = self._term(node)
+        if primed:
+            lit = self.c.rename(lit, self._prime_map)
         self._ensure(role, lit)
         return lit
 

@@ -167,6 +167,13 @@ class Z3Backend(CegarBackend):
             return hit
         return self.compile(f)
 
+    def _term(self, node):
+        if isinstance(node, z3.ExprRef):
+            return node
+        if isinstance(node, tuple):
+            return z3.And([self._term(n) for n in node])
+        return self._formula_term(node)
+
     def _bit(self, name, primed):
         return (self.nxt if primed else self.cur)[name]
 
@@ -174,7 +181,7 @@ class Z3Backend(CegarBackend):
         return lit.arg(0) if z3.is_not(lit) else z3.Not(lit)
 
     def _indicator(self, role, node, primed=False):
-        term = node if isinstance(node, z3.ExprRef) else self._formula_term(node)
+        term = self._term(node)
         if primed:
             term = self._prime(term)
         if z3.is_const(term) and not z3.is_true(term) and not z3.is_false(term):
