@@ -1,0 +1,121 @@
+"""What both motion encodings share: region variables, region tests, the user's formulas."""
+
+from __future__ import annotations
+
+from typing import Callable, Literal
+
+from ..errors import SpecError, TemporalFormError
+from ..spec import ast
+from ..spec.bits import int_variable
+from ..spec.game import Game, Variable
+from ..spec.task import SECTIONS, Task
+from . import names
+
+Owner = Literal["env", "sys"]
+#: Maps a robot proposition to the game formula it stands for and the owner of its variable.
+Resolver = Callable[[ast.Prop], tuple[ast.Formula, Owner]]
+
+
+def region_variable(name: str, owner: Owner, task: Task) -> Variable:
+    """An enumeration over the task's regions, ``Domain(0, |R| - 1, labels=region names)``."""
+    regions = task.workspace.names
+    return int_variable(name, owner, 0, len(regions) - 1, labels=regions)
+
+
+def is_region(variable: str, region: int, *, primed: bool = False,
+              pos: ast.Position | None = None) -> ast.Compare:
+    """``variable = region`` (``variable'`` when ``primed``)."""
+    return ast.Compare("=", ast.IntVar(variable, primed, pos=pos), ast.IntConst(region))
+
+
+def same(a: str, b: str, *, primed_a: bool, primed_b: bool) -> ast.Compare:
+    """``a = b`` between two region variables."""
+    return ast.Compare("=", ast.IntVar(a, primed_a), ast.IntVar(b, primed_b))
+
+
+def differ(a: str, b: str, *, primed_a: bool, primed_b: bool) -> ast.Compare:
+    """``a != b`` between two region variables."""
+    return ast.Compare("!=", ast.IntVar(a, primed_a), ast.IntVar(b, primed_b))
+
+
+def moves_within_neighbourhood(now: str, target: str, task: Task, *, now_primed: bool,
+                               target_primed: bool) -> list[ast.Formula]:
+    """For every region r: ``now = r -> target in {r} + neighbours(r)``."""
+    ws = task.workspace
+    out: list[ast.Formula] = []
+    for k, region in enumerate(ws.names):
+        allowed = [k] + [ws.index(n) for n in ws.neighbours(region)]
+        out.append(ast.Implies(
+            is_region(now, k, primed=now_primed),
+            ast.disj(*(is_region(target, m, primed=target_primed) for m in allowed))))
+    return out
+
+
+def boolean_variables(task: Task) -> tuple[tuple[Variable, ...], tuple[Variable, ...]]:
+    """The sensors (environment) and actions (system) of every robot, as Booleans."""
+    sensors = tuple(Variable(names.proposition(r.name, s), "env")
+                    for r in task.robots for s in r.sensors)
+    actions = tuple(Variable(names.proposition(r.name, a), "sys")
+                    for r in task.robots for a in r.actions)
+    return sensors, actions
+
+
+def boolean_resolver(task: Task) -> Resolver:
+    """The resolver of sensor and action propositions (region propositions raise)."""
+
+    def resolve(prop: ast.Prop) -> tuple[ast.Formula, Owner]:
+        robot = task.robot(prop.robot)
+        owner: Owner = "env" if prop.name in robot.sensors else "sys"
+        return ast.Var(names.proposition(prop.robot, prop.name), prop.primed, pos=prop.pos), owner
+
+    return resolve
+
+
+_FORBIDDEN = {
+    "env_init": (lambda owner, primed: owner == "sys" or primed, "current sensors only"),
+    "sys_init": (lambda owner, primed: primed, "no next operator in an initial condition"),
+    "env_safety": (lambda owner, primed: owner == "sys" and primed,
+                   "nothing the system sets in the next step: the environment moves first"),
+}
+
+
+def user_sections(task: Task, resolve: Resolver, motion: str) -> dict[str, tuple[ast.Formula, ...]]:
+    """The task's six sections with every robot proposition replaced by game variables.
+
+    Raises
+    ------
+    TemporalFormError
+        A proposition that this motion makes a system variable is used where GR(1) forbids
+        one (``robot1.in(r1)'`` in env_safety under one-at-a-time motion).
+    """
+    out: dict[str, tuple[ast.Formula, ...]] = {}
+    for section in SECTIONS:
+        rule = _FORBIDDEN.get(section)
+
+        def replace(atom, section=section, rule=rule):
+            if not isinstance(atom, ast.Prop):
+                return atom
+            formula, owner = resolve(atom)
+            if rule is not None and rule[0](owner, atom.primed):
+                line, column = atom.pos or (None, None)
+                raise TemporalFormError(
+                    f"{ast.to_text(atom)} is not allowed in {section} with {motion} motion",
+                    line=line, column=column, expected=rule[1])
+            return formula
+
+        out[section] = tuple(ast.map_atoms(f, replace) for f in getattr(task, section))
+    return out
+
+
+def finish(task: Task, motion: str, options, inputs, outputs, generated, user, meta) -> Game:
+    """Append the user's sections to the generated ones, build the game and validate it."""
+    parts = {s: tuple(generated.get(s, ())) + user[s] for s in SECTIONS}
+    game = Game(inputs=tuple(inputs), outputs=tuple(outputs), name=task.name,
+                meta={"motion": motion, "robots": task.robot_names,
+                      "regions": task.workspace.names, "options": options, "task": task,
+                      "adjacency": tuple(task.workspace.adjacency().edges()), **meta},
+                **parts)
+    try:
+        return game.validate()
+    except SpecError as err:
+        raise err.located(file=task.source)

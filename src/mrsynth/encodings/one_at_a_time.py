@@ -1,0 +1,74 @@
+"""One robot at a time (Kress-Gazit et al., CASE 2008; SEMANTICS.md section 2a).
+
+Motion is instantaneous: the system variable ``loc_i`` is the region robot i is in, and at most
+one robot changes region per step.  The parts the encoding adds before the user's formulas:
+
+=============  ===========  =================================================
+part           section      formula
+=============  ===========  =================================================
+start          sys_init     ``loc_i = start_i``
+topology       sys_safety   ``loc_i = r -> loc_i' in {r} + neighbours(r)``
+one at a time  sys_safety   ``atmostone(loc_1' != loc_1, ..., loc_n' != loc_n)``
+collisions     sys_safety   ``loc_i' != loc_j'`` for i < j (proximity)
+=============  ===========  =================================================
+
+In the user's formulas ``robot.in(r)`` and ``robot.heading(r)`` both mean ``loc_robot = r``.
+The options ``at_most_one_completion`` and ``fairness`` of interleaved motion do not apply.
+
+References
+----------
+The one-robot-at-a-time restriction the ICRA 2014 paper relaxes (its reference [11]; "Kress-Gazit
+et al., CASE 2008" in SEMANTICS.md section 2a).
+"""
+
+from __future__ import annotations
+
+from ..spec import ast
+from ..spec.game import Game
+from ..spec.task import Task
+from . import common, names
+from .options import EncodingOptions
+
+MOTION = "one-at-a-time"
+
+
+def encode_one_at_a_time(task: Task, options: EncodingOptions) -> Game:
+    """The finite-domain GR(1) game of ``task`` with one robot moving at a time.
+
+    Raises
+    ------
+    SpecError
+        When the task's formulas do not fit the game (see :func:`common.user_sections`).
+    """
+    ws = task.workspace
+    robots = task.robot_names
+    loc = {r: names.location(r) for r in robots}
+    sensors, actions = common.boolean_variables(task)
+    inputs = sensors
+    outputs = tuple(common.region_variable(loc[r], "sys", task) for r in robots) + actions
+
+    sys_init = [common.is_region(loc[r.name], ws.index(r.start)) for r in task.robots]
+    sys_safety: list[ast.Formula] = []
+    for r in robots:
+        sys_safety += common.moves_within_neighbourhood(loc[r], loc[r], task, now_primed=False,
+                                                        target_primed=True)
+    if len(robots) > 1:
+        sys_safety.append(ast.AtMostOne(tuple(
+            common.differ(loc[r], loc[r], primed_a=True, primed_b=False) for r in robots)))
+    if task.proximity:
+        for i, ri in enumerate(robots):
+            for rj in robots[i + 1:]:
+                sys_safety.append(common.differ(loc[ri], loc[rj], primed_a=True, primed_b=True))
+
+    booleans = common.boolean_resolver(task)
+
+    def resolve(prop: ast.Prop):
+        if prop.name in ("in", "heading"):
+            return common.is_region(loc[prop.robot], ws.index(prop.arg), primed=prop.primed,
+                                    pos=prop.pos), "sys"
+        return booleans(prop)
+
+    generated = {"sys_init": sys_init, "sys_safety": sys_safety}
+    meta = {"region_variables": {r: {"in": loc[r], "heading": loc[r]} for r in robots}}
+    return common.finish(task, MOTION, options, inputs, outputs, generated,
+                         common.user_sections(task, resolve, MOTION), meta)
