@@ -291,7 +291,8 @@ def test_one_at_a_time_topology_and_proximity(example1):
 
 
 def test_one_at_a_time_in_is_a_system_variable_so_env_safety_may_not_read_it_next():
-    text = (EXAMPLES / "example2.yaml").read_text() + "env_safety:\n  - robot1.in(r1)' -> robot1.glass'\n"
+    text = ((EXAMPLES / "example2.yaml").read_text()
+            + "env_safety:\n  - robot1.in(r1)' -> robot1.glass'\n")
     task = parse_task(text, "e.yaml")
     encode(task, "interleaved")  # c_robot1' is the environment's: fine
     with pytest.raises(TemporalFormError) as info:
@@ -349,6 +350,7 @@ def test_single_robot_has_no_interleaving_constraint():
                       "x")
     g = encode(task, "interleaved")
     assert not any(isinstance(f, ast.AtMostOne) for f in g.env_safety)
-    assert ast.to_text(g.sys_safety[1]) == "(c_bot' = 1) -> (a_bot' = 1) | (a_bot' = 0) | (a_bot' = 2)"
+    assert ast.to_text(g.sys_safety[1]) == \
+        "(c_bot' = 1) -> (a_bot' = 1) | (a_bot' = 0) | (a_bot' = 2)"
     g = encode(task, "one-at-a-time")
     assert not any(isinstance(f, ast.AtMostOne) for f in g.sys_safety)

@@ -37,7 +37,6 @@ from pathlib import Path
 
 import yaml
 import yaml.constructor
-import yaml.nodes
 
 from ..encodings import names as variable_names
 from ..errors import SpecError, UnknownNameError, WorkspaceError
@@ -78,7 +77,8 @@ def load_task(path: str | os.PathLike) -> Task:
     except UnicodeDecodeError as err:
         raise SpecError(f"the task file is not UTF-8 text ({err.reason})", file=filename) from None
     except OSError as err:
-        raise SpecError(f"cannot read the task file: {err.strerror or err}", file=filename) from None
+        raise SpecError(f"cannot read the task file: {err.strerror or err}",
+                        file=filename) from None
     return parse_task(text, filename)
 
 

@@ -250,7 +250,8 @@ class Workspace:
                                  expected="regions that meet only along their boundaries")
         graph = self.adjacency()
         if not nx.is_connected(graph):
-            parts = sorted((sorted(c, key=self.names.index) for c in nx.connected_components(graph)),
+            components = nx.connected_components(graph)
+            parts = sorted((sorted(c, key=self.names.index) for c in components),
                            key=lambda c: self.names.index(c[0]))
             text = " | ".join(", ".join(c) for c in parts)
             raise WorkspaceError(f"the workspace is not connected: {text}",
