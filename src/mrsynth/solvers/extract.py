@@ -77,12 +77,16 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         ranks = fp.goals[j]
         k = _first_index(backend, ranks.y, state)
         if k is None:
-            raise SolverError(f"strategy reached a state outside the winning region: {state}")
-        i = _first_index(backend, ranks.x[k], state)
-        options = [(ast.conj(sys_goals[j], InSet(fp.z)), (j + 1) % n_goals)]
-        if k > 0:
-            options.append((InSet(ranks.y[k - 1]), j))
-        options.append((ast.conj(ast.neg(env_goals[i]), InSet(ranks.x[k][i])), j))
+            if not backend.contains(fp.z, state):
+                raise SolverError(f"strategy reached a state outside the winning region: {state}")
+            # an initial state outside the care set: one step into the winning region
+            options = [(InSet(fp.z_care), j)]
+        else:
+            i = _first_index(backend, ranks.x[k], state)
+            options = [(ast.conj(sys_goals[j], InSet(fp.z)), (j + 1) % n_goals)]
+            if k > 0:
+                options.append((InSet(ranks.y[k - 1]), j))
+            options.append((ast.conj(ast.neg(env_goals[i]), InSet(ranks.x[k][i])), j))
         out: list[int] = []
         for x_next in backend.env_moves(state):
             for target, j_next in options:
@@ -116,6 +120,8 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
             for j, yb in enumerate(layer.yb):
                 if backend.contains(yb, state):
                     return m, j
+        if backend.contains(efp.zb, state):
+            return -1, 0  # an initial state outside the care set
         raise SolverError(f"counterstrategy reached a state the system wins: {state}")
 
     def node(state: State, m: int, j: int, i: int) -> int:
@@ -151,6 +157,15 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
         key = queue.popleft()
         state, m, j, i = key
         me = ids[key]
+        if m < 0:
+            x_next = backend.env_choice(state, InSet(efp.zb_care))
+            if x_next is None:
+                raise SolverError(f"no winning environment move in state {state}")
+            out = [fresh(tuple(x_next) + tuple(y)) for y in backend.sys_replies(state, x_next)]
+            if not out:
+                meta["dead_end_moves"][me] = list(x_next)
+            succ[me] = out
+            continue
         layer = efp.layers[m]
         iterates = layer.xb[j][i]
         l = _first_index(backend, iterates, state)

@@ -8,6 +8,14 @@ Environment (the complement, for counterstrategies)::
 
     !Z = mu Zb. \\/_j nu Yb. /\\_i mu Xb. epre( (!J^s_j | Zb') & Yb' & (J^e_i | Xb') )
 
+Every iteration runs inside an invariant of the game, its *care set*: the conjunction of the
+conjuncts of rho_e and rho_s that read only the next step (range and exactly-one constraints,
+topology, collision avoidance), read in the current step.  Every successor considered by a
+``cpre`` satisfies it, so the fixpoints inside it are the fixpoints of the whole game restricted
+to it; a state outside it (only an initial state can be) is winning exactly when it is in
+``cpre(Z')``, and the extension :attr:`Fixpoint.z` adds those states.  Symbolic back ends gain the
+most: their sets never have to describe the states that no play visits.
+
 The Z iteration updates Z after each goal (``Z := Z & Y_j``), which keeps every iterate above the
 greatest fixpoint and so reaches the same result; the nu X iterations start from the value the
 same ``(j, k, i)`` had in the previous Z iteration (slugs' fixed-point recycling), which is sound
@@ -45,11 +53,39 @@ class GoalRanks:
 
 @dataclass
 class Fixpoint:
-    """The system's winning region with the ranks strategy extraction needs."""
+    """The system's winning region with the ranks strategy extraction needs.
+
+    ``z`` is the whole winning region, ``z_care`` its part inside the care set (where the ranks
+    live), ``care`` the care set.
+    """
 
     z: Any
     goals: list[GoalRanks]
     iterations: dict[str, int]
+    z_care: Any = None
+    care: Any = None
+
+
+def _unprime(f: ast.Formula) -> ast.Formula:
+    return ast.map_atoms(f, lambda a: type(a)(a.name, False))
+
+
+def care_formula(game) -> ast.Formula:
+    """The invariant every successor satisfies: next-step-only conjuncts of rho_e and rho_s."""
+    parts = []
+
+    def collect(f):
+        if isinstance(f, ast.And):
+            for a in f.args:
+                collect(a)
+            return
+        vs = ast.variables(f)
+        if vs and all(primed for _, primed in vs):
+            parts.append(_unprime(f))
+
+    for f in game.env_safety + game.sys_safety:
+        collect(f)
+    return ast.conj(*parts)
 
 
 def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
@@ -59,7 +95,8 @@ def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
     env_goals = game.env_goals
     counts = {"z": 0, "y": 0, "x": 0}
     memo: dict[tuple[int, int, int], Any] = {}
-    z = backend.true()
+    care = backend.from_formula(care_formula(game))
+    z = care
     while True:
         counts["z"] += 1
         changed = False
@@ -75,7 +112,7 @@ def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
                 for i, je in enumerate(env_goals):
                     x = memo.get((j, k, i)) if recycle else None
                     if x is None:
-                        x = backend.true()
+                        x = z
                     stay = ast.neg(je)
                     while True:
                         counts["x"] += 1
@@ -99,7 +136,9 @@ def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
                 changed = True
         log.debug("Z iteration %d done (changed=%s)", counts["z"], changed)
         if not changed:
-            return Fixpoint(z=z, goals=goals, iterations=counts)
+            outside = backend.cpre(InSet(z), within=backend.neg(care))
+            return Fixpoint(z=backend.disj(z, outside), goals=goals, iterations=counts,
+                            z_care=z, care=care)
 
 
 @dataclass
@@ -113,11 +152,15 @@ class EnvLayer:
 
 @dataclass
 class EnvFixpoint:
-    """The environment's winning region (the complement of Z) in layers."""
+    """The environment's winning region (the complement of Z) in layers.
+
+    ``zb`` is the whole region, ``zb_care`` its part inside the care set (where the layers live).
+    """
 
     zb: Any
     layers: list[EnvLayer]
     iterations: dict[str, int]
+    zb_care: Any = None
 
 
 def env_winning_region(backend: Backend) -> EnvFixpoint:
@@ -126,6 +169,7 @@ def env_winning_region(backend: Backend) -> EnvFixpoint:
     sys_goals = game.sys_goals
     env_goals = game.env_goals
     counts = {"z": 0, "y": 0, "x": 0}
+    care = backend.from_formula(care_formula(game))
     zb = backend.false()
     layers: list[EnvLayer] = []
     while True:
@@ -134,7 +178,7 @@ def env_winning_region(backend: Backend) -> EnvFixpoint:
         layer = EnvLayer(below=zb, yb=[], xb=[])
         for js in sys_goals:
             escape = ast.disj(ast.neg(js), InSet(zb))
-            yb = backend.true()
+            yb = care
             while True:
                 counts["y"] += 1
                 yb_next = yb
@@ -145,7 +189,7 @@ def env_winning_region(backend: Backend) -> EnvFixpoint:
                     while True:
                         counts["x"] += 1
                         target = ast.conj(escape, InSet(yb), ast.disj(je, InSet(xb)))
-                        xb_next = backend.epre(target)
+                        xb_next = backend.conj(care, backend.epre(target))
                         if backend.equal(xb_next, xb):
                             break
                         xb = xb_next
@@ -159,6 +203,8 @@ def env_winning_region(backend: Backend) -> EnvFixpoint:
             layer.xb.append(xb_all)
             zb_next = backend.disj(zb_next, yb)
         if backend.equal(zb_next, zb):
-            return EnvFixpoint(zb=zb, layers=layers, iterations=counts)
+            outside = backend.conj(backend.neg(care), backend.epre(InSet(zb)))
+            return EnvFixpoint(zb=backend.disj(zb, outside), layers=layers, iterations=counts,
+                               zb_care=zb)
         layers.append(layer)
         zb = zb_next
