@@ -96,6 +96,20 @@ class Backend(abc.ABC):
     def cpre(self, target: ast.Formula, within: Any | None = None) -> Any:
         """``within & cpre(target)`` (``within`` defaults to every state)."""
 
+    def nu(self, stable: ast.Formula, guard: ast.Formula, start: Any, *, family: Any = None) -> Any:
+        """``nu X. start & cpre(stable | guard & X')``, the inner fixpoint of GR(1).
+
+        ``family`` names a sequence of calls whose ``stable`` targets only grow; back ends may
+        reuse what they learned about ``stable`` within a family.  This default is Kleene
+        iteration with :meth:`cpre`.
+        """
+        x = start
+        while True:
+            x_next = self.cpre(ast.disj(stable, ast.conj(guard, InSet(x))), within=x)
+            if self.equal(x_next, x):
+                return x
+            x = x_next
+
     def epre(self, target: ast.Formula) -> Any:
         """The environment's predecessor ``exists x'. rho_e & forall y'. rho_s -> target``."""
         return self.neg(self.cpre(ast.neg(target)))

@@ -34,7 +34,7 @@ from typing import Any, Iterator, Sequence
 
 from ..errors import SolverError
 from ..spec import ast
-from .base import Backend, State
+from .base import Backend, InSet, State
 
 log = logging.getLogger(__name__)
 
@@ -124,22 +124,76 @@ class CegarBackend(Backend):
     def cpre(self, target: ast.Formula, within: Any | None = None):
         self.counts["cpre_calls"] += 1
         base = self.true() if within is None else within
-        w = self._indicator(ENV, base)
-        e = self._indicator(ENV, self.rho_e)
-        goal = self._indicator(SYS, (self.rho_s, target))
         act = self._fresh(ENV)
+        goal = self._indicator(SYS, (self.rho_s, target))
+        cubes = self._sweep(self._indicator(ENV, base), goal, None, act, act, act)
+        self._add_clause(ENV, [self._negate(act)])
+        return self._remove_cubes(base, cubes) if cubes else base
+
+    def nu(self, stable, guard, start, *, family=None):
+        """``nu X. start & cpre(stable | guard & X')`` in one solver session.
+
+        Replies into ``stable`` stay valid while X shrinks, and, within one ``family`` (whose
+        stable targets only grow from call to call), from call to call: the pairs ``(s, x')``
+        they answer are learned once, under the family's activation literal, and never proposed
+        again.  Replies that rely on ``X'`` are learned per Kleene step only; states found
+        losing stay removed for the rest of the session.
+        """
+        self.counts["nu_calls"] = self.counts.get("nu_calls", 0) + 1
+        keep = self._family_literal(family)
+        session = self._fresh(ENV)
+        w = self._indicator(ENV, start)
+        stable_goal = self._indicator(SYS, (self.rho_s, stable))
+        x = start
+        while True:
+            self.counts["cpre_calls"] += 1
+            step = self._fresh(ENV)
+            goal = self._indicator(SYS, (self.rho_s, ast.disj(stable, ast.conj(guard, InSet(x)))))
+            cubes = self._sweep(w, goal, stable_goal, step, keep, session, extra=[session, keep])
+            self._add_clause(ENV, [self._negate(step)])
+            if not cubes:
+                break
+            x = self._remove_cubes(x, cubes)
+        self._add_clause(ENV, [self._negate(session)])
+        return x
+
+    def _family_literal(self, family):
+        """The activation literal of a family of nu calls (a new family retires the old one)."""
+        current = getattr(self, "_family", None)
+        if current is not None and current[0] == family and family is not None:
+            return current[1]
+        if current is not None:
+            self._add_clause(ENV, [self._negate(current[1])])
+        lit = self._fresh(ENV)
+        self._family = (family, lit)
+        return lit
+
+    def _sweep(self, w, goal, stable_goal, act_answer, act_stable, act_losing, *, extra=()):
+        """Remove the losing states of the candidate set; return their cubes.
+
+        Candidates are states satisfying ``w`` and every clause active under ``act_answer``,
+        ``act_stable``, ``act_losing`` (all assumed); a pair answered into the stable target
+        (``stable_goal``) is blocked under ``act_stable``, one answered otherwise under
+        ``act_answer``, a losing cube under ``act_losing``.
+        """
+        e = self._indicator(ENV, self.rho_e)
         s_keys = self._keys(self.names, False)
         x_keys = self._keys(self.inputs, True)
         y_keys = self._keys(self.outputs, True)
+        assume = [w, e] + list(dict.fromkeys([act_answer, act_stable, act_losing, *extra]))
         cubes: list[list[tuple[str, int]]] = []
-        while self._solve(ENV, [w, e, act]):
+        while self._solve(ENV, assume):
             s = self._values(ENV, s_keys)
             x = self._values(ENV, x_keys)
             s_lits, x_lits = self._lits(s_keys, s), self._lits(x_keys, x)
-            assumptions = s_lits + x_lits + [goal]
-            if self._solve(SYS, assumptions):
+            answered = None
+            if stable_goal is not None and self._solve(SYS, s_lits + x_lits + [stable_goal]):
+                answered, act = stable_goal, act_stable
+            elif self._solve(SYS, s_lits + x_lits + [goal]):
+                answered, act = goal, act_answer
+            if answered is not None:
                 y = self._values(SYS, y_keys)
-                probe = s_lits + x_lits + self._lits(y_keys, y) + [self._negate(goal)]
+                probe = s_lits + x_lits + self._lits(y_keys, y) + [self._negate(answered)]
                 if self._solve(SYS, probe):
                     raise SolverError("internal: a reply both satisfies and falsifies the target")
                 core = self._core(SYS, probe)
@@ -147,6 +201,7 @@ class CegarBackend(Backend):
                 self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in keep])
                 self.counts["answered_cubes"] += 1
                 continue
+            assumptions = s_lits + x_lits + [goal]
             core = self._core(SYS, assumptions)
             chosen = {k for k in core if k < len(s_lits)}
             if self._solve(ENV, [s_lits[k] for k in sorted(chosen)] + x_lits + [self._negate(e)]):
@@ -159,11 +214,9 @@ class CegarBackend(Backend):
             cube = [(s_keys[k][0], s[k]) for k in sorted(chosen)]
             cubes.append(cube)
             self.counts["losing_cubes"] += 1
-            self._add_clause(ENV, [self._negate(act)] + [self._negate(s_lits[k]) for k in sorted(chosen)])
-        self._add_clause(ENV, [self._negate(act)])
-        if not cubes:
-            return base
-        return self._remove_cubes(base, cubes)
+            self._add_clause(ENV, [self._negate(act_losing)] +
+                             [self._negate(s_lits[k]) for k in sorted(chosen)])
+        return cubes
 
     def _shrink(self, chosen: list[int], s_lits, x_lits, goal, e) -> set[int]:
         """Drop literals from a losing cube while ``x'`` stays allowed and unanswered on it."""

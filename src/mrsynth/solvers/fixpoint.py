@@ -113,14 +113,9 @@ def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
                     x = memo.get((j, k, i)) if recycle else None
                     if x is None:
                         x = z
-                    stay = ast.neg(je)
-                    while True:
-                        counts["x"] += 1
-                        target = ast.disj(ast.conj(js, InSet(z)), InSet(y), ast.conj(stay, InSet(x)))
-                        x_next = backend.cpre(target, within=x)
-                        if backend.equal(x_next, x):
-                            break
-                        x = x_next
+                    counts["x"] += 1
+                    stable = ast.disj(ast.conj(js, InSet(z)), InSet(y))
+                    x = backend.nu(stable, ast.neg(je), x, family=(counts["z"], j))
                     memo[(j, k, i)] = x
                     xs.append(x)
                     y_next = backend.disj(y_next, x)
