@@ -30,7 +30,7 @@ def add_parser(sub) -> None:
                     "input formats: structuredslugs (finite-domain variables) or slugsin "
                     "(the bits slugs solves). Exit 0, or 2 on bad input.")
     _add_spec_options(p)
-    p.add_argument("--to", choices=FORMATS, default="structuredslugs",
+    p.add_argument("--format", "--to", dest="to", choices=FORMATS, default="structuredslugs",
                    help="output format (default structuredslugs)")
     p.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
     p.set_defaults(run=run)
