@@ -186,16 +186,17 @@ class CegarBackend(Backend):
             s = self._values(ENV, s_keys)
             x = self._values(ENV, x_keys)
             s_lits, x_lits = self._lits(s_keys, s), self._lits(x_keys, x)
-            answered = None
-            if stable_goal is not None and self._solve(SYS, s_lits + x_lits + [stable_goal]):
-                answered, act = stable_goal, act_stable
-            elif self._solve(SYS, s_lits + x_lits + [goal]):
-                answered, act = goal, act_answer
-            if answered is not None:
-                y = self._values(SYS, y_keys)
-                probe = s_lits + x_lits + self._lits(y_keys, y) + [self._negate(answered)]
-                if self._solve(SYS, probe):
-                    raise SolverError("internal: a reply both satisfies and falsifies the target")
+            if self._solve(SYS, s_lits + x_lits + [goal]):
+                y_lits = self._lits(y_keys, self._values(SYS, y_keys))
+                probe = act = None
+                if stable_goal is not None:
+                    probe = s_lits + x_lits + y_lits + [self._negate(stable_goal)]
+                    act = act_stable if not self._solve(SYS, probe) else None
+                if act is None:
+                    probe = s_lits + x_lits + y_lits + [self._negate(goal)]
+                    if self._solve(SYS, probe):
+                        raise SolverError("internal: a reply both satisfies and falsifies the target")
+                    act = act_answer
                 core = self._core(SYS, probe)
                 keep = [probe[k] for k in sorted(core) if k < len(s_lits) + len(x_lits)]
                 self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in keep])
