@@ -3,8 +3,8 @@
 Two encodings of an integer or enumeration variable ``x`` in ``lo..hi``:
 
 ``binary``
-    ``max(1, ceil(log2(hi - lo + 1)))`` bits holding ``value - lo``, least significant first, named as
-    slugs names them (``x@0.lo.hi``, ``x@1``, ...).  When the size is not a power of two the owner
+    ``ceil(log2(hi - lo + 1))`` bits holding ``value - lo``, least significant first, named as
+    slugs names them (``x@0.lo.hi``, ``x@1``, ...); a variable with one value has no bits.  When the size is not a power of two the owner
     of ``x`` gets a range constraint: on its value in its initial condition and on its next value
     in its safety (SEMANTICS.md section 1).
 ``onehot``
@@ -28,7 +28,7 @@ ENCODINGS: tuple[str, ...] = ("binary", "onehot")
 
 
 def _width(size: int) -> int:
-    return max(1, (size - 1).bit_length())
+    return (size - 1).bit_length()
 
 
 @dataclass(frozen=True)
@@ -159,7 +159,8 @@ def bit_blast(game: Game, encoding: Encoding = "binary") -> BitGame:
             layouts.append(VarLayout(v, tuple(f"{v.name}@={lab}" for lab in labels), encoding))
         else:
             width = _width(v.domain.size)
-            names = [f"{v.name}@0.{v.domain.lo}.{v.domain.hi}"] + [f"{v.name}@{k}" for k in range(1, width)]
+            names = ([f"{v.name}@0.{v.domain.lo}.{v.domain.hi}"] if width else []) + \
+                [f"{v.name}@{k}" for k in range(1, width)]
             layouts.append(VarLayout(v, tuple(names), encoding))
     by_name = {lay.variable.name: lay for lay in layouts}
     all_bits = [b for lay in layouts for b in lay.bits]
