@@ -1,0 +1,27 @@
+"""The same games under several encodings and solvers: result rows and tables.
+
+:func:`~mrsynth.compare.specs.plan` lists every combination of specs (files or in-memory tasks
+such as :func:`~mrsynth.compare.families.patrol`), motion encodings, region encodings and solvers;
+:func:`~mrsynth.compare.runner.run_all` carries each out in a child process of its own, under a
+time and a memory limit, and verifies every controller; :mod:`~mrsynth.compare.rows` renders the
+rows as Markdown, CSV or JSON and finds disagreements between solvers.  The solvers are mrsynth's
+back ends and, where installed, the peers omega (:mod:`~mrsynth.compare.omega_peer`) and slugs
+(:mod:`~mrsynth.compare.slugs_peer`).
+
+Examples
+--------
+>>> from mrsynth.compare import Limits, Spec, plan, run_all, to_markdown   # doctest: +SKIP
+>>> runs = plan([Spec.parse("examples/example2.yaml")], motions=["interleaved"],
+...             region_encodings=["binary"], backends=["pysat"])          # doctest: +SKIP
+>>> print(to_markdown(run_all(runs, Limits(timeout=60))))                 # doctest: +SKIP
+"""
+
+from .backends import BACKENDS, DEFAULT_BACKENDS, PEERS
+from .rows import (Disagreement, Row, disagreements, render, to_csv, to_json, to_markdown,
+                   verification_failures)
+from .runner import Limits, run_all, run_one
+from .specs import NO_MOTION, Run, Spec, plan
+
+__all__ = ["BACKENDS", "DEFAULT_BACKENDS", "Disagreement", "Limits", "NO_MOTION", "PEERS", "Row",
+           "Run", "Spec", "disagreements", "plan", "render", "run_all", "run_one", "to_csv",
+           "to_json", "to_markdown", "verification_failures"]

@@ -1,0 +1,115 @@
+"""``mrsynth compare``: every spec x motion encoding x region encoding x solver, one table.
+
+Exit status: 0 when every answer agrees and every controller checks out, 3 when solvers (or
+region encodings) disagree on a game, 4 when the verifier rejects a controller, 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..errors import MrsynthError
+
+EXIT_OK, EXIT_DISAGREEMENT, EXIT_UNVERIFIED = 0, 3, 4
+
+DESCRIPTION = """\
+Solve every SPEC under every motion encoding, region encoding and solver, each run in a
+process of its own under a time and memory limit, verify every strategy and counterstrategy,
+and print one table. A disagreement between solvers on the same game is printed on stderr and
+makes the exit status 3; a controller that fails verification makes it 4.
+
+SPEC is a task file (.yaml), a slugs file (.structuredslugs, .slugsin; the motion encoding does
+not apply: its encoding column says -) or a task family, patrol:K:RxC[:sensors]."""
+
+EPILOG = """\
+examples:
+  mrsynth compare examples/example2.yaml
+  mrsynth compare examples/example1.yaml --solvers pysat z3 --timeout 120 --format csv -o ex1.csv
+  mrsynth compare patrol:2:3x3 --encodings interleaved --region-encodings binary"""
+
+
+def add_parser(sub) -> None:
+    """Add the ``compare`` subcommand to the subparsers object ``sub``."""
+    from ..encodings import FAIRNESS, MOTIONS
+    from ..spec.bits import ENCODINGS
+    from .backends import BACKENDS, DEFAULT_BACKENDS
+    from .rows import FORMATS
+
+    p = sub.add_parser("compare", help="compare encodings and back ends on the same specs",
+                       description=DESCRIPTION, epilog=EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("specs", nargs="+", metavar="SPEC", help="task file, slugs file or family")
+    p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS),
+                   metavar="MOTION", help=f"motion encodings (default: all of {', '.join(MOTIONS)})")
+    p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS),
+                   metavar="ENC", help=f"region encodings (default: {' and '.join(ENCODINGS)})")
+    p.add_argument("--solvers", nargs="+", choices=list(BACKENDS), default=list(DEFAULT_BACKENDS),
+                   metavar="SOLVER",
+                   help=f"solvers (default: {', '.join(DEFAULT_BACKENDS)}; also "
+                        f"{', '.join(n for n in BACKENDS if n not in DEFAULT_BACKENDS)})")
+    p.add_argument("--timeout", type=float, default=60.0, metavar="S",
+                   help="seconds per run to build the game, solve it and build the controller "
+                        "(default 60); the run's process is killed after that")
+    p.add_argument("--verify-timeout", type=float, default=None, metavar="S",
+                   help="seconds to verify each controller (default: the --timeout)")
+    p.add_argument("--memory-mb", type=int, default=4096, metavar="M",
+                   help="address-space limit of each run's process in MiB (default 4096; 0: none)")
+    p.add_argument("--no-verify", action="store_true", help="skip the independent checks")
+    p.add_argument("--bounded", action="store_true",
+                   help="add a column with the smallest controller found by bounded synthesis "
+                        "(when mrsynth.bounded is available)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="runs at once (default 1; more skews the timings)")
+    p.add_argument("--allow-simultaneous-completion", action="store_true",
+                   help="interleaved: drop the assumption that at most one robot completes a "
+                        "motion per step")
+    p.add_argument("--fairness", choices=FAIRNESS, default="per-robot",
+                   help="interleaved: the form of the completion-fairness assumption")
+    p.add_argument("--robotics-semantics", action="store_true",
+                   help="every state satisfying both initial conditions must be winning")
+    p.add_argument("--format", choices=FORMATS, default="markdown", help="output format")
+    p.add_argument("-o", "--output", metavar="FILE", help="write the table to FILE")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Carry out ``mrsynth compare``; returns the exit status."""
+    from ..loading import LoadOptions
+    from . import backends
+    from .rows import disagreements, render, verification_failures
+    from .runner import Limits, run_all
+    from .specs import Spec, plan
+
+    for name in args.solvers:
+        reason = backends.unavailable_reason(name)
+        if reason:
+            raise MrsynthError(f"solver {name} cannot run here: {reason}")
+    specs = [Spec.parse(s) for s in args.specs]
+    for spec in specs:
+        spec.check()
+    load = LoadOptions(at_most_one_completion=not args.allow_simultaneous_completion,
+                       fairness=args.fairness, robotics_semantics=args.robotics_semantics)
+    limits = Limits(timeout=args.timeout, verify_timeout=args.verify_timeout,
+                    memory_mb=args.memory_mb, verify=not args.no_verify, bounded=args.bounded)
+    runs = plan(specs, motions=args.encodings, region_encodings=args.region_encodings,
+                backends=args.solvers, load_options=load)
+    rows = run_all(runs, limits, jobs=args.jobs, progress=not args.no_progress)
+    kwargs = {"bounded": args.bounded} if args.format == "markdown" else {}
+    text = render(rows, args.format, **kwargs)
+    if args.output:
+        Path(args.output).write_text(text)
+        print(f"{len(rows)} rows written to {args.output}")
+    else:
+        sys.stdout.write(text)
+    status = EXIT_OK
+    for row in verification_failures(rows):
+        print(f"VERIFICATION FAILED: {row.spec} ({row.encoding}, {row.region_encoding} regions) "
+              f"{row.backend}: {row.message}", file=sys.stderr)
+        status = EXIT_UNVERIFIED
+    for d in disagreements(rows):
+        print(str(d), file=sys.stderr)
+        status = EXIT_DISAGREEMENT
+    return status

@@ -1,0 +1,80 @@
+"""Peer: decide realizability with the ``slugs`` binary, when one is on ``PATH``.
+
+The bit-level game is written with :func:`mrsynth.interop.write_slugsin` (slugs' own bit
+names, so both tools read the same bits) and given to ``slugs --onlyRealizability``; with the
+robotics initial semantics also ``--sysInitRoboticsSemantics``.  slugs writes its verdict on
+stderr as ``RESULT: Specification is realizable.`` or ``... unrealizable.``.  The time is the
+wall time of the slugs process (including its start and parsing), measured here.
+
+References
+----------
+R. Ehlers, V. Raman. Slugs: Extensible GR(1) synthesis. CAV 2016.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+
+from ..errors import SolverError
+from ..spec.bits import BitGame
+from ..spec.game import InitSemantics
+from ..solvers.synthesis import SynthesisResult
+
+#: the environment variable that names the slugs binary (default: ``slugs`` on PATH)
+SLUGS_ENV = "MRSYNTH_SLUGS"
+
+REALIZABLE_LINE = "RESULT: Specification is realizable."
+UNREALIZABLE_LINE = "RESULT: Specification is unrealizable."
+
+
+def slugs_binary() -> str | None:
+    """The path of the slugs binary: ``$MRSYNTH_SLUGS`` or ``slugs`` on PATH, else ``None``."""
+    return shutil.which(os.environ.get(SLUGS_ENV, "slugs"))
+
+
+def unavailable_reason() -> str | None:
+    """Why slugs cannot run here, or ``None`` when it can."""
+    if slugs_binary() is None:
+        return "slugs: not found on PATH"
+    return None
+
+
+def solve(bitgame: BitGame, *, strategy: bool = False) -> SynthesisResult:
+    """Decide realizability of ``bitgame`` with slugs (``strategy`` is ignored: none is built).
+
+    Raises
+    ------
+    SolverError
+        When slugs is not found, fails, or prints no verdict.
+    """
+    from ..interop import write_slugsin
+
+    binary = slugs_binary()
+    if binary is None:
+        raise SolverError("slugs: not found on PATH")
+    text = write_slugsin(bitgame)
+    with tempfile.TemporaryDirectory(prefix="mrsynth-slugs-") as tmp:
+        path = os.path.join(tmp, "game.slugsin")
+        with open(path, "w") as fh:
+            fh.write(text)
+        cmd = [binary, "--onlyRealizability"]
+        if bitgame.game.init_semantics is InitSemantics.ROBOTICS:
+            cmd.append("--sysInitRoboticsSemantics")
+        cmd.append(path)
+        start = time.perf_counter()
+        proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        seconds = time.perf_counter() - start
+    lines = {line.strip() for line in (proc.stderr + "\n" + proc.stdout).splitlines()}
+    if REALIZABLE_LINE in lines:
+        realizable = True
+    elif UNREALIZABLE_LINE in lines:
+        realizable = False
+    else:
+        tail = (proc.stderr or proc.stdout).strip().splitlines()[-3:]
+        raise SolverError(f"slugs exited {proc.returncode} without a verdict: {' | '.join(tail)}")
+    return SynthesisResult(realizable=realizable, solver="slugs", seconds=seconds,
+                           stats={"returncode": proc.returncode})
