@@ -84,3 +84,34 @@ def test_random_games_agree_onehot(game):
 @given(gamegen.games(max_bools=3))
 def test_random_games_agree_many(game):
     _agree(game)
+
+
+PAPER = [("example2.yaml", "one-at-a-time", False), ("example2.yaml", "interleaved", True),
+         ("example1.yaml", "one-at-a-time", True), ("example1.yaml", "interleaved", True)]
+
+
+#: every (example, back end) pair but z3's quantifier elimination on Example 1 interleaved, which
+#: takes minutes and is measured by experiments/benchmark_backends.py instead
+PAPER_RUNS = [(spec, motion, expected, config) for spec, motion, expected in PAPER
+              for config in CONFIGS
+              if not (spec == "example1.yaml" and motion == "interleaved" and config[1])]
+
+
+@pytest.mark.parametrize("region_encoding", ["binary", "onehot"])
+@pytest.mark.parametrize(
+    "spec,motion,expected,config", PAPER_RUNS,
+    ids=[f"{s[:-5]}-{m}-{c[0]}{'-qe' if c[1] else ''}" for s, m, _, c in PAPER_RUNS])
+def test_paper_examples(spec, motion, expected, region_encoding, config):
+    """The paper's result: Example 2 needs interleaving, Example 1 is realizable either way."""
+    from pathlib import Path
+
+    from mrsynth.loading import LoadOptions, load_bitgame
+
+    name, options = config
+    path = Path(__file__).resolve().parent.parent / "examples" / spec
+    bitgame = load_bitgame(path, LoadOptions(motion=motion, region_encoding=region_encoding))
+    small = spec == "example2.yaml"
+    result = synthesize(bitgame, name, options=options, strategy=small, counterstrategy=small)
+    assert result.realizable is expected
+    if small:
+        _check(bitgame, result)

@@ -1,0 +1,125 @@
+"""The command-line contract: first line, exit codes, JSON, errors, strategies on disk."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from mrsynth.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+EX1 = str(ROOT / "examples" / "example1.yaml")
+EX2 = str(ROOT / "examples" / "example2.yaml")
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("region_encoding", ["binary", "onehot"])
+@pytest.mark.parametrize("encoding,answer,code", [
+    ("one-at-a-time", "UNREALIZABLE", 20),
+    ("interleaved", "REALIZABLE", 10),
+])
+def test_example2_paper_result(capsys, encoding, answer, code, region_encoding):
+    got, out, _ = run(capsys, "synth", EX2, "--encoding", encoding, "--solver", "explicit",
+                      "--region-encoding", region_encoding)
+    assert got == code
+    assert out.splitlines()[0] == answer
+    assert "verified" in out
+
+
+def test_default_encoding_is_interleaved(capsys):
+    code, out, _ = run(capsys, "synth", EX2, "--solver", "explicit")
+    assert (code, out.splitlines()[0]) == (10, "REALIZABLE")
+
+
+@pytest.mark.parametrize("encoding", ["one-at-a-time", "interleaved"])
+def test_example1_realizable(capsys, encoding):
+    code, out, _ = run(capsys, "synth", EX1, "--encoding", encoding, "--solver", "explicit")
+    assert (code, out.splitlines()[0]) == (10, "REALIZABLE")
+
+
+def test_json_is_one_object(capsys):
+    code, out, _ = run(capsys, "synth", EX2, "--solver", "pysat", "--json")
+    assert code == 10
+    record = json.loads(out)
+    assert record["realizable"] is True
+    assert record["encoding"] == "interleaved" and record["solver"] == "pysat"
+    assert record["seconds"] >= 0
+    assert record["game"]["bits"] == 13 and record["game"]["variables"] == 5
+    assert record["strategy_states"] > 0 and record["verified"] is True
+    assert record["stats"]["sat_calls"] > 0
+
+
+def test_strategy_written_and_verified(capsys, tmp_path):
+    target = tmp_path / "ex2.json"
+    code, _, _ = run(capsys, "synth", EX2, "--solver", "explicit", "-o", str(target))
+    assert code == 10
+    data = json.loads(target.read_text())
+    assert data["version"] == 0 and "nodes" in data and "variables" in data
+    code, out, _ = run(capsys, "verify", EX2, str(target))
+    assert code == 0 and out.splitlines()[0] == "VERIFIED"
+
+
+def test_counterstrategy_written_and_verified(capsys, tmp_path):
+    target = tmp_path / "cs.json"
+    code, _, _ = run(capsys, "synth", EX2, "--encoding", "one-at-a-time", "--solver", "pysat",
+                     "-o", str(target))
+    assert code == 20
+    code, out, _ = run(capsys, "verify", EX2, str(target), "--encoding", "one-at-a-time")
+    assert code == 0, out
+
+
+def test_verify_rejects_strategy_of_other_model(capsys, tmp_path):
+    target = tmp_path / "ex2.json"
+    run(capsys, "synth", EX2, "--solver", "explicit", "-o", str(target))
+    code, out, err = run(capsys, "verify", EX2, str(target), "--encoding", "one-at-a-time")
+    assert code == 2 and "Traceback" not in err
+
+
+def test_bad_formula_reports_file_line_column(capsys, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("workspace: {grid: {rows: 1, cols: 2}}\n"
+                   "robots: [{name: bot, start: r1}]\n"
+                   "sys_liveness:\n"
+                   "  - bot.in(r2) &\n")
+    code, out, err = run(capsys, "synth", str(bad))
+    assert code == 2 and out == ""
+    line = err.strip()
+    assert line.startswith(f"{bad}:4:") and "\n" not in line
+
+
+def test_unknown_region_reports_location(capsys, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("workspace: {grid: {rows: 1, cols: 2}}\n"
+                   "robots: [{name: bot, start: r1}]\n"
+                   "sys_liveness: [bot.in(r7)]\n")
+    code, _, err = run(capsys, "synth", str(bad))
+    assert code == 2 and err.startswith(f"{bad}:3:") and "r7" in err
+
+
+def test_missing_file(capsys, tmp_path):
+    code, _, err = run(capsys, "synth", str(tmp_path / "nope.yaml"))
+    assert code == 2 and "nope.yaml" in err and "Traceback" not in err
+
+
+def test_console_script_exit_status():
+    """The installed entry point behaves like ``main`` (no traceback, SYNTCOMP status)."""
+    proc = subprocess.run([sys.executable, "-m", "mrsynth.cli", "synth", EX2, "--encoding",
+                           "one-at-a-time", "--solver", "explicit"], capture_output=True, text=True)
+    assert proc.returncode == 20 and proc.stdout.startswith("UNREALIZABLE\n")
+
+
+def test_help_explains(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["synth", "--help"])
+    assert info.value.code == 0
+    out = capsys.readouterr().out
+    assert "--encoding" in out and "one-at-a-time" in out and "REALIZABLE" in out
