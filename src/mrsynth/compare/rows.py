@@ -22,8 +22,10 @@ from ..errors import MrsynthError
 
 REALIZABLE, UNREALIZABLE = "realizable", "unrealizable"
 TIMEOUT, TOO_LARGE, OUT_OF_MEMORY, ERROR = "timeout", "too large", "out of memory", "error"
+#: a run not carried out (a sweep skips what a smaller instance already could not finish)
+SKIPPED = "skipped"
 #: every status a row can have
-STATUSES = (REALIZABLE, UNREALIZABLE, TIMEOUT, TOO_LARGE, OUT_OF_MEMORY, ERROR)
+STATUSES = (REALIZABLE, UNREALIZABLE, TIMEOUT, TOO_LARGE, OUT_OF_MEMORY, ERROR, SKIPPED)
 
 #: work figures shown first in the Markdown table's work column, when a back end reports them
 WORK_KEYS = ("states", "transitions", "cpre_calls", "sat_calls", "losing_cubes",

@@ -1,0 +1,257 @@
+"""The same games solved side by side by mrsynth's back ends and by peer tools, in one run.
+
+Peers:
+
+``omega``
+    TuLiP's symbolic GR(1) solver (BDDs on ``dd``; ``pip install 'mrsynth[peers]'``), given the
+    very bit-level game mrsynth solves (:mod:`mrsynth.compare.omega_peer`), with Mealy turn
+    order (``moore = False``), the controllable step ``rho_e -> (rho_s & target')``
+    (``plus_one = False``) and slugs' forall-exists initial condition (``qinit = '\\A \\E'``).
+``slugs``
+    The ``slugs`` binary, when one is on PATH (or named by ``$MRSYNTH_SLUGS``), given the
+    game as ``.slugsin`` (:func:`mrsynth.interop.write_slugsin`) with ``--onlyRealizability``.
+
+Transition-based liveness for omega.  mrsynth's goals may read the next step, omega's are state
+predicates.  A goal ``J(x, y, x', y')`` with primed bits becomes ``[]<>m`` over a fresh Boolean
+``m`` that records, in the step after, whether the goal's transition happened:
+``m' <-> J(x, y, x', y')``.  A system goal's ``m`` is a system variable constrained in the
+system's action.  An environment goal that does not read ``y'`` gets an environment variable
+constrained in the environment's action (the environment picks ``x'`` and ``m'`` together).
+An environment goal that reads ``y'`` (the interleaved encoding's fairness
+``[]<>(c_i' = a_i | a_i' != a_i)`` does) cannot be recorded by the environment, which moves
+first; it gets a system variable constrained in the system's action.  That is sound because the
+system cannot influence it: the constraint leaves exactly one value for ``m'`` in every step, a
+function of the transition, always available, so the system can neither fake the assumption's
+progress (keeping ``m`` false to win vacuously) nor be blocked by it.  In every play, ``m`` at
+step t+1 equals ``J`` on the transition t -> t+1, so ``[]<>m`` and ``[]<>J`` hold on the same
+plays; the extended game is the product of the original one with a deterministic monitor, which
+keeps the winner, and the free initial value of ``m`` changes only the first state of a play,
+which acceptance ignores.  tests/test_compare_omega.py checks the equivalence by comparing
+omega's answers with mrsynth's on the hand-solved games and on random games with transition
+goals.
+
+Fairness of the timing: every solver decides realizability only (mrsynth builds no strategy here,
+omega no transducer); each run is a process of its own, one at a time, under a time limit; the
+seconds are each solver's own time (for omega: translation to BDDs, fixpoint and initial check;
+for slugs: its whole process).  Ratios are mrsynth's time over the peer's, per instance.
+
+Outputs: ``experiments/results/peers.md`` (table, ratios and sentences computed from them) and
+``peers.csv``.  Exit status 3 when any two solvers disagree on a game.
+
+Run ``python experiments/peers.py``; quick: ``python experiments/peers.py --instances example2
+--solvers pysat omega``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+from collections import defaultdict
+from typing import Sequence
+
+import _common
+
+from mrsynth.compare import Limits, Spec, disagreements, run_one, to_csv, to_markdown
+from mrsynth.compare import backends as compare_backends
+from mrsynth.compare.families import patrol
+from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row
+from mrsynth.compare.specs import Run
+from mrsynth.encodings import MOTIONS
+from mrsynth.solvers import SOLVERS
+from mrsynth.spec.bits import ENCODINGS
+
+PEERS = ("omega", "slugs")
+#: named instances: the paper's examples and patrol games of growing size
+INSTANCES = {
+    "example1": ("examples", "example1"),
+    "example2": ("examples", "example2"),
+    "patrol-2r-2x2": ("patrol", (2, 2, 2)),
+    "patrol-2r-2x3": ("patrol", (2, 2, 3)),
+    "patrol-2r-3x3": ("patrol", (2, 3, 3)),
+    "patrol-3r-3x3": ("patrol", (3, 3, 3)),
+    "patrol-2r-4x4": ("patrol", (2, 4, 4)),
+    "patrol-3r-4x4": ("patrol", (3, 4, 4)),
+}
+BLOCKING = (TIMEOUT, TOO_LARGE, OUT_OF_MEMORY)
+
+
+def _spec(name: str) -> Spec:
+    kind, arg = INSTANCES[name]
+    if kind == "examples":
+        return Spec(label=f"examples/{arg}.yaml", path=str(_common.EXAMPLES / f"{arg}.yaml"))
+    return Spec.from_task(patrol(*arg))
+
+
+def _chain(name: str) -> str:
+    """Instances of one chain grow in size: a solver that failed on one skips the later ones."""
+    kind, arg = INSTANCES[name]
+    return f"patrol-{arg[0]}r" if kind == "patrol" else name
+
+
+def ratio_table(rows: Sequence[Row], mine: Sequence[str], peers: Sequence[str]) -> str:
+    games: dict[tuple, dict[str, Row]] = defaultdict(dict)
+    for r in rows:
+        games[r.game_key][r.backend] = r
+    head = (["spec", "encoding", "regions", "state bits", "answer"]
+            + [f"{b} s" for b in list(mine) + list(peers)]
+            + [f"{b}/{p}" for p in peers for b in mine])
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
+    for key, by in games.items():
+        answers = {r.realizable for r in by.values() if r.realizable is not None}
+        answer = ("REALIZABLE" if answers == {True} else "UNREALIZABLE" if answers == {False}
+                  else "DISAGREE" if answers else "-")
+        bits = next((r.state_bits for r in by.values() if r.state_bits), "-")
+        cells = list(key) + [str(bits), answer]
+        for b in list(mine) + list(peers):
+            r = by.get(b)
+            cells.append("-" if r is None else _common.fmt_seconds(r.seconds)
+                         if r.realizable is not None else r.status)
+        for p in peers:
+            for b in mine:
+                cells.append(_common.fmt_ratio(_ratio(by.get(b), by.get(p))))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _ratio(a: Row | None, b: Row | None) -> float | None:
+    if a is None or b is None or a.realizable is None or b.realizable is None:
+        return None
+    if not b.seconds:
+        return None
+    return a.seconds / b.seconds
+
+
+def summarize(rows: Sequence[Row], mine: Sequence[str], peers: Sequence[str]) -> list[str]:
+    """Headline ratios, computed from the rows."""
+    games: dict[tuple, dict[str, Row]] = defaultdict(dict)
+    for r in rows:
+        games[r.game_key][r.backend] = r
+    out = []
+    for p in peers:
+        finished = [g for g in games.values() if g.get(p) and g[p].realizable is not None]
+        total = sum(1 for g in games.values() if p in g)
+        if total:
+            worst = max((g[p].seconds for g in finished), default=None)
+            out.append(f"{p} decided {len(finished)} of {total} games"
+                       + (f", the slowest in {_common.fmt_seconds(worst)} s" if finished else "")
+                       + ".")
+        for b in mine:
+            ratios = [_ratio(g.get(b), g.get(p)) for g in games.values()]
+            ratios = [x for x in ratios if x is not None]
+            lost = sum(1 for g in games.values() if g.get(p) and g[p].realizable is not None
+                       and g.get(b) and g[b].realizable is None)
+            if ratios:
+                lo, hi = min(ratios), max(ratios)
+                text = (f"{b} vs {p}: {b} takes {statistics.median(ratios):.3g} times {p}'s time "
+                        f"(median over {len(ratios)} games both decided; from {lo:.3g} to "
+                        f"{hi:.3g}, geometric mean {statistics.geometric_mean(ratios):.3g})")
+            else:
+                text = f"{b} vs {p}: no game decided by both"
+            if lost:
+                text += f"; {lost} more game{'s' if lost > 1 else ''} {p} decided and {b} did not"
+            out.append(text + ".")
+    fails = disagreements(rows)
+    if fails:
+        out.extend(str(d) for d in fails)
+    else:
+        decided = sum(1 for g in games.values() if any(r.realizable is not None
+                                                       for r in g.values()))
+        out.append(f"Every solver that decided a game agrees with every other on it "
+                   f"({decided} games, both region encodings agreeing too).")
+    return out
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--instances", nargs="+", choices=list(INSTANCES),
+                   default=[n for n in INSTANCES if n != "patrol-3r-4x4"],
+                   help="games to solve (default: all but patrol-3r-4x4)")
+    p.add_argument("--solvers", nargs="+", default=list(SOLVERS) + list(PEERS), metavar="SOLVER",
+                   help=f"mrsynth back ends and peers (default: {' '.join(SOLVERS + PEERS)})")
+    p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
+    p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
+    p.add_argument("--timeout", type=float, default=60.0, metavar="S",
+                   help="seconds per run (default 60)")
+    p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
+    p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
+    p.add_argument("--no-progress", action="store_true")
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    from tqdm import tqdm
+
+    solvers, skipped = [], []
+    for name in args.solvers:
+        reason = compare_backends.unavailable_reason(name)
+        if reason:
+            line = reason if reason.startswith(f"{name}:") else f"{name}: {reason}"
+            print(f"{line}, skipped")
+            skipped.append(f"{line}, skipped.")
+        else:
+            solvers.append(name)
+    mine = [s for s in solvers if not compare_backends.get(s).is_peer]
+    peers = [s for s in solvers if compare_backends.get(s).is_peer]
+    limits = Limits(timeout=args.timeout, memory_mb=args.memory_mb, verify=False, strategy=False)
+    cells = [(n, m, reg, b) for n in args.instances for m in args.encodings
+             for reg in args.region_encodings for b in solvers]
+    rows: list[Row] = []
+    blocked: dict[tuple, str] = {}
+    specs = {n: _spec(n) for n in args.instances}
+    with tqdm(total=len(cells), desc="peers", unit="run", disable=args.no_progress,
+              leave=False) as bar:
+        for name, motion, regions, backend in cells:
+            bar.set_postfix_str(f"{name} {motion} {regions} {backend}")
+            line = (_chain(name), motion, regions, backend)
+            spec = specs[name]
+            if line in blocked:
+                row = Row(spec.label, motion, regions, backend, status=SKIPPED,
+                          message=blocked[line])
+            else:
+                row = run_one(Run(spec, motion, regions, backend), limits)
+                if row.status in BLOCKING:
+                    blocked[line] = f"{row.status} on {name}"
+            rows.append(row)
+            bar.update(1)
+    out = _common.out_dir(args.out)
+    command = "python experiments/peers.py" + (
+        " " + " ".join(argv if argv is not None else sys.argv[1:])).rstrip()
+    sentences = summarize(rows, mine, peers)
+    versions = _peer_versions(peers)
+    text = _common.header(
+        "mrsynth against peer GR(1) tools", command,
+        [f"Solvers: {', '.join(solvers)}{versions}.  " + " ".join(skipped), "",
+         f"Realizability only (no strategy, no transducer); each run in a process of its own, "
+         f"one at a time, time limit {args.timeout:g} s, memory limit {args.memory_mb} MiB; "
+         f"after a time-out a solver skips the larger patrol games of the same number of "
+         f"robots, motion and region encoding.  Ratios: mrsynth's time over the peer's.", ""])
+    text += ratio_table(rows, mine, peers) + "\n" + "\n".join(f"- {s}" for s in sentences)
+    text += "\n\n## Every run\n\n" + to_markdown(rows)
+    (out / "peers.md").write_text(text)
+    (out / "peers.csv").write_text(to_csv(rows))
+    print("\n".join(sentences))
+    print(f"written: {out / 'peers.md'}, {out / 'peers.csv'}")
+    status = 0
+    for d in disagreements(rows):
+        print(str(d), file=sys.stderr)
+        status = 3
+    return status
+
+
+def _peer_versions(peers: Sequence[str]) -> str:
+    parts = []
+    if "omega" in peers:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            parts.append(f"omega {version('omega')}, dd {version('dd')}")
+        except PackageNotFoundError:
+            pass
+    return f" ({'; '.join(parts)})" if parts else ""
+
+
+if __name__ == "__main__":
+    sys.exit(main())
