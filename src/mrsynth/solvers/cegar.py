@@ -63,6 +63,8 @@ class CegarBackend(Backend):
         self.outputs = bitgame.output_bits
         self.counts = {"cpre_calls": 0, "sat_calls": 0, "losing_cubes": 0, "answered_cubes": 0,
                        "literals_dropped": 0}
+        self._frames: dict[str, ast.Formula] = {}
+        self._losing_pool: dict[ast.Formula, list] = {}
         self.rho_e = ast.conj(*self.game.env_safety)
         self.rho_s = ast.conj(*self.game.sys_safety)
 
@@ -145,16 +147,29 @@ class CegarBackend(Backend):
         w = self._indicator(ENV, start)
         stable_goal = self._indicator(SYS, (self.rho_s, stable))
         x = start
+        witnesses: list = []
+        recycle = self._losing_pool.get(guard, [])
         while True:
             self.counts["cpre_calls"] += 1
             step = self._fresh(ENV)
             goal = self._indicator(SYS, (self.rho_s, ast.disj(stable, ast.conj(guard, InSet(x)))))
-            cubes = self._sweep(w, goal, stable_goal, step, keep, session, extra=[session, keep])
+            cubes = []
+            for witness in recycle:
+                cube, cube_lits, move = witness
+                if not self._solve(SYS, cube_lits + move + [goal]):
+                    cubes.append(cube)
+                    witnesses.append(witness)
+                    self.counts["recycled_cubes"] = self.counts.get("recycled_cubes", 0) + 1
+                    self._add_clause(ENV, [self._negate(session)] + [self._negate(l) for l in cube_lits])
+            recycle = []
+            cubes += self._sweep(w, goal, stable_goal, step, keep, session,
+                                 extra=[session, keep], witnesses=witnesses)
             self._add_clause(ENV, [self._negate(step)])
             if not cubes:
                 break
             x = self._remove_cubes(x, cubes)
         self._add_clause(ENV, [self._negate(session)])
+        self._losing_pool[guard] = witnesses
         return x
 
     def _family_literal(self, family):
@@ -166,15 +181,18 @@ class CegarBackend(Backend):
             self._add_clause(ENV, [self._negate(current[1])])
         lit = self._fresh(ENV)
         self._family = (family, lit)
+        self._losing_pool = {}
         return lit
 
-    def _sweep(self, w, goal, stable_goal, act_answer, act_stable, act_losing, *, extra=()):
+    def _sweep(self, w, goal, stable_goal, act_answer, act_stable, act_losing, *, extra=(),
+               witnesses: list | None = None):
         """Remove the losing states of the candidate set; return their cubes.
 
         Candidates are states satisfying ``w`` and every clause active under ``act_answer``,
         ``act_stable``, ``act_losing`` (all assumed); a pair answered into the stable target
         (``stable_goal``) is blocked under ``act_stable``, one answered otherwise under
-        ``act_answer``, a losing cube under ``act_losing``.
+        ``act_answer``, a losing cube under ``act_losing``.  Each losing cube with the move that
+        beats it on every one of its states is appended to ``witnesses``.
         """
         e = self._indicator(ENV, self.rho_e)
         s_keys = self._keys(self.names, False)
@@ -185,48 +203,78 @@ class CegarBackend(Backend):
         while self._solve(ENV, assume):
             s = self._values(ENV, s_keys)
             x = self._values(ENV, x_keys)
-            s_lits, x_lits = self._lits(s_keys, s), self._lits(x_keys, x)
-            if self._solve(SYS, s_lits + x_lits + [goal]):
+            s_lits = self._lits(s_keys, s)
+            x_lits = self._move_lits(SYS, self.inputs, x, s[: self.n_inputs])
+            x_env = self._move_lits(ENV, self.inputs, x, s[: self.n_inputs])
+            x_const = self._lits(x_keys, x)
+            if self._solve(SYS, s_lits + x_const + [goal]):
                 y_lits = self._lits(y_keys, self._values(SYS, y_keys))
                 probe = act = None
                 if stable_goal is not None:
-                    probe = s_lits + x_lits + y_lits + [self._negate(stable_goal)]
+                    probe = s_lits + x_const + y_lits + [self._negate(stable_goal)]
                     act = act_stable if not self._solve(SYS, probe) else None
                 if act is None:
-                    probe = s_lits + x_lits + y_lits + [self._negate(goal)]
+                    probe = s_lits + x_const + y_lits + [self._negate(goal)]
                     if self._solve(SYS, probe):
                         raise SolverError("internal: a reply both satisfies and falsifies the target")
                     act = act_answer
                 core = self._core(SYS, probe)
-                keep = [probe[k] for k in sorted(core) if k < len(s_lits) + len(x_lits)]
+                keep = [probe[k] for k in sorted(core) if k < len(s_lits) + len(x_const)]
                 self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in keep])
                 self.counts["answered_cubes"] += 1
                 continue
+            if self._solve(SYS, s_lits + x_lits + [goal]):
+                raise SolverError("internal: a move answered as constants is unanswered as a frame")
             assumptions = s_lits + x_lits + [goal]
             core = self._core(SYS, assumptions)
             chosen = {k for k in core if k < len(s_lits)}
-            if self._solve(ENV, [s_lits[k] for k in sorted(chosen)] + x_lits + [self._negate(e)]):
-                probe = s_lits + x_lits + [self._negate(e)]
+            if self._solve(ENV, [s_lits[k] for k in sorted(chosen)] + x_env + [self._negate(e)]):
+                probe = s_lits + x_env + [self._negate(e)]
                 if self._solve(ENV, probe):
                     raise SolverError("internal: the proposed move violates rho_e")
                 chosen |= {k for k in self._core(ENV, probe) if k < len(s_lits)}
             if self.minimize:
-                chosen = self._shrink(sorted(chosen), s_lits, x_lits, goal, e)
+                chosen = self._shrink(sorted(chosen), s_lits, x_lits, x_env, goal, e)
             cube = [(s_keys[k][0], s[k]) for k in sorted(chosen)]
             cubes.append(cube)
+            if witnesses is not None:
+                witnesses.append((cube, [s_lits[k] for k in sorted(chosen)], x_lits))
             self.counts["losing_cubes"] += 1
             self._add_clause(ENV, [self._negate(act_losing)] +
                              [self._negate(s_lits[k]) for k in sorted(chosen)])
         return cubes
 
-    def _shrink(self, chosen: list[int], s_lits, x_lits, goal, e) -> set[int]:
-        """Drop literals from a losing cube while ``x'`` stays allowed and unanswered on it."""
+    def _move_lits(self, role: str, names, values, current) -> list[Any]:
+        """Literals describing a move relative to the current state.
+
+        A bit that keeps its value is described by the frame literal ``b' <-> b`` rather than by
+        its constant, so that a cube learned from the move stays valid whatever the bit's value
+        (the cube of "robot 2 stays where it is" covers every place of robot 2); a bit that
+        changes is described by its new value.
+        """
+        out = []
+        for name, v, now in zip(names, values, current):
+            if v == now:
+                out.append(self._indicator(role, self._frame(name)))
+            else:
+                bit = self._bit(name, True)
+                out.append(bit if v else self._negate(bit))
+        return out
+
+    def _frame(self, name: str) -> ast.Formula:
+        f = self._frames.get(name)
+        if f is None:
+            f = self._frames[name] = ast.Iff(ast.Var(name, True), ast.Var(name, False))
+        return f
+
+    def _shrink(self, chosen: list[int], s_lits, x_sys, x_env, goal, e) -> set[int]:
+        """Drop literals from a losing cube while the move stays allowed and unanswered on it."""
         keep = list(chosen)
         for k in list(chosen):
             trial = [s_lits[t] for t in keep if t != k]
-            if self._solve(SYS, trial + x_lits + [goal]):
+            if self._solve(SYS, trial + x_sys + [goal]):
                 continue
-            if self._solve(ENV, trial + x_lits + [self._negate(e)]):
+            if self._solve(ENV, trial + x_env + [self._negate(e)]):
                 continue
             keep.remove(k)
             self.counts["literals_dropped"] += 1
