@@ -172,8 +172,13 @@ def _num(v) -> str:
 
 
 def answer_text(row: Row) -> str:
-    """``REALIZABLE``/``UNREALIZABLE`` or the failure status."""
-    return row.status.upper() if row.realizable is not None else row.status
+    """``REALIZABLE``/``UNREALIZABLE``, or the failure status (an error with its message)."""
+    if row.realizable is not None:
+        return row.status.upper()
+    if row.status == ERROR and row.message:
+        short = row.message if len(row.message) <= 60 else row.message[:57] + "..."
+        return f"error: {short}"
+    return row.status
 
 
 def verified_text(row: Row) -> str:
