@@ -1,0 +1,390 @@
+"""The explicit-state SAT encoding of "a controller with k memory states wins" (python-sat).
+
+Over a :class:`~mrsynth.bounded.graph.WinningGraph` (states ``s``, moves ``a`` with replies
+``r``), for memory states ``m, m' < k``; every name below is an :class:`~pysat.formula.IDPool`
+key::
+
+    reach[m, s]              the run-graph node (m, s) is reachable              (BoSy's lambda^B)
+    out[m, s, a, r]          in (m, s), move a is answered with reply r
+    mem[m, s, a, m']         ... and the memory becomes m'
+    init[g, c], imem[g, m]   initial group g starts in its candidate c with memory m
+    rank[j, m, s, b]         bit b of the rank of (m, s) for system goal j       (lambda^#)
+    wait[j, m, s, i]         the environment goal (m, s) waits for, for goal j
+
+Constraints (``E = reach[m, s] & out[m, s, a, r] & mem[m, s, a, m']``, the edge to
+``(m', t)``, ``t`` the state of reply ``r``)::
+
+    initial    /\\_g  (\\/_c init[g, c]) & (\\/_m imem[g, m]);  init[g, c] & imem[g, m] -> reach[m, s_gc]
+    total      reach[m, s] -> \\/_r out[m, s, a, r]  and  \\/_m' mem[m, s, a, m']   (at most one of each)
+    closure    E -> reach[m', t]
+    ranking    for every j with J^s_j false on (s, t) (and (s, t) inside a dangerous component, below):
+               E -> rank_j(m', t) < rank_j(m, s)
+                    | (rank_j(m', t) = rank_j(m, s) & wait_j(m', t) = wait_j(m, s)
+                       & J^e_i false on (s, t) for every i in wait_j(m, s))
+               \\/_i wait[j, m, s, i]
+
+Comparisons are Tseitin chains over the binary ranks (``lt`` one way only: it is only ever
+asserted); the at-most-one constraints and the node bound are pysat's :class:`~pysat.card.CardEnc`
+and :class:`~pysat.card.ITotalizer`.  Symmetry of memory names is broken by starting the first
+initial group in memory 0.
+
+Dangerous components.  For system goal ``j`` let ``H_j`` be the game graph without the transitions
+satisfying ``J^s_j``.  A bad cycle of a run graph projects onto a closed walk of ``H_j`` inside
+one strongly connected component whose internal transitions satisfy every environment goal; only
+the transitions inside such *dangerous* components need the ranking, and ranks only need as many
+values as ``k`` times the largest dangerous component has states.  See the package docstring for
+why the ranking is sound and complete.
+
+Lazy ranking.  With ``lazy=True`` the ranking of goal ``j`` on an edge is added only once a
+candidate machine uses that edge inside a bad component for ``j`` (counterexample-guided: the
+candidate's run graph is checked explicitly with :func:`~mrsynth.bounded.machine.bad_components`).
+A bad cycle whose edges all carry their ranking is impossible, so every round adds at least one
+new edge; the rounds end, and a relaxation that is unsatisfiable proves the full encoding
+unsatisfiable.  Ranking every edge up front (``lazy=False``) costs about ``5 w`` clauses per
+edge and goal (``w`` the rank width): millions on Example 1, against thousands lazily.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from typing import Iterator
+
+import networkx as nx
+from pysat.card import CardEnc, EncType, ITotalizer
+from pysat.formula import IDPool
+from pysat.solvers import Solver
+
+from ..errors import SolverError
+from .graph import WinningGraph
+from .machine import Machine, bad_component, bad_components, run_graph
+
+log = logging.getLogger(__name__)
+
+
+class Timeout(Exception):
+    """The deadline passed during a solver call (internal to :mod:`mrsynth.bounded`)."""
+
+
+def dangerous_components(graph: WinningGraph) -> list[dict[int, int]]:
+    """Per system goal ``j``: state -> id of its dangerous component of ``H_j`` (see above)."""
+    full = (1 << graph.n_env) - 1
+    out = []
+    for j in range(graph.n_sys):
+        h = nx.DiGraph()
+        h.add_nodes_from(range(len(graph.states)))
+        for s, moves in enumerate(graph.moves):
+            for move in moves:
+                for t, sm in zip(move.successors, move.sys_met):
+                    if not (sm >> j) & 1:
+                        h.add_edge(s, t)
+        comp_of: dict[int, int] = {}
+        for c, comp in enumerate(nx.strongly_connected_components(h)):
+            for s in comp:
+                comp_of[s] = c
+        met: dict[int, int] = {}
+        for s, moves in enumerate(graph.moves):
+            for move in moves:
+                for t, sm, em in zip(move.successors, move.sys_met, move.env_met):
+                    if not (sm >> j) & 1 and comp_of[s] == comp_of[t]:
+                        met[comp_of[s]] = met.get(comp_of[s], 0) | em
+        out.append({s: c for s, c in comp_of.items() if met.get(c, 0) == full})
+    return out
+
+
+@dataclass
+class MachineEncoding:
+    """The clauses of "a controller with ``k`` memory states wins ``graph``" over one pool.
+
+    The methods return clauses; nothing here touches a solver.
+    """
+
+    graph: WinningGraph
+    k: int
+    pool: IDPool = field(default_factory=IDPool)
+    dangerous: list[dict[int, int]] | None = None
+
+    def __post_init__(self) -> None:
+        if self.dangerous is None:
+            self.dangerous = dangerous_components(self.graph)
+        self.width: list[int] = []
+        for comp in self.dangerous:
+            sizes: dict[int, int] = {}
+            for c in comp.values():
+                sizes[c] = sizes.get(c, 0) + 1
+            nodes = self.k * max(sizes.values(), default=1)
+            self.width.append(max(1, (nodes - 1).bit_length()))
+        self.ranked: set[tuple[int, ...]] = set()     # edges (j, m, s, a, r, m') done
+        self.waiting: set[tuple[int, int, int]] = set()  # nodes (j, m, s) with their wait clause
+
+    # ------------------------------------------------------------------ variables
+    def v(self, *key) -> int:
+        return self.pool.id(key)
+
+    def reach(self, m: int, s: int) -> int:
+        return self.v("reach", m, s)
+
+    def out(self, m: int, s: int, a: int, r: int) -> int | None:
+        """The reply literal, ``None`` when the move has a single reply (then it is forced)."""
+        return None if len(self.graph.moves[s][a].successors) == 1 else self.v("out", m, s, a, r)
+
+    def mem(self, m: int, s: int, a: int, m2: int) -> int | None:
+        return None if self.k == 1 else self.v("mem", m, s, a, m2)
+
+    def reach_literals(self) -> list[int]:
+        return [self.reach(m, s) for m in range(self.k) for s in range(len(self.graph.states))]
+
+    def _one_of(self, lits: list[int], guard: int | None = None) -> list[list[int]]:
+        """At least one of ``lits`` (under ``guard``) and at most one (CardEnc)."""
+        clauses = [([-guard] if guard else []) + lits]
+        if len(lits) > 1:
+            clauses += CardEnc.atmost(lits, bound=1, vpool=self.pool,
+                                      encoding=EncType.seqcounter).clauses
+        return clauses
+
+    # ------------------------------------------------------------------ clauses
+    def base(self) -> list[list[int]]:
+        """Initial choice, totality of the transition function and the reachability closure."""
+        g, k = self.graph, self.k
+        clauses: list[list[int]] = []
+        for gi, group in enumerate(g.groups):
+            imem = [self.v("imem", gi, m) for m in range(k)]
+            clauses += self._one_of(imem)
+            if gi == 0:
+                clauses.append([imem[0]])          # memory names are interchangeable
+            init = [self.v("init", gi, c) for c in range(len(group))]
+            clauses += self._one_of(init)
+            for c, s in enumerate(group):
+                for m in range(k):
+                    clauses.append([-init[c], -imem[m], self.reach(m, s)])
+        for s, moves in enumerate(g.moves):
+            for m in range(k):
+                here = self.reach(m, s)
+                for a, move in enumerate(moves):
+                    outs = [self.out(m, s, a, r) for r in range(len(move.successors))]
+                    mems = [self.mem(m, s, a, m2) for m2 in range(k)]
+                    if outs[0] is not None:
+                        clauses += self._one_of(outs, here)
+                    if mems[0] is not None:
+                        clauses += self._one_of(mems, here)
+                    for r, t in enumerate(move.successors):
+                        for m2 in range(k):
+                            guard = [-here] + [-l for l in (outs[r], mems[m2]) if l is not None]
+                            clauses.append(guard + [self.reach(m2, t)])
+        return clauses
+
+    def rankable(self) -> Iterator[tuple[int, int]]:
+        """Every ``(j, s)`` whose transitions may need a ranking (``s`` in a dangerous component)."""
+        for j, comp in enumerate(self.dangerous):
+            for s in comp:
+                yield j, s
+
+    def ranking(self, j: int, s: int) -> list[list[int]]:
+        """The ranking constraints of goal ``j`` on every edge out of the nodes ``(m, s)``."""
+        clauses: list[list[int]] = []
+        for m in range(self.k):
+            for a, move in enumerate(self.graph.moves[s]):
+                for r in range(len(move.successors)):
+                    for m2 in range(self.k):
+                        clauses += self.edge_ranking(j, m, s, a, r, m2)
+        return clauses
+
+    def edge_ranking(self, j: int, m: int, s: int, a: int, r: int, m2: int) -> list[list[int]]:
+        """The ranking constraint of goal ``j`` on the edge ``(m, s) -> (m2, t)`` of move ``a``
+        and reply ``r`` (nothing when the edge satisfies ``J^s_j`` or leaves ``s``'s dangerous
+        component, or when the constraint is there already)."""
+        key = (j, m, s, a, r, m2)
+        if key in self.ranked:
+            return []
+        self.ranked.add(key)
+        g, comp = self.graph, self.dangerous[j]
+        move = g.moves[s][a]
+        t = move.successors[r]
+        if s not in comp or (move.sys_met[r] >> j) & 1 or comp.get(t) != comp[s]:
+            return []
+        w, n_env, env_met = self.width[j], g.n_env, move.env_met[r]
+        clauses: list[list[int]] = []
+        if (j, m, s) not in self.waiting:
+            self.waiting.add((j, m, s))
+            clauses.append([self.v("wait", j, m, s, i) for i in range(n_env)])
+        guard = [-self.reach(m, s)] + [-l for l in (self.out(m, s, a, r), self.mem(m, s, a, m2))
+                                       if l is not None]
+        if (m2, t) == (m, s):
+            # a self-loop never decreases: it must wait for a goal it misses
+            return clauses + [guard + [-self.v("wait", j, m, s, i)]
+                              for i in range(n_env) if (env_met >> i) & 1]
+        lt = self._less(j, (m2, t), (m, s), w, clauses)
+        if env_met == (1 << n_env) - 1:
+            clauses.append(guard + [lt])
+            return clauses
+        stay = self.v("stay", j, m, s, m2, t)
+        clauses.append(guard + [lt, stay])
+        clauses += self._stay(j, (m, s), (m2, t), stay, env_met, w)
+        return clauses
+
+    def _rank(self, j: int, node: tuple[int, int], b: int) -> int:
+        return self.v("rank", j, node[0], node[1], b)
+
+    def _less(self, j: int, a: tuple[int, int], b: tuple[int, int], w: int,
+              clauses: list[list[int]]) -> int:
+        """A literal implying ``rank_j(a) < rank_j(b)`` (unsigned, bit 0 least significant).
+
+        ``c_p`` implies ``a[p..0] < b[p..0]``: ``(!a_p | b_p) & (!a_p | c_{p-1}) & (b_p | c_{p-1})``
+        with ``c_{-1} = false``; its defining clauses are appended to ``clauses``.
+        """
+        chain = [self.v("lt", j, a, b, p) for p in range(w)]
+        for p in range(w):
+            c, x, y = chain[p], self._rank(j, a, p), self._rank(j, b, p)
+            if p == 0:
+                clauses += [[-c, -x], [-c, y]]
+            else:
+                below = chain[p - 1]
+                clauses += [[-c, -x, y], [-c, -x, below], [-c, y, below]]
+        return chain[-1]
+
+    def _stay(self, j: int, a: tuple[int, int], b: tuple[int, int], stay: int, env_met: int,
+              w: int) -> list[list[int]]:
+        """``stay -> rank_j(a) = rank_j(b) & wait_j(a) = wait_j(b) & no waited goal is met``."""
+        clauses = []
+        for p in range(w):
+            x, y = self._rank(j, a, p), self._rank(j, b, p)
+            clauses += [[-stay, -x, y], [-stay, x, -y]]
+        for i in range(self.graph.n_env):
+            x, y = self.v("wait", j, a[0], a[1], i), self.v("wait", j, b[0], b[1], i)
+            clauses += [[-stay, -x, y], [-stay, x, -y]]
+            if (env_met >> i) & 1:
+                clauses.append([-stay, -x])
+        return clauses
+
+    # ------------------------------------------------------------------ models
+    def decode(self, model: list[int]) -> Machine:
+        """The machine a model describes (on the nodes its ``reach`` literals mark)."""
+        true = {l for l in model if l > 0}
+        g, k = self.graph, self.k
+        initial = []
+        for gi, group in enumerate(g.groups):
+            c = next(c for c in range(len(group)) if self.v("init", gi, c) in true)
+            m = next(m for m in range(k) if self.v("imem", gi, m) in true)
+            initial.append((group[c], m))
+        delta = {}
+        for s, moves in enumerate(g.moves):
+            for m in range(k):
+                if self.reach(m, s) not in true:
+                    continue
+                for a, move in enumerate(moves):
+                    outs = [self.out(m, s, a, r) for r in range(len(move.successors))]
+                    r = 0 if outs[0] is None else next(r for r, l in enumerate(outs) if l in true)
+                    m2 = 0 if k == 1 else next(m2 for m2 in range(k)
+                                               if self.mem(m, s, a, m2) in true)
+                    delta[(m, s, a)] = (m2, r)
+        return Machine(k, tuple(initial), delta)
+
+
+#: Conflicts per solver call between two looks at the clock (CaDiCaL cannot be interrupted).
+CONFLICT_SLICE = 20_000
+
+
+def _solve(solver: Solver, assumptions: list[int], deadline: float | None) -> bool:
+    """Solve under ``assumptions``; with a deadline, in slices of :data:`CONFLICT_SLICE`."""
+    if deadline is None:
+        return solver.solve(assumptions=assumptions)
+    while True:
+        if time.perf_counter() >= deadline:
+            raise Timeout
+        solver.conf_budget(CONFLICT_SLICE)
+        answer = solver.solve_limited(assumptions=assumptions)
+        if answer is not None:
+            return answer
+
+
+@dataclass
+class SatSearch:
+    """Find and shrink a controller with ``k`` memory states on one incremental SAT solver.
+
+    Parameters
+    ----------
+    graph, k
+        The winning graph and the number of memory states.
+    lazy
+        Add rankings on demand (see the module docstring) rather than all up front.
+    sat_solver
+        A python-sat solver name (one with conflict budgets, for timeouts).
+    """
+
+    graph: WinningGraph
+    k: int
+    lazy: bool = True
+    sat_solver: str = "cadical195"
+    dangerous: list[dict[int, int]] | None = None
+    stats: dict = field(default_factory=lambda: {"sat_calls": 0, "ranking_rounds": 0})
+
+    def __post_init__(self) -> None:
+        self.enc = MachineEncoding(self.graph, self.k, dangerous=self.dangerous)
+        try:
+            self.solver = Solver(name=self.sat_solver)
+        except Exception as exc:  # pysat raises its own error types for unknown names
+            raise SolverError(f"python-sat cannot create solver {self.sat_solver!r}: {exc}") from exc
+        self._add(self.enc.base())
+        if not self.lazy:
+            for j, s in list(self.enc.rankable()):
+                self._add(self.enc.ranking(j, s))
+        self.totalizer: ITotalizer | None = None
+
+    def close(self) -> None:
+        self.solver.delete()
+        if self.totalizer is not None:
+            self.totalizer.delete()
+
+    def _add(self, clauses: list[list[int]]) -> None:
+        for c in clauses:
+            self.solver.add_clause(c)
+        self.stats["clauses"] = self.stats.get("clauses", 0) + len(clauses)
+
+    def find(self, assumptions: list[int], deadline: float | None) -> Machine | None:
+        """A winning machine under ``assumptions``, or ``None`` when there is none."""
+        while True:
+            self.stats["sat_calls"] += 1
+            if not _solve(self.solver, assumptions, deadline):
+                return None
+            machine = self.enc.decode(self.solver.get_model())
+            _, edges = run_graph(self.graph, machine)
+            bad = bad_component(self.graph, edges)
+            if bad is None:
+                return machine
+            if not self.lazy:
+                raise SolverError("internal: a model of the full ranking encoding has a bad cycle")
+            self.stats["ranking_rounds"] += 1
+            added = []
+            for j, nodes in bad_components(self.graph, edges):
+                for m, s in nodes:
+                    for a, move in enumerate(self.graph.moves[s]):
+                        m2, r = machine.delta[(m, s, a)]
+                        if (m2, move.successors[r]) in nodes:
+                            added += self.enc.edge_ranking(j, m, s, a, r, m2)
+            log.debug("k=%d round %d: %d clauses added, %d edges ranked in all", self.k,
+                      self.stats["ranking_rounds"], len(added), len(self.enc.ranked))
+            if not added:
+                raise SolverError("internal: a bad cycle survived its ranking constraints")
+            self._add(added)
+
+    def smallest(self, machine: Machine, deadline: float | None
+                 ) -> tuple[Machine, bool]:
+        """Shrink the run graph of ``machine`` (its number of reachable nodes) as far as the
+        deadline allows; ``(best machine, proven minimal)``."""
+        nodes = len(run_graph(self.graph, machine)[0])
+        lits = self.enc.reach_literals()
+        self.totalizer = tot = ITotalizer(lits=lits, ubound=nodes, top_id=self.enc.pool.top)
+        self.enc.pool.occupy(self.enc.pool.top + 1, tot.top_id)
+        self._add(tot.cnf.clauses)
+        best = machine
+        try:
+            while nodes > 0:
+                found = self.find([-tot.rhs[nodes - 1]], deadline)
+                if found is None:
+                    return best, True
+                best = found
+                nodes = len(run_graph(self.graph, found)[0])
+            return best, True
+        except Timeout:
+            return best, False

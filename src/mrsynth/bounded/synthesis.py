@@ -1,0 +1,258 @@
+"""The driver of bounded synthesis: the smallest k for which a k-state controller wins.
+
+See the package docstring (:mod:`mrsynth.bounded`) for the encodings and why they are exact.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from typing import Any
+
+from ..errors import GameTooLargeError, SolverError
+from ..solvers.extract import extract_counterstrategy, extract_strategy
+from ..solvers.fixpoint import env_winning_region, winning_region
+from ..solvers.registry import get_backend
+from ..solvers.synthesis import SynthesisResult, is_realizable
+from ..spec.bits import BitGame
+from .graph import initial_groups, winning_graph
+from .machine import Machine, fixpoint_machine_size, to_strategy
+from .sat_encoding import SatSearch, Timeout, dangerous_components
+from .search import ExhaustiveSearch
+
+log = logging.getLogger(__name__)
+
+ENCODINGS: tuple[str, ...] = ("pysat", "z3", "explicit")
+"""The encodings :func:`bounded_synthesize` offers (its ``solver`` argument)."""
+
+
+def _check_arguments(solver, max_states, timeout) -> None:
+    if solver not in ENCODINGS:
+        raise SolverError(f"unknown bounded synthesis encoding {solver!r} "
+                          f"(choose from {', '.join(ENCODINGS)})")
+    if max_states is not None and (isinstance(max_states, bool) or not isinstance(max_states, int)
+                                   or max_states < 1):
+        raise SolverError(f"max_states must be a positive integer or None, not {max_states!r}")
+    if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
+                                or timeout <= 0):
+        raise SolverError(f"timeout must be a positive number of seconds or None, not {timeout!r}")
+
+
+def _fixpoint_backend(bitgame: BitGame, solver: str, fixpoint_solver: str | None):
+    name = fixpoint_solver or ("z3" if solver == "z3" else "explicit")
+    try:
+        return name, get_backend(name)(bitgame)
+    except GameTooLargeError:
+        if fixpoint_solver is not None:
+            raise
+        log.info("game too large for the explicit back end; computing Z with pysat")
+        return "pysat", get_backend("pysat")(bitgame)
+
+
+def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: int | None = None,
+                       timeout: float | None = None, fixpoint_solver: str | None = None,
+                       minimize_strategy: bool = True, lazy: bool = True,
+                       sat_solver: str = "cadical195") -> SynthesisResult:
+    """Find a controller with the fewest memory states by bounded synthesis.
+
+    For ``k = 1, 2, ...`` the question "is there a controller with ``k`` memory states" is put
+    to a solver (Schewe, Finkbeiner 2007; BoSy's encodings, Faymonville et al. 2017); the first
+    ``k`` answered yes is the smallest.  The GR(1) winning region is computed first: an
+    unrealizable game is reported at once, and a realizable one gives the fixpoint strategy,
+    whose number of goal counters bounds ``k`` from above.
+
+    Parameters
+    ----------
+    bitgame
+        The bit-level game.
+    solver
+        ``"pysat"``: the explicit-state SAT encoding (:mod:`~mrsynth.bounded.sat_encoding`);
+        ``"z3"``: the input-symbolic SMT encoding (:mod:`~mrsynth.bounded.smt_encoding`);
+        ``"explicit"``: exhaustive search over machines (:mod:`~mrsynth.bounded.search`), the
+        reference for tiny games.
+    max_states
+        The largest ``k`` to try (default: up to the fixpoint strategy's memory, where a
+        controller is sure to exist).
+    timeout
+        Seconds for the whole call (the winning region is computed regardless; the solver calls
+        after it are interrupted).
+    fixpoint_solver
+        The back end computing the winning region (default: ``explicit``, falling back to
+        ``pysat`` for games too large, for the pysat and explicit encodings; ``z3`` for the z3
+        encoding, whose winning region then prunes the SMT query symbolically).
+    minimize_strategy
+        For the pysat and explicit encodings: once ``k`` is found, also minimise the number of
+        reachable ``(state, memory)`` nodes among the ``k``-state controllers.
+    lazy
+        pysat encoding: add the ranking constraints on demand (see
+        :mod:`~mrsynth.bounded.sat_encoding`).
+    sat_solver
+        The python-sat solver (default CaDiCaL 1.9.5; any with conflict budgets).
+
+    Returns
+    -------
+    SynthesisResult
+        ``solver`` is ``"bounded-<encoding>"``.  Realizable with a controller: ``strategy`` is
+        its explicit run graph, ``strategy.meta['memory_states']`` is ``k`` and ``stats`` holds
+        ``memory_states`` (``k``), ``strategy_states`` (reachable nodes),
+        ``strategy_states_minimal``, ``k_tried`` (one entry per ``k`` asked: satisfiable or not,
+        seconds), ``sat_calls``, the fixpoint strategy's ``fixpoint_memory_states`` and
+        ``fixpoint_strategy_states``, and the encoding's sizes.  Unrealizable:
+        ``realizable=False`` and the fixpoint's ``counterstrategy``.  Realizable but no
+        controller found: ``strategy=None`` and either ``stats['bounded_exhausted']`` (no
+        controller has at most ``max_states`` memory states; ``stats['memory_lower_bound']`` is
+        ``max_states + 1``) or ``stats['timed_out']`` (every ``k`` below
+        ``stats['memory_lower_bound']`` was refuted before the deadline).  ``memory_states`` is
+        0 only when there is nothing to control (no initial state to cover).
+
+    Raises
+    ------
+    SolverError
+        For an unknown encoding or solver, bad arguments, or z3 answering ``unknown``.
+    GameTooLargeError
+        When the pysat or explicit encoding would list too many states or transitions.
+
+    References
+    ----------
+    S. Schewe, B. Finkbeiner. Bounded synthesis. ATVA 2007.
+    P. Faymonville, B. Finkbeiner, M. N. Rabe, L. Tentrup. Encodings of bounded synthesis.
+    TACAS 2017.
+    """
+    _check_arguments(solver, max_states, timeout)
+    start = time.perf_counter()
+    deadline = None if timeout is None else start + timeout
+    name = f"bounded-{solver}"
+    stats: dict[str, Any] = {"encoding": solver, "k_tried": [], "sat_calls": 0}
+    fp_name, backend = _fixpoint_backend(bitgame, solver, fixpoint_solver)
+    fp = winning_region(backend)
+    stats["fixpoint_solver"] = fp_name
+    stats["fixpoint_seconds"] = round(time.perf_counter() - start, 6)
+
+    def result(realizable: bool, **kw) -> SynthesisResult:
+        return SynthesisResult(realizable=realizable, solver=name,
+                               seconds=time.perf_counter() - start, stats=stats, **kw)
+
+    if not is_realizable(backend, fp):
+        counter = extract_counterstrategy(backend, fp, env_winning_region(backend))
+        counter.meta.setdefault("solver", name)
+        return result(False, counterstrategy=counter)
+    reference = extract_strategy(backend, fp)
+    upper = fixpoint_machine_size(reference)
+    stats["fixpoint_memory_states"] = upper
+    stats["fixpoint_strategy_states"] = len(reference)
+    limit = upper if max_states is None else min(upper, max_states)
+    meta = {"solver": name}
+
+    if solver == "z3":
+        if initial_groups(backend, fp.z) == []:
+            return _vacuous(bitgame, result, stats, meta)
+        return _run_z3(bitgame, backend, fp, fp_name, limit, upper, max_states, deadline, stats,
+                       result, meta)
+    graph = winning_graph(backend, fp.z)
+    stats.update(graph_states=len(graph.states), graph_moves=graph.n_moves,
+                 graph_transitions=graph.n_transitions)
+    if not graph.groups:
+        return _vacuous(bitgame, result, stats, meta)
+    dangerous = dangerous_components(graph) if solver == "pysat" else None
+    found: Machine | None = None
+    search = None
+    for k in range(1, limit + 1):
+        t0 = time.perf_counter()
+        try:
+            if solver == "pysat":
+                search = SatSearch(graph, k, lazy=lazy, sat_solver=sat_solver,
+                                   dangerous=dangerous)
+                found = search.find([], deadline)
+                calls = search.stats["sat_calls"]
+            else:
+                search = ExhaustiveSearch(graph, k)
+                found, _ = search.run(deadline=deadline)
+                calls = search.stats["search_steps"]
+        except Timeout:
+            stats["k_tried"].append({"k": k, "satisfiable": None,
+                                     "seconds": round(time.perf_counter() - t0, 6)})
+            return _timed_out(result, stats, k)
+        stats["sat_calls"] += calls
+        entry = {"k": k, "satisfiable": found is not None,
+                 "seconds": round(time.perf_counter() - t0, 6)}
+        if solver == "pysat":
+            entry.update(clauses=search.stats.get("clauses", 0),
+                         variables=search.enc.pool.top,
+                         ranking_rounds=search.stats["ranking_rounds"])
+        stats["k_tried"].append(entry)
+        if found is not None:
+            break
+        if solver == "pysat":
+            search.close()
+    if found is None:
+        return _exhausted(result, stats, limit, upper, max_states)
+    minimal = not minimize_strategy
+    if minimize_strategy:
+        t0 = time.perf_counter()
+        if solver == "pysat":
+            before = search.stats["sat_calls"]
+            found, minimal = search.smallest(found, deadline)
+            stats["sat_calls"] += search.stats["sat_calls"] - before
+        else:
+            mini = ExhaustiveSearch(graph, found.memory_states)
+            try:
+                found, minimal = mini.run(minimize_nodes=True, deadline=deadline)
+            except (Timeout, GameTooLargeError):
+                minimal = False
+            stats["sat_calls"] += mini.stats["search_steps"]
+        stats["minimize_seconds"] = round(time.perf_counter() - t0, 6)
+    if solver == "pysat":
+        search.close()
+    strategy = to_strategy(bitgame, graph, found, meta=meta)
+    stats.update(memory_states=found.memory_states, strategy_states=len(strategy),
+                 strategy_states_minimal=bool(minimize_strategy and minimal))
+    return result(True, strategy=strategy)
+
+
+def _run_z3(bitgame, backend, fp, fp_name, limit, upper, max_states, deadline, stats, result,
+            meta) -> SynthesisResult:
+    from .smt_encoding import SmtEncoding, solve_smt
+
+    prune = {"z": fp.z, "ctx": backend.ctx, "cur": backend.cur} if fp_name == "z3" else {}
+    stats["pruned_by_winning_region"] = bool(prune)
+    for k in range(1, limit + 1):
+        t0 = time.perf_counter()
+        encoding = SmtEncoding(bitgame, k, **prune)
+        try:
+            model = solve_smt(encoding, deadline, stats)
+        except Timeout:
+            stats["k_tried"].append({"k": k, "satisfiable": None,
+                                     "seconds": round(time.perf_counter() - t0, 6)})
+            stats["sat_calls"] = stats.get("smt_calls", 0)
+            return _timed_out(result, stats, k)
+        stats["k_tried"].append({"k": k, "satisfiable": model is not None,
+                                 "seconds": round(time.perf_counter() - t0, 6)})
+        if model is not None:
+            stats["sat_calls"] = stats.get("smt_calls", 0)
+            strategy = encoding.strategy(model, backend)
+            strategy.meta.update(meta)
+            stats.update(memory_states=k, strategy_states=len(strategy),
+                         strategy_states_minimal=False)
+            return result(True, strategy=strategy)
+    stats["sat_calls"] = stats.get("smt_calls", 0)
+    return _exhausted(result, stats, limit, upper, max_states)
+
+
+def _vacuous(bitgame, result, stats, meta) -> SynthesisResult:
+    """No initial state to cover: the empty controller, with no memory at all."""
+    strategy = to_strategy(bitgame, None, Machine(0, ()), meta=meta)
+    stats.update(memory_states=0, strategy_states=0, strategy_states_minimal=True)
+    return result(True, strategy=strategy)
+
+
+def _timed_out(result, stats, k) -> SynthesisResult:
+    stats.update(timed_out=True, memory_lower_bound=k)
+    return result(True)
+
+
+def _exhausted(result, stats, limit, upper, max_states) -> SynthesisResult:
+    if max_states is None or limit >= upper:
+        raise SolverError("internal: no controller with as many memory states as the fixpoint "
+                          "strategy uses")
+    stats.update(bounded_exhausted=True, memory_lower_bound=max_states + 1)
+    return result(True)
