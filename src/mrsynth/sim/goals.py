@@ -1,0 +1,46 @@
+"""The goal monitor: how often a simulated run meets each system goal.
+
+Used by the executor to stop a run once every goal has been visited often enough, and by the
+speed-up experiment to compare runs of different strategies (it does not read the strategy's
+own goal memory).
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+
+class GoalMonitor:
+    """Count how often a run meets each system goal, round robin.
+
+    A pointer waits for one goal at a time, in order; a transition that meets the awaited goal
+    counts one visit of it and moves the pointer on (through every following goal the same
+    transition meets, at most once round).  Transitions that change nothing (the same state
+    again, as at a decision period in which nothing happens) are not counted: a team resting in
+    a state that meets every goal would otherwise finish a round at every decision period.  A
+    goal that holds for a long time is counted once per round, and goals that hold vacuously are
+    passed as soon as their turn comes.  Independent of the strategy's own memory, so that runs
+    of different strategies compare.
+    """
+
+    def __init__(self, n_goals: int) -> None:
+        self.visits = [0] * n_goals
+        self.met = [0] * n_goals
+        self.pointer = 0
+
+    def observe(self, met: Sequence[bool], *, changed: bool = True) -> tuple[int, ...]:
+        """Record one transition (``changed``: whether it changed the state); return the
+        indices of the goals it met."""
+        for j, m in enumerate(met):
+            self.met[j] += bool(m)
+        for _ in range(len(self.visits) if changed else 0):
+            if not met[self.pointer]:
+                break
+            self.visits[self.pointer] += 1
+            self.pointer = (self.pointer + 1) % len(self.visits)
+        return tuple(j for j, m in enumerate(met) if m)
+
+    @property
+    def rounds(self) -> int:
+        """How many times every goal has been visited."""
+        return min(self.visits)
