@@ -203,6 +203,21 @@ def test_two_arrivals_in_one_tick_are_two_steps():
         assert len(changed) <= 1
 
 
+def test_without_the_interleaving_assumption_arrivals_complete_together():
+    from mrsynth.encodings import EncodingOptions
+
+    bg = encode_bits(parse_task(SQUARE), "interleaved",
+                     EncodingOptions(at_most_one_completion=False))
+    strategy = hand_strategy(bg, [
+        square_state("r1", "r4", "r1", "r4"),
+        square_state("r1", "r4", "r2", "r3"),
+        square_state("r2", "r3", "r2", "r3"),
+    ], {0: [1], 1: [1, 2], 2: [2]})
+    trace = run(bg, strategy, steps=12)
+    (step,) = [s for s in trace.steps if "completion" in s.event]
+    assert step.event == "completion robot1, completion robot2"
+
+
 def test_a_strategy_of_another_game_is_refused():
     bg = game(ROW)
     other = game(SQUARE)

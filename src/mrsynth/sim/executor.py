@@ -177,6 +177,8 @@ class Executor:
         self._regions: dict[str, str | None] = {r: None for r in robots}
         self._env_move: tuple[dict[str, str], dict[str, bool]] | None = None
         self._rejected: dict[str, bool] | None = None
+        options_used = bitgame.source.meta.get("options")
+        self._one_completion = getattr(options_used, "at_most_one_completion", True)
 
     # ------------------------------------------------------------------ public
     def run(self) -> Trace:
@@ -323,7 +325,9 @@ class Executor:
         while (first or self._pending) and self.steps < self.options.max_steps:
             causes = []
             sensed_next = dict(self.here)
-            if self._pending:
+            # one completion per step, unless the game drops the interleaving assumption
+            for _ in range(min(1, len(self._pending)) if self._one_completion
+                           else len(self._pending)):
                 r = self._pending.popleft()
                 if self.target[r] != self.here[r] and self._arrived(r):
                     sensed_next[r] = self.target[r]
