@@ -250,3 +250,16 @@ def test_cli_compare_bad_spec_exits_2(tmp_path, capsys):
     assert main(["compare", str(bad), "--no-progress"]) == 2
     assert "bad.yaml" in capsys.readouterr().err
     assert main(["compare", str(tmp_path / "missing.yaml"), "--no-progress"]) == 2
+
+
+# ---------------------------------------------------------------------------- bounded column
+
+
+def test_bounded_column_when_available():
+    pytest.importorskip("mrsynth.bounded")
+    row = run_one(Run(Spec.parse(EXAMPLE2), "interleaved", "binary", "pysat"),
+                  Limits(timeout=120, bounded=True))
+    assert row.status == "realizable" and row.verified is True
+    assert isinstance(row.bounded_states, int) and row.bounded_memory >= 1
+    assert row.bounded_states <= row.strategy_states
+    assert f"| {row.bounded_memory}, {row.bounded_states} |" in to_markdown([row], bounded=True)

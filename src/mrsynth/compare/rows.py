@@ -56,8 +56,11 @@ class Row:
         out of time, ``None`` when nothing was checked.
     verify_seconds
         Time of the check.
-    bounded_states
-        The smallest controller found by bounded synthesis, when that column was asked for.
+    bounded_states, bounded_memory
+        The controller found by bounded synthesis, when that column was asked for: its
+        explicit size (comparable to ``strategy_states``) and its number of memory states (the
+        smallest possible); ``bounded_states`` says ``timeout``, ``none`` or ``n/a`` (bounded
+        synthesis not installed) when there is no controller.
     message
         Why a run failed, or what else is worth knowing.
     """
@@ -77,6 +80,7 @@ class Row:
     verified: bool | str | None = None
     verify_seconds: float | None = None
     bounded_states: int | str | None = None
+    bounded_memory: int | None = None
     message: str = ""
 
     @property
@@ -156,7 +160,7 @@ def verification_failures(rows: Iterable[Row]) -> list[Row]:
 
 COLUMNS = ("spec", "encoding", "region_encoding", "backend", "status", "realizable", "seconds",
            "strategy_states", "strategy_kind", "state_bits", "input_bits", "output_bits",
-           "verified", "verify_seconds", "bounded_states", "stats", "message")
+           "verified", "verify_seconds", "bounded_states", "bounded_memory", "stats", "message")
 
 
 def work_summary(stats: dict[str, Any], *, limit: int = 4) -> str:
@@ -198,7 +202,7 @@ def to_markdown(rows: Sequence[Row], *, bounded: bool = False) -> str:
     head = ["spec", "encoding", "regions", "back end", "result", "seconds", "strategy states",
             "state bits", "work", "verified"]
     if bounded:
-        head.append("bounded states")
+        head.append("bounded (memory, states)")
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
     for r in rows:
         states = (f"{r.strategy_states}" + (" (counter)" if r.strategy_kind == "counterstrategy"
@@ -207,7 +211,8 @@ def to_markdown(rows: Sequence[Row], *, bounded: bool = False) -> str:
                  states, r.state_bits, work_summary(r.stats) if r.stats else None,
                  verified_text(r)]
         if bounded:
-            cells.append(r.bounded_states)
+            cells.append(f"{r.bounded_memory}, {r.bounded_states}" if r.bounded_memory is not None
+                         else r.bounded_states)
         lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
     return "\n".join(lines) + "\n"
 

@@ -102,7 +102,11 @@ def solve(run: Run, bitgame, *, strategy: bool = True):
 
 
 def _bounded(run: Run, bitgame, limits: Limits) -> dict[str, Any]:
-    """The bounded-synthesis column: the smallest controller's size (hook, see module doc)."""
+    """The bounded-synthesis columns: the smallest controller's memory states and size.
+
+    Uses :func:`mrsynth.bounded.bounded_synthesize` with the encoding of the run's back end
+    (``pysat``, ``z3``, ``explicit``); ``"n/a"`` when :mod:`mrsynth.bounded` is not there.
+    """
     from . import backends
 
     backend = backends.get(run.backend)
@@ -112,10 +116,25 @@ def _bounded(run: Run, bitgame, limits: Limits) -> dict[str, Any]:
         from ..bounded import bounded_synthesize
     except ImportError:
         return {"bounded_states": "n/a"}
-    result = bounded_synthesize(bitgame, solver=backend.solver,
-                                max_states=limits.bounded_max_states)
+    import inspect
+
+    kwargs: dict[str, Any] = {"solver": backend.solver, "max_states": limits.bounded_max_states}
+    if "timeout" in inspect.signature(bounded_synthesize).parameters:
+        kwargs["timeout"] = 0.95 * limits.timeout  # stop cleanly before the parent kills us
+    result = bounded_synthesize(bitgame, **kwargs)
     found = getattr(result, "strategy", None)
-    return {"bounded_states": len(found) if found is not None else "none"}
+    if found is None:
+        stats = getattr(result, "stats", {}) or {}
+        return {"bounded_states": TIMEOUT if stats.get("timed_out") else "none"}
+    out = {"bounded_states": len(found),
+           "bounded_memory": (result.stats or {}).get("memory_states")}
+    if limits.verify:
+        from ..verify import verify
+
+        report = verify(bitgame, found)
+        out["bounded_verified"] = report.ok
+        out["problems"] = list(report.problems[:3])
+    return out
 
 
 def _child(conn, run: Run, limits: Limits) -> None:
@@ -221,7 +240,12 @@ def run_one(run: Run, limits: Limits = Limits()) -> Row:
                     row.message = "verification failed: " + "; ".join(problems)
                 phase, deadline = "bounded", time.monotonic() + limits.timeout
             elif kind == "bounded":
+                ok, problems = msg.pop("bounded_verified", None), msg.pop("problems", [])
                 _update(row, msg)
+                if ok is False:
+                    row.verified = False
+                    row.message = ("bounded synthesis' controller failed verification: "
+                                   + "; ".join(problems))
             elif kind == "failed":
                 if phase == "solving":
                     _update(row, msg)
@@ -229,6 +253,8 @@ def run_one(run: Run, limits: Limits = Limits()) -> Row:
                     row.message = f"after solving, {phase}: {msg['message']}"
                     if phase == "verifying":
                         row.verified = msg["status"]
+                    else:
+                        row.bounded_states = msg["status"]
                 break
     finally:
         receiver.close()
