@@ -60,6 +60,28 @@ def stay_and_rise() -> Game:
                 sys_liveness=(ast.conj(ast.neg(y), ast.neg(yp)), ast.conj(ast.neg(y), yp)))
 
 
+def detour() -> Game:
+    """Position p: hub H=0, spokes A=1, B=2, a detour D=3; bit z may change only on entering D.
+
+    H -> A or B; A, B -> H or D; D -> H.  Goals []<>(p=A), []<>(p=B); the input is always 0.
+    The fixpoint strategy alternates with a goal counter in 4 nodes (H, A, H, B).  A memoryless
+    controller must keep its memory in z, which only the detour can flip: H A D H' B D' (6 nodes).
+    """
+    p, pp = ast.IntVar("p"), ast.IntVar("p", True)
+    z, zp = ast.Var("z"), ast.Var("z", True)
+    at = lambda t, v: ast.Compare("=", t, ast.IntConst(v))
+
+    def to(src, *dsts):
+        return ast.implies(at(p, src), ast.disj(*(at(pp, d) for d in dsts)))
+
+    return Game((Variable("x", "env"),), (int_variable("p", "sys", 0, 3), Variable("z", "sys")),
+                env_init=(ast.neg(x),), env_safety=(ast.neg(xp),),
+                sys_init=(at(p, 0), ast.neg(z)),
+                sys_safety=(to(0, 1, 2), to(1, 0, 3), to(2, 0, 3), to(3, 0),
+                            ast.implies(ast.Xor(z, zp), at(pp, 3))),
+                sys_liveness=(at(p, 1), at(p, 2)))
+
+
 def _verified(bitgame, result) -> None:
     controller = result.strategy if result.realizable else result.counterstrategy
     assert controller is not None
@@ -119,6 +141,19 @@ def test_memory_is_saved_where_the_state_remembers():
     _verified(bitgame, result)
     assert result.stats["memory_states"] == 1
     assert result.stats["fixpoint_memory_states"] == 2
+
+
+@pytest.mark.parametrize("solver", ["pysat", "explicit"])
+def test_fewer_memory_states_can_mean_more_nodes(solver):
+    """The smallest controller by memory is not always the smallest by strategy nodes: the
+    fixpoint strategy has 2 memory states and 4 nodes, every 1-state controller at least 6."""
+    bitgame = bit_blast(detour())
+    reference = synthesize(bitgame, "explicit").strategy
+    assert (_memory_used(reference), len(reference)) == (2, 4)
+    result = bounded_synthesize(bitgame, solver=solver)
+    _verified(bitgame, result)
+    assert result.stats["memory_states"] == 1
+    assert result.stats["strategy_states"] == 6 and result.stats["strategy_states_minimal"]
 
 
 @pytest.mark.parametrize("lazy", [True, False])

@@ -58,7 +58,7 @@ from pysat.solvers import Solver
 
 from ..errors import SolverError
 from .graph import WinningGraph
-from .machine import Machine, bad_component, bad_components, run_graph
+from .machine import Machine, bad_components, run_graph
 
 log = logging.getLogger(__name__)
 
@@ -93,6 +93,18 @@ def dangerous_components(graph: WinningGraph) -> list[dict[int, int]]:
     return out
 
 
+def ranks_needed(dangerous: list[dict[int, int]], k: int) -> list[int]:
+    """Per system goal: how many rank values any run graph can need (``k`` times the largest
+    dangerous component)."""
+    out = []
+    for comp in dangerous:
+        sizes: dict[int, int] = {}
+        for c in comp.values():
+            sizes[c] = sizes.get(c, 0) + 1
+        out.append(k * max(sizes.values(), default=1))
+    return out
+
+
 @dataclass
 class MachineEncoding:
     """The clauses of "a controller with ``k`` memory states wins ``graph``" over one pool.
@@ -104,19 +116,22 @@ class MachineEncoding:
     k: int
     pool: IDPool = field(default_factory=IDPool)
     dangerous: list[dict[int, int]] | None = None
+    rank_values: int | None = None
 
     def __post_init__(self) -> None:
         if self.dangerous is None:
             self.dangerous = dangerous_components(self.graph)
-        self.width: list[int] = []
-        for comp in self.dangerous:
-            sizes: dict[int, int] = {}
-            for c in comp.values():
-                sizes[c] = sizes.get(c, 0) + 1
-            nodes = self.k * max(sizes.values(), default=1)
-            self.width.append(max(1, (nodes - 1).bit_length()))
+        self.needed = ranks_needed(self.dangerous, self.k)
+        self.width = [max(1, (n - 1).bit_length()) for n in self.needed]
+        self.ordered: set[tuple[int, int, int]] = set()
         self.ranked: set[tuple[int, ...]] = set()     # edges (j, m, s, a, r, m') done
         self.waiting: set[tuple[int, int, int]] = set()  # nodes (j, m, s) with their wait clause
+
+    @property
+    def complete(self) -> bool:
+        """Whether the ranks can take as many values as any run graph needs (see above): then
+        unsatisfiable means that no controller with ``k`` memory states exists."""
+        return self.rank_values is None or all(self.rank_values >= n for n in self.needed)
 
     # ------------------------------------------------------------------ variables
     def v(self, *key) -> int:
@@ -226,13 +241,34 @@ class MachineEncoding:
     def _rank(self, j: int, node: tuple[int, int], b: int) -> int:
         return self.v("rank", j, node[0], node[1], b)
 
+    def _at_least(self, j: int, node: tuple[int, int], t: int, clauses: list[list[int]]) -> int:
+        """Order encoding: the literal ``rank_j(node) >= t`` (``1 <= t < rank_values``)."""
+        if (j,) + node not in self.ordered:
+            self.ordered.add((j,) + node)
+            lits = [self.v("ord", j, node[0], node[1], u) for u in range(1, self.rank_values)]
+            clauses += [[-hi, lo] for lo, hi in zip(lits, lits[1:])]
+        return self.v("ord", j, node[0], node[1], t)
+
     def _less(self, j: int, a: tuple[int, int], b: tuple[int, int], w: int,
               clauses: list[list[int]]) -> int:
-        """A literal implying ``rank_j(a) < rank_j(b)`` (unsigned, bit 0 least significant).
+        """A literal implying ``rank_j(a) < rank_j(b)``; its clauses are appended to ``clauses``.
 
-        ``c_p`` implies ``a[p..0] < b[p..0]``: ``(!a_p | b_p) & (!a_p | c_{p-1}) & (b_p | c_{p-1})``
-        with ``c_{-1} = false``; its defining clauses are appended to ``clauses``.
+        Binary ranks (bit 0 least significant): ``c_p`` implies ``a[p..0] < b[p..0]``, that is
+        ``(!a_p | b_p) & (!a_p | c_{p-1}) & (b_p | c_{p-1})`` with ``c_{-1} = false``.  Order
+        encoding with ``B`` values: ``b >= 1`` and ``a >= t -> b >= t + 1`` and ``a < B - 1``.
         """
+        if self.rank_values is not None:
+            lt = self.v("lt", j, a, b)
+            top = self.rank_values
+            if top == 1:
+                clauses.append([-lt])
+                return lt
+            clauses.append([-lt, self._at_least(j, b, 1, clauses)])
+            for t in range(1, top - 1):
+                clauses.append([-lt, -self._at_least(j, a, t, clauses),
+                                self._at_least(j, b, t + 1, clauses)])
+            clauses.append([-lt, -self._at_least(j, a, top - 1, clauses)])
+            return lt
         chain = [self.v("lt", j, a, b, p) for p in range(w)]
         for p in range(w):
             c, x, y = chain[p], self._rank(j, a, p), self._rank(j, b, p)
@@ -246,9 +282,13 @@ class MachineEncoding:
     def _stay(self, j: int, a: tuple[int, int], b: tuple[int, int], stay: int, env_met: int,
               w: int) -> list[list[int]]:
         """``stay -> rank_j(a) = rank_j(b) & wait_j(a) = wait_j(b) & no waited goal is met``."""
-        clauses = []
-        for p in range(w):
-            x, y = self._rank(j, a, p), self._rank(j, b, p)
+        clauses: list[list[int]] = []
+        if self.rank_values is None:
+            pairs = [(self._rank(j, a, p), self._rank(j, b, p)) for p in range(w)]
+        else:
+            pairs = [(self._at_least(j, a, t, clauses), self._at_least(j, b, t, clauses))
+                     for t in range(1, self.rank_values)]
+        for x, y in pairs:
             clauses += [[-stay, -x, y], [-stay, x, -y]]
         for i in range(self.graph.n_env):
             x, y = self.v("wait", j, a[0], a[1], i), self.v("wait", j, b[0], b[1], i)
@@ -259,25 +299,30 @@ class MachineEncoding:
 
     # ------------------------------------------------------------------ models
     def decode(self, model: list[int]) -> Machine:
-        """The machine a model describes (on the nodes its ``reach`` literals mark)."""
-        true = {l for l in model if l > 0}
+        """The machine a model describes, on the part of it reachable from its initial choice."""
+
+        def true(lit: int) -> bool:
+            return lit <= len(model) and model[lit - 1] > 0
+
         g, k = self.graph, self.k
         initial = []
         for gi, group in enumerate(g.groups):
-            c = next(c for c in range(len(group)) if self.v("init", gi, c) in true)
-            m = next(m for m in range(k) if self.v("imem", gi, m) in true)
+            c = next(c for c in range(len(group)) if true(self.v("init", gi, c)))
+            m = next(m for m in range(k) if true(self.v("imem", gi, m)))
             initial.append((group[c], m))
-        delta = {}
-        for s, moves in enumerate(g.moves):
-            for m in range(k):
-                if self.reach(m, s) not in true:
-                    continue
-                for a, move in enumerate(moves):
-                    outs = [self.out(m, s, a, r) for r in range(len(move.successors))]
-                    r = 0 if outs[0] is None else next(r for r, l in enumerate(outs) if l in true)
-                    m2 = 0 if k == 1 else next(m2 for m2 in range(k)
-                                               if self.mem(m, s, a, m2) in true)
-                    delta[(m, s, a)] = (m2, r)
+        delta: dict[tuple[int, int, int], tuple[int, int]] = {}
+        seen = set((m, s) for s, m in initial)
+        queue = list(seen)
+        while queue:
+            m, s = queue.pop()
+            for a, move in enumerate(g.moves[s]):
+                outs = [self.out(m, s, a, r) for r in range(len(move.successors))]
+                r = 0 if outs[0] is None else next(r for r, l in enumerate(outs) if true(l))
+                m2 = 0 if k == 1 else next(m2 for m2 in range(k) if true(self.mem(m, s, a, m2)))
+                delta[(m, s, a)] = (m2, r)
+                if (m2, move.successors[r]) not in seen:
+                    seen.add((m2, move.successors[r]))
+                    queue.append((m2, move.successors[r]))
         return Machine(k, tuple(initial), delta)
 
 
@@ -317,10 +362,12 @@ class SatSearch:
     lazy: bool = True
     sat_solver: str = "cadical195"
     dangerous: list[dict[int, int]] | None = None
+    rank_values: int | None = None
     stats: dict = field(default_factory=lambda: {"sat_calls": 0, "ranking_rounds": 0})
 
     def __post_init__(self) -> None:
-        self.enc = MachineEncoding(self.graph, self.k, dangerous=self.dangerous)
+        self.enc = MachineEncoding(self.graph, self.k, dangerous=self.dangerous,
+                                   rank_values=self.rank_values)
         try:
             self.solver = Solver(name=self.sat_solver)
         except Exception as exc:  # pysat raises its own error types for unknown names
@@ -349,14 +396,14 @@ class SatSearch:
                 return None
             machine = self.enc.decode(self.solver.get_model())
             _, edges = run_graph(self.graph, machine)
-            bad = bad_component(self.graph, edges)
-            if bad is None:
+            bad = list(bad_components(self.graph, edges))
+            if not bad:
                 return machine
             if not self.lazy:
                 raise SolverError("internal: a model of the full ranking encoding has a bad cycle")
             self.stats["ranking_rounds"] += 1
             added = []
-            for j, nodes in bad_components(self.graph, edges):
+            for j, nodes in bad:
                 for m, s in nodes:
                     for a, move in enumerate(self.graph.moves[s]):
                         m2, r = machine.delta[(m, s, a)]
@@ -368,19 +415,24 @@ class SatSearch:
                 raise SolverError("internal: a bad cycle survived its ranking constraints")
             self._add(added)
 
-    def smallest(self, machine: Machine, deadline: float | None
-                 ) -> tuple[Machine, bool]:
-        """Shrink the run graph of ``machine`` (its number of reachable nodes) as far as the
-        deadline allows; ``(best machine, proven minimal)``."""
+    def smallest(self, machine: Machine, deadline: float | None) -> tuple[Machine, bool]:
+        """Shrink the run graph of ``machine`` (its number of reachable nodes).
+
+        Returns the smallest machine found and whether this encoding has none smaller (false
+        when the deadline passed first).  An incomplete encoding (:attr:`MachineEncoding.complete`)
+        proves minimality only among the machines its ranks can certify.
+        """
         nodes = len(run_graph(self.graph, machine)[0])
         lits = self.enc.reach_literals()
-        self.totalizer = tot = ITotalizer(lits=lits, ubound=nodes, top_id=self.enc.pool.top)
-        self.enc.pool.occupy(self.enc.pool.top + 1, tot.top_id)
-        self._add(tot.cnf.clauses)
+        if self.totalizer is None:
+            self.totalizer = ITotalizer(lits=lits, ubound=nodes, top_id=self.enc.pool.top)
+            self.enc.pool.occupy(self.enc.pool.top + 1, self.totalizer.top_id)
+            self._add(self.totalizer.cnf.clauses)
+        tot = self.totalizer
         best = machine
         try:
             while nodes > 0:
-                found = self.find([-tot.rhs[nodes - 1]], deadline)
+                found = self.find([-tot.rhs[min(nodes, len(tot.rhs)) - 1]], deadline)
                 if found is None:
                     return best, True
                 best = found
@@ -388,3 +440,19 @@ class SatSearch:
             return best, True
         except Timeout:
             return best, False
+
+
+def rank_schedule(needed: list[int]) -> list[int | None]:
+    """The rank encodings to try in turn: order-encoded ranks with few values first (they
+    propagate far better than binary comparators), then complete binary ranks.
+
+    Order encoding with as many values as needed is complete already.
+    """
+    need = max(needed, default=1)
+    if need <= FEW_RANKS:
+        return [need]
+    return [FEW_RANKS, None]
+
+
+#: The number of rank values tried first (order encoding).
+FEW_RANKS = 8

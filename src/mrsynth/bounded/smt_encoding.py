@@ -28,7 +28,8 @@ the explicit encoding, symbolically); otherwise it is ``true``, which is still e
 controller never leaves ``Z``.  Ranks are bit-vectors of ``n_bits + ceil(log2 k)`` bits, enough
 for one value per node of any run graph, so the encoding is complete.  z3 decides it with
 model-based quantifier instantiation; the quantified variables are Booleans, so the problem is
-finite and the answer is exact unless z3 gives up (``unknown``), which is reported.
+finite and the answer is exact unless z3 gives up (``unknown``), which is reported.  The query
+goes to z3's solver for the logic ``UFBV``.
 """
 
 from __future__ import annotations
@@ -281,7 +282,9 @@ def solve_smt(encoding: SmtEncoding, deadline: float | None, stats: dict) -> Any
     SolverError
         When z3 answers ``unknown`` for another reason.
     """
-    solver = z3.Solver(ctx=encoding.ctx)
+    # z3's UFBV logic (quantified uninterpreted functions over bit-vectors) is ten times faster
+    # than the default solver on Example 2
+    solver = z3.SolverFor("UFBV", ctx=encoding.ctx)
     if deadline is not None:
         remaining = deadline - time.perf_counter()
         if remaining <= 0:

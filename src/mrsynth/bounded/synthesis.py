@@ -17,7 +17,8 @@ from ..solvers.synthesis import SynthesisResult, is_realizable
 from ..spec.bits import BitGame
 from .graph import initial_groups, winning_graph
 from .machine import Machine, fixpoint_machine_size, to_strategy
-from .sat_encoding import SatSearch, Timeout, dangerous_components
+from .sat_encoding import (SatSearch, Timeout, dangerous_components, rank_schedule,
+                           ranks_needed)
 from .search import ExhaustiveSearch
 
 log = logging.getLogger(__name__)
@@ -153,60 +154,105 @@ def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: i
                  graph_transitions=graph.n_transitions)
     if not graph.groups:
         return _vacuous(bitgame, result, stats, meta)
-    dangerous = dangerous_components(graph) if solver == "pysat" else None
-    found: Machine | None = None
-    search = None
-    for k in range(1, limit + 1):
-        t0 = time.perf_counter()
-        try:
-            if solver == "pysat":
-                search = SatSearch(graph, k, lazy=lazy, sat_solver=sat_solver,
-                                   dangerous=dangerous)
-                found = search.find([], deadline)
-                calls = search.stats["sat_calls"]
-            else:
-                search = ExhaustiveSearch(graph, k)
-                found, _ = search.run(deadline=deadline)
-                calls = search.stats["search_steps"]
-        except Timeout:
-            stats["k_tried"].append({"k": k, "satisfiable": None,
-                                     "seconds": round(time.perf_counter() - t0, 6)})
-            return _timed_out(result, stats, k)
-        stats["sat_calls"] += calls
-        entry = {"k": k, "satisfiable": found is not None,
-                 "seconds": round(time.perf_counter() - t0, 6)}
-        if solver == "pysat":
-            entry.update(clauses=search.stats.get("clauses", 0),
-                         variables=search.enc.pool.top,
-                         ranking_rounds=search.stats["ranking_rounds"])
-        stats["k_tried"].append(entry)
-        if found is not None:
-            break
-        if solver == "pysat":
-            search.close()
-    if found is None:
-        return _exhausted(result, stats, limit, upper, max_states)
-    minimal = not minimize_strategy
-    if minimize_strategy:
-        t0 = time.perf_counter()
-        if solver == "pysat":
-            before = search.stats["sat_calls"]
-            found, minimal = search.smallest(found, deadline)
-            stats["sat_calls"] += search.stats["sat_calls"] - before
-        else:
-            mini = ExhaustiveSearch(graph, found.memory_states)
-            try:
-                found, minimal = mini.run(minimize_nodes=True, deadline=deadline)
-            except (Timeout, GameTooLargeError):
-                minimal = False
-            stats["sat_calls"] += mini.stats["search_steps"]
-        stats["minimize_seconds"] = round(time.perf_counter() - t0, 6)
     if solver == "pysat":
-        search.close()
+        found, minimal = _run_pysat(graph, limit, minimize_strategy, lazy, sat_solver, deadline,
+                                    stats)
+    else:
+        found, minimal = _run_exhaustive(graph, limit, minimize_strategy, deadline, stats)
+    if found is None:
+        if stats.get("timed_out"):
+            return result(True)
+        return _exhausted(result, stats, limit, upper, max_states)
     strategy = to_strategy(bitgame, graph, found, meta=meta)
     stats.update(memory_states=found.memory_states, strategy_states=len(strategy),
                  strategy_states_minimal=bool(minimize_strategy and minimal))
     return result(True, strategy=strategy)
+
+
+def _run_pysat(graph, limit, minimize, lazy, sat_solver, deadline, stats
+               ) -> tuple[Machine | None, bool]:
+    """The smallest k, then (optionally) the fewest nodes, on the SAT encoding."""
+    dangerous = dangerous_components(graph)
+
+    def attempt(k, values, entry):
+        search = SatSearch(graph, k, lazy=lazy, sat_solver=sat_solver, dangerous=dangerous,
+                           rank_values=values)
+        entry.setdefault("attempts", []).append(search.stats)
+        search.stats["rank_values"] = values if values is not None else "binary"
+        return search
+
+    for k in range(1, limit + 1):
+        t0 = time.perf_counter()
+        entry: dict[str, Any] = {"k": k, "satisfiable": None}
+        stats["k_tried"].append(entry)
+        schedule = rank_schedule(ranks_needed(dangerous, k))
+        found = search = None
+        try:
+            for n, values in enumerate(schedule):
+                search = attempt(k, values, entry)
+                found = search.find([], deadline)
+                if found is not None or search.enc.complete:
+                    break
+                search.close()
+        except Timeout:
+            stats.update(timed_out=True, memory_lower_bound=k)
+            return None, False
+        finally:
+            entry["seconds"] = round(time.perf_counter() - t0, 6)
+            stats["sat_calls"] = sum(a["sat_calls"] for e in stats["k_tried"]
+                                     for a in e.get("attempts", []))
+        entry["satisfiable"] = found is not None
+        if found is None:
+            search.close()
+            continue
+        minimal = False
+        if minimize:
+            t0 = time.perf_counter()
+            for values in schedule[n:]:
+                if values != schedule[n]:
+                    search.close()
+                    search = attempt(k, values, entry)
+                found, done = search.smallest(found, deadline)
+                if not done or search.enc.complete:
+                    minimal = done
+                    break
+            stats["minimize_seconds"] = round(time.perf_counter() - t0, 6)
+            stats["sat_calls"] = sum(a["sat_calls"] for e in stats["k_tried"]
+                                     for a in e.get("attempts", []))
+        search.close()
+        return found, minimal
+    return None, False
+
+
+def _run_exhaustive(graph, limit, minimize, deadline, stats) -> tuple[Machine | None, bool]:
+    """The smallest k, then (optionally) the fewest nodes, by exhaustive search."""
+    for k in range(1, limit + 1):
+        t0 = time.perf_counter()
+        search = ExhaustiveSearch(graph, k)
+        try:
+            found, _ = search.run(deadline=deadline)
+        except Timeout:
+            stats["k_tried"].append({"k": k, "satisfiable": None,
+                                     "seconds": round(time.perf_counter() - t0, 6)})
+            stats.update(timed_out=True, memory_lower_bound=k)
+            return None, False
+        finally:
+            stats["sat_calls"] += search.stats["search_steps"]
+        stats["k_tried"].append({"k": k, "satisfiable": found is not None,
+                                 "seconds": round(time.perf_counter() - t0, 6)})
+        if found is None:
+            continue
+        if not minimize:
+            return found, False
+        mini = ExhaustiveSearch(graph, k)
+        try:
+            found, minimal = mini.run(minimize_nodes=True, deadline=deadline)
+        except (Timeout, GameTooLargeError):
+            minimal = False
+        finally:
+            stats["sat_calls"] += mini.stats["search_steps"]
+        return found, minimal
+    return None, False
 
 
 def _run_z3(bitgame, backend, fp, fp_name, limit, upper, max_states, deadline, stats, result,
