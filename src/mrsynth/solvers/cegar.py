@@ -64,9 +64,9 @@ class CegarBackend(Backend):
         self.counts = {"cpre_calls": 0, "sat_calls": 0, "losing_cubes": 0, "answered_cubes": 0,
                        "literals_dropped": 0}
         self._frames: dict[str, ast.Formula] = {}
-        self._onehot_bits = frozenset(
+        self._frame_bits = frozenset(
             b for lay in bitgame.layouts
-            if lay.encoding == "onehot" and not lay.variable.is_bool for b in lay.bits)
+            if lay.encoding == "binary" and not lay.variable.is_bool for b in lay.bits)
         self._losing_pool: dict[ast.Formula, list] = {}
         self.rho_e = ast.conj(*self.game.env_safety)
         self.rho_s = ast.conj(*self.game.sys_safety)
@@ -253,13 +253,14 @@ class CegarBackend(Backend):
         A bit that keeps its value is described by the frame literal ``b' <-> b`` rather than by
         its constant, so that a cube learned from the move stays valid whatever the bit's value
         (the cube of "robot 2 stays where it is" covers every place of robot 2); a bit that
-        changes is described by its new value.  One-hot bits are always described by their value:
-        there the frame literals make the cores worse (measured: four times the cubes on the
-        paper's Example 2).
+        changes is described by its new value.  Only the bits of binary-encoded integers get frame
+        literals: on one-hot and plain Boolean bits they made the cores worse (measured: four times
+        the cubes on the paper's Example 2 with one-hot regions), on binary region bits better
+        (2 robots on a 3x3 grid: 4,000 -> 1,800 losing cubes).
         """
         out = []
         for name, v, now in zip(names, values, current):
-            if v == now and name not in self._onehot_bits:
+            if v == now and name in self._frame_bits:
                 out.append(self._indicator(role, self._frame(name)))
             else:
                 bit = self._bit(name, True)
