@@ -165,6 +165,8 @@ def _run_synth(args: argparse.Namespace) -> int:
     if controller is not None:
         record["strategy_states"] = len(controller)
         record["strategy_kind"] = controller.kind
+    if args.bounded:
+        record["memory_states"] = result.stats.get("memory_states")
     if args.json:
         print(json.dumps(record, sort_keys=True, default=str))
     else:
@@ -177,6 +179,12 @@ def _run_synth(args: argparse.Namespace) -> int:
         if controller is not None:
             check = {True: "verified", False: "VERIFICATION FAILED", None: "not verified"}[verified]
             print(f"{controller.kind}: {len(controller)} states, {check}")
+        if args.bounded and result.realizable:
+            if result.stats.get("memory_states") is not None and controller is not None:
+                print(f"smallest controller: {result.stats['memory_states']} memory states "
+                      f"(bounded synthesis)")
+            elif result.stats.get("bounded_exhausted"):
+                print(f"no controller with at most {args.max_states} memory states")
             if args.output:
                 print(f"written to {args.output}")
     if verified is False:
