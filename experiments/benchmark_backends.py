@@ -56,12 +56,15 @@ def main(argv=None) -> int:
     parser.add_argument("--max-robots", type=int, default=4)
     parser.add_argument("--max-side", type=int, default=5)
     parser.add_argument("--quick", action="store_true", help="a few small instances")
+    parser.add_argument("--match", default="", help="only instances whose name contains this")
     parser.add_argument("--out", type=Path, default=RESULTS, help="where to write the results")
     args = parser.parse_args(argv)
     limits = Limits(timeout=args.timeout, verify_timeout=args.timeout)
     rows = []
     given_up: set[tuple[str, int]] = set()
     for label, spec, motion, group in instances(args.quick, args.max_robots, args.max_side):
+        if args.match not in label:
+            continue
         row = {"instance": label}
         for backend in args.solvers:
             if group is not None and (backend, group) in given_up:
