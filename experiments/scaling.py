@@ -25,17 +25,19 @@ Run ``python experiments/scaling.py``; for a quick run, e.g.
 from __future__ import annotations
 
 import argparse
+import re
 import statistics
 import sys
 from collections import defaultdict
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Sequence
 
 import _common
 
 from mrsynth.compare import Limits, Spec, disagreements, run_one, to_csv, to_markdown
 from mrsynth.compare.families import patrol
-from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row
+from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row, from_csv
 from mrsynth.compare.specs import Run
 from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
@@ -204,7 +206,8 @@ def summarize(ps: Sequence[Pair], results: dict[tuple, Row], timeout: float) -> 
                    f"{_span(states)} times as many.")
     reach = _reach(results)
     if reach:
-        out.append(f"Largest instance finished within {timeout:g} s: " + "; ".join(reach) + ".")
+        out.append(f"Largest game finished within {timeout:g} s, in state bits: "
+                   + "; ".join(reach) + ".")
     answers = defaultdict(set)
     for r in results.values():
         if r.realizable is not None:
@@ -217,16 +220,17 @@ def summarize(ps: Sequence[Pair], results: dict[tuple, Row], timeout: float) -> 
 
 
 def _reach(results: dict[tuple, Row]) -> list[str]:
+    """Per back end and encoding, the finished game with the most state bits."""
     best: dict[tuple[str, str, str], tuple] = {}
     for (i, _, _, _), r in results.items():
-        if r.realizable is None:
+        if r.realizable is None or r.state_bits is None:
             continue
         key = (r.backend, r.encoding, r.region_encoding)
-        size = (i.robots, i.rows * i.cols)
+        size = (r.state_bits, i.robots, i.rows * i.cols)
         if key not in best or size > best[key][0]:
             best[key] = (size, i)
-    return [f"{b} {m} {reg}: {i.robots} robots on {i.grid}"
-            for (b, m, reg), (_, i) in sorted(best.items())]
+    return [f"{b} {m} {reg}: {size[0]} bits ({i.robots} robots on {i.grid})"
+            for (b, m, reg), (size, i) in sorted(best.items())]
 
 
 def plot(results: dict[tuple, Row], path, timeout: float) -> None:
@@ -299,22 +303,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
     p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--rerender", action="store_true",
+                   help="run nothing: rebuild scaling.md and scaling.png from the scaling.csv "
+                        "in the output folder (give the --timeout it ran with)")
     return p
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+def sweep(args: argparse.Namespace, solvers: Sequence[str]) -> dict[tuple, Row]:
+    """Run every cell of the sweep (skipping after failures); rows by (instance, motion, ...)."""
     from tqdm import tqdm
 
-    from mrsynth.compare import backends
-
-    solvers = []
-    for name in args.solvers:
-        reason = backends.unavailable_reason(name)
-        if reason:
-            print(f"{name}: {reason}, skipped")
-        else:
-            solvers.append(name)
     sensors = {"no": [False], "yes": [True], "both": [False, True]}[args.sensors]
     todo = instances(args.min_robots, args.max_robots, *args.max_grid, sensors)
     limits = Limits(timeout=args.timeout, verify_timeout=args.verify_timeout,
@@ -339,32 +337,77 @@ def main(argv: Sequence[str] | None = None) -> int:
                     blocked[line] = f"{row.status} on {inst.grid}"
             results[(inst, motion, regions, backend)] = row
             bar.update(1)
+    return results
+
+
+_LABEL = re.compile(r"^patrol-(\d+)r-(\d+)x(\d+)(-sensors)?$")
+
+
+def results_from_csv(path) -> dict[tuple, Row]:
+    """The rows of an earlier run's scaling.csv, keyed as :func:`sweep` keys them."""
+    out: dict[tuple, Row] = {}
+    for row in from_csv(Path(path).read_text()):
+        m = _LABEL.match(row.spec)
+        if not m:
+            continue
+        inst = Instance(int(m.group(1)), int(m.group(2)), int(m.group(3)), bool(m.group(4)))
+        out[(inst, row.encoding, row.region_encoding, row.backend)] = row
+    return out
+
+
+def write(results: dict[tuple, Row], out: Path, timeout: float, head: str) -> list[str]:
+    """scaling.md, .csv and .png from the rows; returns the sentences."""
     rows = list(results.values())
     ps = pairs(results)
-    out = _common.out_dir(args.out)
-    command = "python experiments/scaling.py" + (
-        " " + " ".join(argv if argv is not None else sys.argv[1:])).rstrip()
-    sentences = summarize(ps, results, args.timeout)
-    text = _common.header(
-        "What interleaved motion costs: patrol scaling (Section IV-B)", command,
-        [f"Patrol family, {args.min_robots}..{args.max_robots} robots, grids up to "
-         f"{args.max_grid[0]}x{args.max_grid[1]}, sensors: {args.sensors}; back ends "
-         f"{', '.join(solvers)}; time limit {args.timeout:g} s per run (a back end skips the "
-         f"larger grids once it ran out of time, memory or size), memory limit "
-         f"{args.memory_mb} MiB; seconds are the solver's own time"
-         + (" for the winning region only" if args.realizability_only else
-            " (winning region and controller)") + "; runs one at a time.", ""])
-    text += "## Cost of interleaving\n\n" + cost_table(ps) + "\n"
+    sentences = summarize(ps, results, timeout)
+    text = head + "## Cost of interleaving\n\n" + cost_table(ps) + "\n"
     text += "\n".join(f"- {s}" for s in sentences) + "\n\n"
     text += "![solve time against state bits](scaling.png)\n\n## Every run\n\n"
     text += to_markdown(rows)
     (out / "scaling.md").write_text(text)
     (out / "scaling.csv").write_text(to_csv(rows))
-    plot(results, out / "scaling.png", args.timeout)
+    plot(results, out / "scaling.png", timeout)
+    return sentences
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    from mrsynth.compare import backends
+
+    out = _common.out_dir(args.out)
+    if args.rerender:
+        results = results_from_csv(out / "scaling.csv")
+        old = (out / "scaling.md").read_text() if (out / "scaling.md").exists() else ""
+        head = old.split("## Cost of interleaving")[0] if old else ""
+        note = (f"Tables, sentences and plot re-rendered from scaling.csv by "
+                f"`python experiments/scaling.py --rerender` on {_common.machine()['date']}; "
+                f"the runs are those above.\n\n")
+        head = head.split("Tables, sentences and plot re-rendered")[0] + note
+    else:
+        solvers = []
+        for name in args.solvers:
+            reason = backends.unavailable_reason(name)
+            if reason:
+                print(f"{name}: {reason}, skipped")
+            else:
+                solvers.append(name)
+        results = sweep(args, solvers)
+        command = "python experiments/scaling.py" + (
+            " " + " ".join(argv if argv is not None else sys.argv[1:])).rstrip()
+        head = _common.header(
+            "What interleaved motion costs: patrol scaling (Section IV-B)", command,
+            [f"Patrol family, {args.min_robots}..{args.max_robots} robots, grids up to "
+             f"{args.max_grid[0]}x{args.max_grid[1]}, sensors: {args.sensors}; back ends "
+             f"{', '.join(solvers)}; time limit {args.timeout:g} s per run (a back end skips "
+             f"the larger grids once it ran out of time, memory or size), memory limit "
+             f"{args.memory_mb} MiB; seconds are the solver's own time"
+             + (" for the winning region only" if args.realizability_only else
+                " (winning region and controller)") + "; runs one at a time.", ""])
+    sentences = write(results, out, args.timeout, head)
     print("\n".join(sentences))
     print(f"written: {out / 'scaling.md'}, {out / 'scaling.csv'}, {out / 'scaling.png'}")
     status = 0
-    for d in disagreements(rows):
+    for d in disagreements(list(results.values())):
         print(str(d), file=sys.stderr)
         status = 3
     return status

@@ -104,6 +104,7 @@ def test_tables_markdown_csv_json():
     assert parsed[1]["seconds"] == ""
     back = [Row.from_dict(d) for d in json.loads(to_json(rows))]
     assert back == rows
+    assert rows_mod.from_csv(to_csv(rows)) == rows
     with pytest.raises(MrsynthError):
         rows_mod.render(rows, "html")
 

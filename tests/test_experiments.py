@@ -139,3 +139,17 @@ def test_scripts_have_main_and_help(name, capsys):
         mod.main(["--help"])
     assert exc.value.code == 0
     assert "usage:" in capsys.readouterr().out
+
+
+def test_scaling_rerender_from_csv(tmp_path):
+    mod = _script("scaling")
+    assert mod.main(["--max-robots", "2", "--max-grid", "2x2", "--solvers", "explicit",
+                     "--region-encodings", "binary", "--encodings", "one-at-a-time",
+                     "--out", str(tmp_path), "--no-progress"]) == 0
+    before = (tmp_path / "scaling.md").read_text()
+    assert mod.main(["--rerender", "--out", str(tmp_path)]) == 0
+    after = (tmp_path / "scaling.md").read_text()
+    assert "re-rendered from scaling.csv" in after
+    assert before.split("## Cost")[0] in after and after.count("## Every run") == 1
+    assert mod.main(["--rerender", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "scaling.md").read_text().count("re-rendered") == 1

@@ -229,6 +229,29 @@ def to_csv(rows: Sequence[Row]) -> str:
     return buf.getvalue()
 
 
+def _parse_cell(name: str, text: str):
+    if text == "":
+        return {"stats": {}, "message": ""}.get(name)
+    if name in ("seconds", "verify_seconds"):
+        return float(text)
+    if name in ("strategy_states", "state_bits", "input_bits", "output_bits", "bounded_memory"):
+        return int(text)
+    if name == "bounded_states":
+        return int(text) if text.isdigit() else text
+    if name == "verified":
+        return {"True": True, "False": False}.get(text, text)
+    if name == "stats":
+        return json.loads(text)
+    return text
+
+
+def from_csv(text: str) -> list[Row]:
+    """Rows back from :func:`to_csv`'s text."""
+    names = {f.name for f in fields(Row)}
+    return [Row(**{k: _parse_cell(k, v) for k, v in record.items() if k in names})
+            for record in csv.DictReader(io.StringIO(text))]
+
+
 def to_json(rows: Sequence[Row]) -> str:
     """A JSON list of row objects."""
     return json.dumps([r.to_dict() for r in rows], indent=1, sort_keys=True, default=str) + "\n"
