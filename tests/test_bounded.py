@@ -194,6 +194,15 @@ def test_example2_interleaved_z3():
     assert result.stats["memory_states"] == 1
 
 
+@pytest.mark.parametrize("make", [hub, stay_and_rise, hand_solved.chase_environment_integer])
+def test_z3_pruned_by_the_winning_region(make):
+    bitgame = bit_blast(make())
+    result = bounded_synthesize(bitgame, solver="z3", prune=True)
+    _verified(bitgame, result)
+    assert result.stats["pruned_by_winning_region"] is True
+    assert result.stats["memory_states"] == bounded_synthesize(bitgame).stats["memory_states"]
+
+
 def test_example2_one_at_a_time_is_unrealizable():
     bitgame = load_bitgame(EXAMPLES / "example2.yaml", LoadOptions(motion="one-at-a-time"))
     result = bounded_synthesize(bitgame)
@@ -278,6 +287,18 @@ def test_one_memory_state_is_not_enough(make):
     assert ExhaustiveSearch(graph, 1).run()[0] is None
     assert SatSearch(graph, 2).find([], None) is not None
     assert ExhaustiveSearch(graph, 2).run()[0] is not None
+
+
+def test_few_rank_values_are_flagged_incomplete():
+    """With one rank value nothing can make progress: unsatisfiable, but not a proof."""
+    graph = _graph(bit_blast(hub()))
+    few = SatSearch(graph, 2, rank_values=1)
+    assert not few.enc.complete
+    assert few.find([], None) is None
+    for values in (None, 64):
+        search = SatSearch(graph, 2, rank_values=values)
+        assert search.enc.complete
+        assert search.find([], None) is not None
 
 
 def test_brute_force_agrees_on_a_one_bit_game():
@@ -386,7 +407,8 @@ def test_vacuous_game_needs_no_memory():
 
 
 @pytest.mark.parametrize("kwargs", [{"solver": "bdd"}, {"max_states": 0}, {"max_states": 1.5},
-                                    {"timeout": -1}, {"sat_solver": "nonesuch"}])
+                                    {"timeout": -1}, {"sat_solver": "nonesuch"},
+                                    {"solver": "z3", "prune": True, "fixpoint_solver": "pysat"}])
 def test_bad_arguments(kwargs):
     with pytest.raises(SolverError):
         bounded_synthesize(bit_blast(hub()), **kwargs)

@@ -69,13 +69,17 @@ The encodings
 ``pysat`` (:mod:`~mrsynth.bounded.sat_encoding`)
     Explicit over the winning part of the game reachable from the initial states
     (:mod:`~mrsynth.bounded.graph`): one Boolean per choice of reply and next memory per
-    ``(m, s, x')``, binary ranks with comparator chains, pysat's cardinality encodings.  Two
-    refinements that keep it exact: rankings only inside the strongly connected components (of
-    the game graph without ``J^s_j``) that meet every environment goal, the only place a bad
-    cycle can be, with rank widths fitted to the largest of them; and, by default, rankings added
-    lazily, only where a candidate controller's run graph has a bad cycle.  After the smallest
-    ``k`` the number of reachable nodes is minimised too (an incremental totalizer over the
-    ``reach`` variables).
+    ``(m, s, x')``, pysat's cardinality encodings.  Refinements that keep it exact: rankings only
+    inside the strongly connected components (of the game graph without ``J^s_j``) that meet
+    every environment goal, the only place a bad cycle can be, with as many rank values as ``k``
+    times the largest of them; rankings added lazily, on the edges of the bad cycles of candidate
+    controllers; and ranks tried first in the order encoding with 8 values (which CDCL solvers
+    propagate far better than binary comparators: Example 1 one robot at a time is solved in
+    minutes instead of not in a quarter of an hour), and only when that is unsatisfiable in the
+    complete binary encoding.  A controller found with few rank values is as good as any (it is
+    checked on its run graph); only "unsatisfiable" needs the complete ranks.  After the
+    smallest ``k`` the number of reachable nodes is minimised too (an incremental totalizer over
+    the ``reach`` variables), and proved minimal with the complete ranks.
 ``z3`` (:mod:`~mrsynth.bounded.smt_encoding`)
     Input-symbolic: the controller's output and memory functions, ``reach``, ranks and waiting
     sets are uninterpreted functions over the state and input bits, constrained by one

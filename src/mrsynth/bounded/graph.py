@@ -16,6 +16,7 @@ semantics every state satisfying both initial conditions is a group of its own.
 from __future__ import annotations
 
 import logging
+import time
 from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,6 +27,7 @@ from ..errors import GameTooLargeError, SolverError
 from ..solvers.base import Backend, State
 from ..solvers.explicit_backend import evaluate_array
 from ..spec.game import InitSemantics
+from .timeout import Timeout
 
 log = logging.getLogger(__name__)
 
@@ -105,7 +107,8 @@ def initial_groups(backend: Backend, z: Any) -> list[tuple[State, ...]] | None:
 
 
 def winning_graph(backend: Backend, z: Any, *, max_states: int = 50_000,
-                  max_transitions: int = 1_000_000) -> WinningGraph:
+                  max_transitions: int = 1_000_000,
+                  deadline: float | None = None) -> WinningGraph:
     """List the winning part of ``backend``'s game reachable from the initial states.
 
     Parameters
@@ -117,6 +120,9 @@ def winning_graph(backend: Backend, z: Any, *, max_states: int = 50_000,
         The system's winning region, a set of ``backend``.
     max_states, max_transitions
         Size limits.
+    deadline
+        A :func:`time.perf_counter` time after which to give up
+        (:class:`~mrsynth.bounded.sat_encoding.Timeout`).
 
     Raises
     ------
@@ -151,8 +157,10 @@ def winning_graph(backend: Backend, z: Any, *, max_states: int = 50_000,
     raw: list[list[tuple[tuple[int, ...], list[int]]]] = []
     n_trans = 0
     while queue:
-        k = queue.popleft()
+        k = queue.popleft()            # states are numbered in the order they are queued
         s = states[k]
+        if deadline is not None and time.perf_counter() > deadline:
+            raise Timeout
         out = []
         for x in backend.env_moves(s):
             x = tuple(x)
@@ -170,11 +178,7 @@ def winning_graph(backend: Backend, z: Any, *, max_states: int = 50_000,
                     f"the winning part of the game has more than {max_transitions} transitions; "
                     "use the z3 encoding of bounded synthesis")
             out.append((x, succ))
-        while len(raw) <= k:
-            raw.append([])
-        raw[k] = out
-    while len(raw) < len(states):
-        raw.append([])
+        raw.append(out)
     sys_goals, env_goals = game.sys_goals, game.env_goals
     src = np.array([k for k, moves in enumerate(raw) for _, succ in moves for _ in succ],
                    dtype=np.int64)

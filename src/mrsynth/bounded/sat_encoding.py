@@ -59,12 +59,9 @@ from pysat.solvers import Solver
 from ..errors import SolverError
 from .graph import WinningGraph
 from .machine import Machine, bad_components, run_graph
+from .timeout import Timeout
 
 log = logging.getLogger(__name__)
-
-
-class Timeout(Exception):
-    """The deadline passed during a solver call (internal to :mod:`mrsynth.bounded`)."""
 
 
 def dangerous_components(graph: WinningGraph) -> list[dict[int, int]]:
@@ -355,6 +352,12 @@ class SatSearch:
         Add rankings on demand (see the module docstring) rather than all up front.
     sat_solver
         A python-sat solver name (one with conflict budgets, for timeouts).
+    dangerous
+        :func:`dangerous_components` of the graph, when already computed.
+    rank_values
+        ``None`` for binary ranks as wide as :func:`ranks_needed` asks (complete); a number for
+        ranks in the order encoding with that many values (complete only when it is at least
+        what :func:`ranks_needed` asks).
     """
 
     graph: WinningGraph

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from ..errors import GameTooLargeError
 from .graph import WinningGraph
 from .machine import Edge, Machine, Node, bad_component
-from .sat_encoding import Timeout
+from .timeout import Timeout
 
 #: The explicit search is for tiny games: it refuses more decisions than this per machine.
 MAX_DECISIONS = 600

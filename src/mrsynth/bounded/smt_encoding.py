@@ -23,9 +23,11 @@ and the initial condition (``FORALL_EXISTS``: functions ``iout_b(x)``, ``imem(x)
 
     forall x.  theta_e(x) -> theta_s(x, iout(x)) & Z(x, iout(x)) & reach(imem(x), x, iout(x))
 
-``Z`` is the winning region as a z3 term when the fixpoint ran on the z3 back end (the pruning of
-the explicit encoding, symbolically); otherwise it is ``true``, which is still exact: a winning
-controller never leaves ``Z``.  Ranks are bit-vectors of ``n_bits + ceil(log2 k)`` bits, enough
+``Z`` is the winning region as a z3 term when pruning is asked for (from the z3 back end: the
+pruning of the explicit encoding, symbolically); otherwise it is ``true``, which is still exact:
+a winning controller never leaves ``Z``.  Pruning is off by default: the winning region is a big
+term (the cubes its fixpoint learned) that z3 has to instantiate with every successor, and on
+the paper's examples it makes the query far slower.  Ranks are bit-vectors of ``n_bits + ceil(log2 k)`` bits, enough
 for one value per node of any run graph, so the encoding is complete.  z3 decides it with
 model-based quantifier instantiation; the quantified variables are Booleans, so the problem is
 finite and the answer is exact unless z3 gives up (``unknown``), which is reported.  The query
@@ -47,7 +49,7 @@ from ..spec import ast
 from ..spec.bits import BitGame
 from ..spec.game import InitSemantics
 from ..strategy import Strategy, StrategyNode
-from .sat_encoding import Timeout
+from .timeout import Timeout
 
 log = logging.getLogger(__name__)
 

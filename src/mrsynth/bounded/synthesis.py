@@ -17,8 +17,8 @@ from ..solvers.synthesis import SynthesisResult, is_realizable
 from ..spec.bits import BitGame
 from .graph import initial_groups, winning_graph
 from .machine import Machine, fixpoint_machine_size, to_strategy
-from .sat_encoding import (SatSearch, Timeout, dangerous_components, rank_schedule,
-                           ranks_needed)
+from .sat_encoding import SatSearch, dangerous_components, rank_schedule, ranks_needed
+from .timeout import Timeout
 from .search import ExhaustiveSearch
 
 log = logging.getLogger(__name__)
@@ -39,21 +39,25 @@ def _check_arguments(solver, max_states, timeout) -> None:
         raise SolverError(f"timeout must be a positive number of seconds or None, not {timeout!r}")
 
 
-def _fixpoint_backend(bitgame: BitGame, solver: str, fixpoint_solver: str | None):
-    name = fixpoint_solver or ("z3" if solver == "z3" else "explicit")
-    try:
-        return name, get_backend(name)(bitgame)
-    except GameTooLargeError:
-        if fixpoint_solver is not None:
-            raise
-        log.info("game too large for the explicit back end; computing Z with pysat")
-        return "pysat", get_backend("pysat")(bitgame)
+def _fixpoint_backend(bitgame: BitGame, solver: str, fixpoint_solver: str | None, prune: bool):
+    if fixpoint_solver is None:
+        # the explicit encodings list the game with the explicit back end's fast queries; the z3
+        # encoding prunes with the z3 back end's winning region, or needs only the answer
+        fixpoint_solver = {"z3": "z3" if prune else "pysat"}.get(solver, "explicit")
+        try:
+            return fixpoint_solver, get_backend(fixpoint_solver)(bitgame)
+        except GameTooLargeError:
+            log.info("game too large for the explicit back end; computing Z with pysat")
+            return "pysat", get_backend("pysat")(bitgame)
+    if solver == "z3" and prune and fixpoint_solver != "z3":
+        raise SolverError("pruning the z3 encoding needs the winning region from the z3 back end")
+    return fixpoint_solver, get_backend(fixpoint_solver)(bitgame)
 
 
 def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: int | None = None,
                        timeout: float | None = None, fixpoint_solver: str | None = None,
                        minimize_strategy: bool = True, lazy: bool = True,
-                       sat_solver: str = "cadical195") -> SynthesisResult:
+                       sat_solver: str = "cadical195", prune: bool = False) -> SynthesisResult:
     """Find a controller with the fewest memory states by bounded synthesis.
 
     For ``k = 1, 2, ...`` the question "is there a controller with ``k`` memory states" is put
@@ -79,8 +83,8 @@ def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: i
         after it are interrupted).
     fixpoint_solver
         The back end computing the winning region (default: ``explicit``, falling back to
-        ``pysat`` for games too large, for the pysat and explicit encodings; ``z3`` for the z3
-        encoding, whose winning region then prunes the SMT query symbolically).
+        ``pysat`` for games too large, for the pysat and explicit encodings; for the z3
+        encoding ``pysat``, or ``z3`` with ``prune``).
     minimize_strategy
         For the pysat and explicit encodings: once ``k`` is found, also minimise the number of
         reachable ``(state, memory)`` nodes among the ``k``-state controllers.
@@ -89,6 +93,11 @@ def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: i
         :mod:`~mrsynth.bounded.sat_encoding`).
     sat_solver
         The python-sat solver (default CaDiCaL 1.9.5; any with conflict budgets).
+    prune
+        z3 encoding: restrict the quantified constraints to the winning region, as a z3 term
+        from the z3 back end.  Off by default: on the paper's examples the pruned query is far
+        slower (Example 1 one robot at a time: no answer in 20 minutes, against 0.2 s unpruned),
+        and a winning controller stays in the winning region anyway.
 
     Returns
     -------
@@ -124,7 +133,7 @@ def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: i
     deadline = None if timeout is None else start + timeout
     name = f"bounded-{solver}"
     stats: dict[str, Any] = {"encoding": solver, "k_tried": [], "sat_calls": 0}
-    fp_name, backend = _fixpoint_backend(bitgame, solver, fixpoint_solver)
+    fp_name, backend = _fixpoint_backend(bitgame, solver, fixpoint_solver, prune)
     fp = winning_region(backend)
     stats["fixpoint_solver"] = fp_name
     stats["fixpoint_seconds"] = round(time.perf_counter() - start, 6)
@@ -147,9 +156,13 @@ def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: i
     if solver == "z3":
         if initial_groups(backend, fp.z) == []:
             return _vacuous(bitgame, result, stats, meta)
-        return _run_z3(bitgame, backend, fp, fp_name, limit, upper, max_states, deadline, stats,
+        return _run_z3(bitgame, backend, fp, prune, limit, upper, max_states, deadline, stats,
                        result, meta)
-    graph = winning_graph(backend, fp.z)
+    try:
+        graph = winning_graph(backend, fp.z, deadline=deadline)
+    except Timeout:
+        stats.update(timed_out=True, memory_lower_bound=1)
+        return result(True)
     stats.update(graph_states=len(graph.states), graph_moves=graph.n_moves,
                  graph_transitions=graph.n_transitions)
     if not graph.groups:
@@ -255,12 +268,12 @@ def _run_exhaustive(graph, limit, minimize, deadline, stats) -> tuple[Machine | 
     return None, False
 
 
-def _run_z3(bitgame, backend, fp, fp_name, limit, upper, max_states, deadline, stats, result,
+def _run_z3(bitgame, backend, fp, prune, limit, upper, max_states, deadline, stats, result,
             meta) -> SynthesisResult:
     from .smt_encoding import SmtEncoding, solve_smt
 
-    prune = {"z": fp.z, "ctx": backend.ctx, "cur": backend.cur} if fp_name == "z3" else {}
-    stats["pruned_by_winning_region"] = bool(prune)
+    stats["pruned_by_winning_region"] = prune
+    prune = {"z": fp.z, "ctx": backend.ctx, "cur": backend.cur} if prune else {}
     for k in range(1, limit + 1):
         t0 = time.perf_counter()
         encoding = SmtEncoding(bitgame, k, **prune)
