@@ -17,7 +17,7 @@ import gamegen
 import hand_solved
 from mrsynth.bounded import ENCODINGS, bounded_synthesize
 from mrsynth.bounded.graph import winning_graph
-from mrsynth.bounded.sat_encoding import SatSearch
+from mrsynth.bounded.sat_search import SatSearch
 from mrsynth.bounded.search import ExhaustiveSearch
 from mrsynth.errors import SolverError
 from mrsynth.loading import LoadOptions, load_bitgame
@@ -186,7 +186,6 @@ def test_example2_interleaved():
     assert len(result.strategy) <= len(reference.strategy)
 
 
-@pytest.mark.slow
 def test_example2_interleaved_z3():
     bitgame = load_bitgame(EXAMPLES / "example2.yaml", LoadOptions(motion="interleaved"))
     result = bounded_synthesize(bitgame, solver="z3")
@@ -246,7 +245,8 @@ def memoryless_controllers(bitgame):
     if game.init_semantics is InitSemantics.ROBOTICS:
         starts = [[tuple(s for s in states if holds(game.theta_e, s) and holds(game.theta_s, s))]]
     else:
-        options = [[xs + ys for ys in outputs if holds(game.theta_s, xs + ys)] for xs in init_inputs]
+        options = [[xs + ys for ys in outputs if holds(game.theta_s, xs + ys)]
+                   for xs in init_inputs]
         starts = itertools.product(*options)
     starts = list(starts)
     for table in itertools.product(outputs, repeat=len(keys)):

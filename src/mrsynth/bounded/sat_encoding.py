@@ -14,19 +14,24 @@ key::
 Constraints (``E = reach[m, s] & out[m, s, a, r] & mem[m, s, a, m']``, the edge to
 ``(m', t)``, ``t`` the state of reply ``r``)::
 
-    initial    /\\_g  (\\/_c init[g, c]) & (\\/_m imem[g, m]);  init[g, c] & imem[g, m] -> reach[m, s_gc]
-    total      reach[m, s] -> \\/_r out[m, s, a, r]  and  \\/_m' mem[m, s, a, m']   (at most one of each)
+    initial    /\\_g (\\/_c init[g, c]) & (\\/_m imem[g, m])
+               init[g, c] & imem[g, m] -> reach[m, s_gc]
+    total      reach[m, s] -> \\/_r out[m, s, a, r]  and  \\/_m' mem[m, s, a, m']
+               (at most one of each)
     closure    E -> reach[m', t]
-    ranking    for every j with J^s_j false on (s, t) (and (s, t) inside a dangerous component, below):
+    ranking    for every j with J^s_j false on (s, t), (s, t) inside a dangerous component (below):
                E -> rank_j(m', t) < rank_j(m, s)
                     | (rank_j(m', t) = rank_j(m, s) & wait_j(m', t) = wait_j(m, s)
                        & J^e_i false on (s, t) for every i in wait_j(m, s))
                \\/_i wait[j, m, s, i]
 
-Comparisons are Tseitin chains over the binary ranks (``lt`` one way only: it is only ever
-asserted); the at-most-one constraints and the node bound are pysat's :class:`~pysat.card.CardEnc`
-and :class:`~pysat.card.ITotalizer`.  Symmetry of memory names is broken by starting the first
-initial group in memory 0.
+Ranks come in two encodings.  Binary, as wide as any run graph needs (complete), with Tseitin
+chains for ``<`` (one way only: it is only ever asserted).  Or the order encoding with ``B``
+values (``ord[j, m, s, t]``: the rank is at least ``t``), which CDCL solvers propagate far better
+and which is complete once ``B`` reaches the number of values needed; :func:`rank_schedule`
+tries 8 values first.  The at-most-one constraints are pysat's :class:`~pysat.card.CardEnc`, the
+node bound of :mod:`~mrsynth.bounded.sat_search` its :class:`~pysat.card.ITotalizer`.  Symmetry
+of memory names is broken by starting the first initial group in memory 0.
 
 Dangerous components.  For system goal ``j`` let ``H_j`` be the game graph without the transitions
 satisfying ``J^s_j``.  A bad cycle of a run graph projects onto a closed walk of ``H_j`` inside
@@ -40,26 +45,24 @@ candidate machine uses that edge inside a bad component for ``j`` (counterexampl
 candidate's run graph is checked explicitly with :func:`~mrsynth.bounded.machine.bad_components`).
 A bad cycle whose edges all carry their ranking is impossible, so every round adds at least one
 new edge; the rounds end, and a relaxation that is unsatisfiable proves the full encoding
-unsatisfiable.  Ranking every edge up front (``lazy=False``) costs about ``5 w`` clauses per
-edge and goal (``w`` the rank width): millions on Example 1, against thousands lazily.
+unsatisfiable.  Ranking every edge up front costs about ``5 w`` clauses per edge and goal
+(``w`` the rank width): some 65 million on Example 1 one robot at a time, whose first
+controller needed rankings on 120 thousand edges.  The rounds are driven by
+:class:`~mrsynth.bounded.sat_search.SatSearch`; this module only builds clauses.
 """
 
 from __future__ import annotations
 
 import logging
-import time
 from dataclasses import dataclass, field
 from typing import Iterator
 
 import networkx as nx
-from pysat.card import CardEnc, EncType, ITotalizer
+from pysat.card import CardEnc, EncType
 from pysat.formula import IDPool
-from pysat.solvers import Solver
 
-from ..errors import SolverError
 from .graph import WinningGraph
-from .machine import Machine, bad_components, run_graph
-from .timeout import Timeout
+from .machine import Machine
 
 log = logging.getLogger(__name__)
 
@@ -187,7 +190,7 @@ class MachineEncoding:
         return clauses
 
     def rankable(self) -> Iterator[tuple[int, int]]:
-        """Every ``(j, s)`` whose transitions may need a ranking (``s`` in a dangerous component)."""
+        """Every ``(j, s)`` whose transitions may need a ranking: ``s`` in a dangerous component."""
         for j, comp in enumerate(self.dangerous):
             for s in comp:
                 yield j, s
@@ -321,128 +324,6 @@ class MachineEncoding:
                     seen.add((m2, move.successors[r]))
                     queue.append((m2, move.successors[r]))
         return Machine(k, tuple(initial), delta)
-
-
-#: Conflicts per solver call between two looks at the clock (CaDiCaL cannot be interrupted).
-CONFLICT_SLICE = 20_000
-
-
-def _solve(solver: Solver, assumptions: list[int], deadline: float | None) -> bool:
-    """Solve under ``assumptions``; with a deadline, in slices of :data:`CONFLICT_SLICE`."""
-    if deadline is None:
-        return solver.solve(assumptions=assumptions)
-    while True:
-        if time.perf_counter() >= deadline:
-            raise Timeout
-        solver.conf_budget(CONFLICT_SLICE)
-        answer = solver.solve_limited(assumptions=assumptions)
-        if answer is not None:
-            return answer
-
-
-@dataclass
-class SatSearch:
-    """Find and shrink a controller with ``k`` memory states on one incremental SAT solver.
-
-    Parameters
-    ----------
-    graph, k
-        The winning graph and the number of memory states.
-    lazy
-        Add rankings on demand (see the module docstring) rather than all up front.
-    sat_solver
-        A python-sat solver name (one with conflict budgets, for timeouts).
-    dangerous
-        :func:`dangerous_components` of the graph, when already computed.
-    rank_values
-        ``None`` for binary ranks as wide as :func:`ranks_needed` asks (complete); a number for
-        ranks in the order encoding with that many values (complete only when it is at least
-        what :func:`ranks_needed` asks).
-    """
-
-    graph: WinningGraph
-    k: int
-    lazy: bool = True
-    sat_solver: str = "cadical195"
-    dangerous: list[dict[int, int]] | None = None
-    rank_values: int | None = None
-    stats: dict = field(default_factory=lambda: {"sat_calls": 0, "ranking_rounds": 0})
-
-    def __post_init__(self) -> None:
-        self.enc = MachineEncoding(self.graph, self.k, dangerous=self.dangerous,
-                                   rank_values=self.rank_values)
-        try:
-            self.solver = Solver(name=self.sat_solver)
-        except Exception as exc:  # pysat raises its own error types for unknown names
-            raise SolverError(f"python-sat cannot create solver {self.sat_solver!r}: {exc}") from exc
-        self._add(self.enc.base())
-        if not self.lazy:
-            for j, s in list(self.enc.rankable()):
-                self._add(self.enc.ranking(j, s))
-        self.totalizer: ITotalizer | None = None
-
-    def close(self) -> None:
-        self.solver.delete()
-        if self.totalizer is not None:
-            self.totalizer.delete()
-
-    def _add(self, clauses: list[list[int]]) -> None:
-        for c in clauses:
-            self.solver.add_clause(c)
-        self.stats["clauses"] = self.stats.get("clauses", 0) + len(clauses)
-
-    def find(self, assumptions: list[int], deadline: float | None) -> Machine | None:
-        """A winning machine under ``assumptions``, or ``None`` when there is none."""
-        while True:
-            self.stats["sat_calls"] += 1
-            if not _solve(self.solver, assumptions, deadline):
-                return None
-            machine = self.enc.decode(self.solver.get_model())
-            _, edges = run_graph(self.graph, machine)
-            bad = list(bad_components(self.graph, edges))
-            if not bad:
-                return machine
-            if not self.lazy:
-                raise SolverError("internal: a model of the full ranking encoding has a bad cycle")
-            self.stats["ranking_rounds"] += 1
-            added = []
-            for j, nodes in bad:
-                for m, s in nodes:
-                    for a, move in enumerate(self.graph.moves[s]):
-                        m2, r = machine.delta[(m, s, a)]
-                        if (m2, move.successors[r]) in nodes:
-                            added += self.enc.edge_ranking(j, m, s, a, r, m2)
-            log.debug("k=%d round %d: %d clauses added, %d edges ranked in all", self.k,
-                      self.stats["ranking_rounds"], len(added), len(self.enc.ranked))
-            if not added:
-                raise SolverError("internal: a bad cycle survived its ranking constraints")
-            self._add(added)
-
-    def smallest(self, machine: Machine, deadline: float | None) -> tuple[Machine, bool]:
-        """Shrink the run graph of ``machine`` (its number of reachable nodes).
-
-        Returns the smallest machine found and whether this encoding has none smaller (false
-        when the deadline passed first).  An incomplete encoding (:attr:`MachineEncoding.complete`)
-        proves minimality only among the machines its ranks can certify.
-        """
-        nodes = len(run_graph(self.graph, machine)[0])
-        lits = self.enc.reach_literals()
-        if self.totalizer is None:
-            self.totalizer = ITotalizer(lits=lits, ubound=nodes, top_id=self.enc.pool.top)
-            self.enc.pool.occupy(self.enc.pool.top + 1, self.totalizer.top_id)
-            self._add(self.totalizer.cnf.clauses)
-        tot = self.totalizer
-        best = machine
-        try:
-            while nodes > 0:
-                found = self.find([-tot.rhs[min(nodes, len(tot.rhs)) - 1]], deadline)
-                if found is None:
-                    return best, True
-                best = found
-                nodes = len(run_graph(self.graph, found)[0])
-            return best, True
-        except Timeout:
-            return best, False
 
 
 def rank_schedule(needed: list[int]) -> list[int | None]:

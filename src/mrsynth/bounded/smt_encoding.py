@@ -27,11 +27,14 @@ and the initial condition (``FORALL_EXISTS``: functions ``iout_b(x)``, ``imem(x)
 pruning of the explicit encoding, symbolically); otherwise it is ``true``, which is still exact:
 a winning controller never leaves ``Z``.  Pruning is off by default: the winning region is a big
 term (the cubes its fixpoint learned) that z3 has to instantiate with every successor, and on
-the paper's examples it makes the query far slower.  Ranks are bit-vectors of ``n_bits + ceil(log2 k)`` bits, enough
-for one value per node of any run graph, so the encoding is complete.  z3 decides it with
-model-based quantifier instantiation; the quantified variables are Booleans, so the problem is
-finite and the answer is exact unless z3 gives up (``unknown``), which is reported.  The query
-goes to z3's solver for the logic ``UFBV``.
+the paper's examples it makes the query far slower.
+
+Ranks are bit-vectors of ``n_bits + ceil(log2 k)`` bits, enough for one value per node of any
+run graph, so the encoding is complete.  The query goes to z3's solver for the logic ``UFBV``
+(model-based quantifier instantiation); the quantified variables are Booleans, so the problem is
+finite and the answer is exact unless z3 gives up (``unknown``), which is reported.  The models
+z3 finds are simple functions and tend to give small run graphs; the number of nodes is not
+minimised.
 """
 
 from __future__ import annotations

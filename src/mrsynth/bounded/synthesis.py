@@ -17,7 +17,8 @@ from ..solvers.synthesis import SynthesisResult, is_realizable
 from ..spec.bits import BitGame
 from .graph import initial_groups, winning_graph
 from .machine import Machine, fixpoint_machine_size, to_strategy
-from .sat_encoding import SatSearch, dangerous_components, rank_schedule, ranks_needed
+from .sat_encoding import dangerous_components, rank_schedule, ranks_needed
+from .sat_search import SatSearch
 from .timeout import Timeout
 from .search import ExhaustiveSearch
 
