@@ -202,6 +202,17 @@ def test_z3_pruned_by_the_winning_region(make):
     assert result.stats["memory_states"] == bounded_synthesize(bitgame).stats["memory_states"]
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("motion", ["interleaved", "one-at-a-time"])
+def test_example1_z3(motion):
+    """Example 1 needs no memory beyond its state: one memory state (the fixpoint uses four)."""
+    bitgame = load_bitgame(EXAMPLES / "example1.yaml", LoadOptions(motion=motion))
+    result = bounded_synthesize(bitgame, solver="z3", timeout=600)
+    _verified(bitgame, result)
+    assert result.stats["memory_states"] == 1
+    assert result.stats["fixpoint_memory_states"] == 4
+
+
 def test_example2_one_at_a_time_is_unrealizable():
     bitgame = load_bitgame(EXAMPLES / "example2.yaml", LoadOptions(motion="one-at-a-time"))
     result = bounded_synthesize(bitgame)
