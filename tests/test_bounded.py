@@ -418,7 +418,8 @@ def test_vacuous_game_needs_no_memory():
 
 
 @pytest.mark.parametrize("kwargs", [{"solver": "bdd"}, {"max_states": 0}, {"max_states": 1.5},
-                                    {"timeout": -1}, {"sat_solver": "nonesuch"},
+                                    {"timeout": -1}, {"timeout": float("nan")},
+                                    {"sat_solver": "nonesuch"},
                                     {"solver": "z3", "prune": True, "fixpoint_solver": "pysat"}])
 def test_bad_arguments(kwargs):
     with pytest.raises(SolverError):

@@ -123,3 +123,58 @@ def test_help_explains(capsys):
     assert info.value.code == 0
     out = capsys.readouterr().out
     assert "--encoding" in out and "one-at-a-time" in out and "REALIZABLE" in out
+
+
+# ---------------------------------------------------------------------------- --bounded
+
+
+def test_bounded_finds_the_smallest_controller(capsys, tmp_path):
+    target = tmp_path / "ex2.json"
+    code, out, _ = run(capsys, "synth", EX2, "--bounded", "--timeout", "600", "-o", str(target))
+    assert (code, out.splitlines()[0]) == (10, "REALIZABLE")
+    assert "smallest controller: 1 memory states" in out and f"written to {target}" in out
+    code, out, _ = run(capsys, "verify", EX2, str(target))
+    assert code == 0, out
+
+
+@pytest.mark.parametrize("solver", ["pysat", "z3", "explicit"])
+def test_bounded_timeout_says_so(capsys, tmp_path, solver):
+    # Deterministic: the deadline is counted from the start of bounded_synthesize, which computes
+    # the whole fixpoint before it first looks at the clock (listing the game for pysat and
+    # explicit, before the z3 call for z3), and that takes far longer than a nanosecond.
+    target = tmp_path / "none.json"
+    code, out, err = run(capsys, "synth", EX2, "--bounded", "--solver", solver,
+                         "--timeout", "1e-9", "-o", str(target))
+    assert (code, out.splitlines()[0]) == (10, "REALIZABLE")
+    assert "bounded synthesis ran out of time (--timeout 1e-09 s): no controller found" in out
+    assert f"nothing written to {target}" in out and not target.exists()
+    assert "Traceback" not in err
+    code, out, _ = run(capsys, "synth", EX2, "--bounded", "--solver", solver, "--timeout", "1e-9",
+                       "--json")
+    record = json.loads(out)
+    assert code == 10 and record["realizable"] is True and record["memory_states"] is None
+    assert record["stats"]["timed_out"] is True and "strategy_states" not in record
+
+
+@pytest.mark.parametrize("options,message", [
+    (["--timeout", "5"], "--timeout applies to --bounded only"),
+    (["--max-states", "2"], "--max-states applies to --bounded only"),
+    (["--bounded", "--solver", "z3", "--cpre-method", "qe"],
+     "--cpre-method does not apply to --bounded"),
+    (["--bounded", "--cpre-method", "cegar"], "--cpre-method does not apply to --bounded"),
+    (["--cpre-method", "qe"], "--cpre-method applies to --solver z3 only"),
+    (["--bounded", "--timeout", "0"], "--timeout must be a positive number of seconds"),
+    (["--bounded", "--timeout", "-1"], "--timeout must be a positive number of seconds"),
+    (["--bounded", "--timeout", "nan"], "--timeout must be a positive number of seconds"),
+])
+def test_synth_rejects_options_that_do_not_apply(capsys, options, message):
+    code, out, err = run(capsys, "synth", EX2, *options)
+    assert code == 2 and out == ""
+    assert err.startswith(f"mrsynth: error: {message}") and err.count("\n") == 1
+
+
+def test_help_explains_bounded_timeout(capsys):
+    with pytest.raises(SystemExit):
+        main(["synth", "--help"])
+    out = capsys.readouterr().out
+    assert "--timeout SECONDS" in out and "exits 10 all the same" in out

@@ -96,18 +96,28 @@ def _add_synth(sub) -> None:
         description="Decide whether SPEC is realizable and build a controller (a strategy) or, "
                     "when it is not, the environment's counterstrategy. The first line of output "
                     "is REALIZABLE or UNREALIZABLE; exit status 10 or 20.",
+        epilog="""\
+bounded synthesis (--bounded):
+  The answer comes from the GR(1) fixpoint, which is always computed in full. --max-states
+  bounds the search for the smallest controller that follows it; --timeout (counted from the
+  start, the fixpoint included) interrupts that search. When the search ends without a
+  controller (none has at most K memory states, or the time ran out), mrsynth says so, prints
+  REALIZABLE with no controller, writes nothing to -o, and exits 10 all the same.""",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_spec_options(p)
     p.add_argument("--solver", choices=SOLVERS, default="pysat",
                    help="back end: explicit (reference, enumerates states), pysat (SAT, default), "
                         "z3 (SMT)")
     p.add_argument("--cpre-method", choices=("cegar", "qe"), default=None,
-                   help="z3 only: cube learning on z3 solvers (cegar, default) or z3's "
-                        "quantifier elimination (qe)")
+                   help="z3 only, not with --bounded: cube learning on z3 solvers (cegar, "
+                        "default) or z3's quantifier elimination (qe)")
     p.add_argument("--bounded", action="store_true",
                    help="find the smallest controller by bounded synthesis")
     p.add_argument("--max-states", type=int, default=None, metavar="K",
                    help="with --bounded: largest controller size to try")
+    p.add_argument("--timeout", type=float, default=None, metavar="SECONDS",
+                   help="with --bounded: stop the search for the smallest controller this many "
+                        "seconds after the start (the answer is computed regardless; see below)")
     p.add_argument("--json", action="store_true",
                    help="print exactly one JSON object (realizable, encoding, solver, seconds, "
                         "game, strategy_states, stats, verified)")
@@ -118,21 +128,44 @@ def _add_synth(sub) -> None:
     p.set_defaults(run=_run_synth)
 
 
+def _synth_options(args: argparse.Namespace) -> dict[str, Any]:
+    """Check the option combinations of ``synth``; the back end's keyword options."""
+    if not args.bounded:
+        for flag, value in (("--max-states", args.max_states), ("--timeout", args.timeout)):
+            if value is not None:
+                raise MrsynthError(f"{flag} applies to --bounded only")
+    # --max-states is checked by bounded_synthesize; NaN passes a "<= 0" test, hence "not > 0"
+    if args.timeout is not None and not args.timeout > 0:
+        raise MrsynthError(f"--timeout must be a positive number of seconds, not {args.timeout}")
+    options: dict[str, Any] = {}
+    if args.cpre_method:
+        if args.bounded:
+            raise MrsynthError("--cpre-method does not apply to --bounded")
+        if args.solver != "z3":
+            raise MrsynthError("--cpre-method applies to --solver z3 only")
+        options["cpre_method"] = args.cpre_method
+    return options
+
+
+def _timed_out_message(timeout: float, lower_bound: int | None) -> str:
+    text = f"bounded synthesis ran out of time (--timeout {timeout:g} s): no controller found"
+    if lower_bound is not None and lower_bound > 1:
+        text += f"; none has fewer than {lower_bound} memory states"
+    return text
+
+
 def _run_synth(args: argparse.Namespace) -> int:
     from .loading import load_bitgame
     from .solvers import synthesize
     from .verify import verify
 
+    options = _synth_options(args)
     bitgame = load_bitgame(args.spec, load_options(args))
-    options: dict[str, Any] = {}
-    if args.cpre_method:
-        if args.solver != "z3":
-            raise MrsynthError("--cpre-method applies to --solver z3 only")
-        options["cpre_method"] = args.cpre_method
     if args.bounded:
         from .bounded import bounded_synthesize
 
-        result = bounded_synthesize(bitgame, solver=args.solver, max_states=args.max_states)
+        result = bounded_synthesize(bitgame, solver=args.solver, max_states=args.max_states,
+                                    timeout=args.timeout)
     else:
         result = synthesize(bitgame, args.solver, options=options)
     controller = result.strategy if result.realizable else result.counterstrategy
@@ -185,8 +218,11 @@ def _run_synth(args: argparse.Namespace) -> int:
                       f"(bounded synthesis)")
             elif result.stats.get("bounded_exhausted"):
                 print(f"no controller with at most {args.max_states} memory states")
+            elif result.stats.get("timed_out"):
+                print(_timed_out_message(args.timeout, result.stats.get("memory_lower_bound")))
             if args.output:
-                print(f"written to {args.output}")
+                print(f"written to {args.output}" if controller is not None
+                      else f"no controller: nothing written to {args.output}")
     if verified is False:
         return EXIT_ERROR
     return EXIT_REALIZABLE if result.realizable else EXIT_UNREALIZABLE

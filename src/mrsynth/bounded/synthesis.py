@@ -36,7 +36,7 @@ def _check_arguments(solver, max_states, timeout) -> None:
                                    or max_states < 1):
         raise SolverError(f"max_states must be a positive integer or None, not {max_states!r}")
     if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
-                                or timeout <= 0):
+                                or not timeout > 0):      # "not > 0" also refuses NaN
         raise SolverError(f"timeout must be a positive number of seconds or None, not {timeout!r}")
 
 
