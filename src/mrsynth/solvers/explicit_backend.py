@@ -14,6 +14,7 @@ partial assignment as soon as a conjunct whose bits are all assigned is false.
 
 from __future__ import annotations
 
+import functools
 import logging
 from typing import Any, Iterator
 
@@ -102,6 +103,7 @@ class ExplicitBackend(Backend):
         self.names = bitgame.state_bits
         self.bit_index = {n: k for k, n in enumerate(self.names)}
         self._guard_cache: dict[ast.Formula, np.ndarray] = {}
+        self._stable: tuple[ast.Formula, np.ndarray] | None = None
         self._explore()
 
     # ------------------------------------------------------------------ enumeration
@@ -121,12 +123,15 @@ class ExplicitBackend(Backend):
 
         def prune(level: int) -> None:
             nonlocal origin, table
-            for c in schedule.get(level, ()):
-                n = len(origin)
-                keep = evaluate_array(c, lambda v: table[(v.name, v.primed)], n)
-                if not keep.all():
-                    origin = origin[keep]
-                    table = {k: a[keep] for k, a in table.items()}
+            ready = schedule.get(level, ())
+            if not ready:
+                return
+            n = len(origin)
+            keep = functools.reduce(np.logical_and, (
+                evaluate_array(c, lambda v: table[(v.name, v.primed)], n) for c in ready))
+            if not keep.all():
+                origin = origin[keep]
+                table = {k: a[keep] for k, a in table.items()}
 
         prune(-1)
         for t, key in enumerate(free):
@@ -216,6 +221,9 @@ class ExplicitBackend(Backend):
         self.pair_src, self.pair_x = cat(pair_src), cat(pair_x)
         self.triple_pair, self.triple_dst = cat(triple_pair), cat(triple_dst)
         self.triple_src = self.pair_src[self.triple_pair]
+        # Both lists are grouped (triples by move, moves by state): cpre reduces over the groups.
+        self._moves_with_replies, self._reply_starts = _groups(self.triple_pair)
+        self._states_with_moves, self._move_starts = _groups(self.pair_src)
         log.info("explicit game: %d states, %d moves, %d transitions", self.n,
                  len(self.pair_src), len(self.triple_pair))
 
@@ -244,8 +252,8 @@ class ExplicitBackend(Backend):
             if isinstance(node, (ast.And, ast.Or, ast.Not)) and _has_inset(node):
                 if isinstance(node, ast.Not):
                     return ~ev(node.arg)
-                parts = [ev(a) for a in node.args]
-                return np.logical_and.reduce(parts) if isinstance(node, ast.And) else np.logical_or.reduce(parts)
+                op = np.logical_and if isinstance(node, ast.And) else np.logical_or
+                return functools.reduce(op, (ev(a) for a in node.args))
             if isinstance(node, InSet):
                 return leaf(node)
             if idx is None or len(self.triple_pair) < 4 * size:
@@ -293,11 +301,32 @@ class ExplicitBackend(Backend):
         return not (a & ~b).any()
 
     def cpre(self, target, within=None):
-        val = self._eval_transitions(target, None)
-        answered = np.bincount(self.triple_pair, weights=val, minlength=len(self.pair_src)) > 0
-        bad = np.bincount(self.pair_src, weights=~answered, minlength=self.n) > 0
-        out = ~bad
+        return self._controllable(self._eval_transitions(target, None), within)
+
+    def _controllable(self, val: np.ndarray, within) -> np.ndarray:
+        """The states all of whose moves have a reply with ``val`` (``within``, if given)."""
+        answered = np.zeros(len(self.pair_src), dtype=bool)
+        if len(val):
+            answered[self._moves_with_replies] = np.logical_or.reduceat(val, self._reply_starts)
+        out = np.ones(self.n, dtype=bool)
+        if len(answered):
+            out[self._states_with_moves] = np.logical_and.reduceat(answered, self._move_starts)
         return out if within is None else out & within
+
+    def nu(self, stable, guard, start, *, family=None):
+        """Kleene iteration as in :meth:`Backend.nu`, with ``stable`` and ``guard`` evaluated on
+        the transitions once per call rather than once per step (and ``stable`` once for the
+        calls of one rank, which share it)."""
+        if self._stable is None or self._stable[0] is not stable:
+            self._stable = (stable, self._eval_transitions(stable, None))
+        fixed = self._stable[1]
+        waiting = self._eval_transitions(guard, None) & ~fixed
+        x = start
+        while True:
+            x_next = self._controllable(fixed | (waiting & x[self.triple_dst]), x)
+            if self.equal(x_next, x):
+                return x
+            x = x_next
 
     # ------------------------------------------------------------------ initial conditions
     def initial_inputs(self) -> Iterator[tuple[int, ...]]:
@@ -377,6 +406,14 @@ class ExplicitBackend(Backend):
     def stats(self) -> dict[str, Any]:
         return {"states": self.n, "moves": int(len(self.pair_src)),
                 "transitions": int(len(self.triple_pair))}
+
+
+def _groups(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For a sorted key array: the distinct keys and the index where each one's run starts."""
+    if not len(keys):
+        return keys, keys
+    starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
+    return keys[starts], starts
 
 
 def _has_inset(node) -> bool:

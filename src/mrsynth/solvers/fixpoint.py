@@ -109,12 +109,12 @@ def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
                 counts["y"] += 1
                 y_next = backend.false()
                 xs = []
+                stable = ast.disj(ast.conj(js, InSet(z)), InSet(y))  # the same for every env goal
                 for i, je in enumerate(env_goals):
                     x = memo.get((j, k, i)) if recycle else None
                     if x is None:
                         x = z
                     counts["x"] += 1
-                    stable = ast.disj(ast.conj(js, InSet(z)), InSet(y))
                     x = backend.nu(stable, ast.neg(je), x, family=(counts["z"], j))
                     memo[(j, k, i)] = x
                     xs.append(x)
