@@ -48,54 +48,13 @@ import z3
 
 from ..errors import SolverError
 from ..solvers.base import Backend
-from ..spec import ast
+from ..solvers.z3_terms import to_z3
 from ..spec.bits import BitGame
 from ..spec.game import InitSemantics
 from ..strategy import Strategy, StrategyNode
 from .timeout import Timeout
 
 log = logging.getLogger(__name__)
-
-
-def to_z3(f: ast.Formula, env: Callable[[str, bool], Any], ctx: z3.Context) -> z3.BoolRef:
-    """The z3 term of a bit-level formula; ``env(name, primed)`` gives each variable's term."""
-    memo: dict[int, Any] = {}
-
-    def go(g):
-        key = id(g)
-        if key in memo:
-            return memo[key]
-        if isinstance(g, ast.Const):
-            r = z3.BoolVal(g.value, ctx)
-        elif isinstance(g, ast.Var):
-            r = env(g.name, g.primed)
-        elif isinstance(g, ast.Not):
-            r = z3.Not(go(g.arg))
-        elif isinstance(g, ast.And):
-            r = z3.And([go(a) for a in g.args]) if g.args else z3.BoolVal(True, ctx)
-        elif isinstance(g, ast.Or):
-            r = z3.Or([go(a) for a in g.args]) if g.args else z3.BoolVal(False, ctx)
-        elif isinstance(g, ast.Implies):
-            r = z3.Implies(go(g.left), go(g.right))
-        elif isinstance(g, ast.Iff):
-            r = go(g.left) == go(g.right)
-        elif isinstance(g, ast.Xor):
-            r = z3.Xor(go(g.left), go(g.right))
-        elif isinstance(g, (ast.AtMostOne, ast.ExactlyOne)):
-            kids = [go(a) for a in g.args]
-            bound = 1
-            if not kids:
-                r = z3.BoolVal(isinstance(g, ast.AtMostOne), ctx)
-            elif isinstance(g, ast.AtMostOne):
-                r = z3.AtMost(*kids, bound) if len(kids) > 1 else z3.BoolVal(True, ctx)
-            else:
-                r = z3.PbEq([(k, 1) for k in kids], 1) if len(kids) > 1 else kids[0]
-        else:
-            raise SolverError(f"not a bit-level formula: {g!r}")
-        memo[key] = r
-        return r
-
-    return go(f)
 
 
 def _app(f, args):

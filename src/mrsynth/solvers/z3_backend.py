@@ -24,9 +24,9 @@ from typing import Any
 import z3
 
 from ..errors import SolverError
-from ..spec import ast
 from .base import InSet
 from .cegar import CegarBackend
+from .z3_terms import to_z3
 
 log = logging.getLogger(__name__)
 
@@ -69,43 +69,15 @@ class Z3Backend(CegarBackend):
 
     # ------------------------------------------------------------------ formulas -> terms
     def compile(self, f: Any) -> z3.BoolRef:
-        memo: dict[int, Any] = {}
-        ctx = self.ctx
+        return to_z3(f, self._var, self.ctx, leaf=self._in_set)
 
-        def go(g):
-            key = id(g)
-            if key in memo:
-                return memo[key]
-            if isinstance(g, InSet):
-                r = self._prime(g.set) if g.primed else g.set
-            elif isinstance(g, ast.Const):
-                r = z3.BoolVal(g.value, ctx)
-            elif isinstance(g, ast.Var):
-                r = (self.nxt if g.primed else self.cur)[g.name]
-            elif isinstance(g, ast.Not):
-                r = z3.Not(go(g.arg))
-            elif isinstance(g, ast.And):
-                r = z3.And([go(a) for a in g.args])
-            elif isinstance(g, ast.Or):
-                r = z3.Or([go(a) for a in g.args])
-            elif isinstance(g, ast.Implies):
-                r = z3.Implies(go(g.left), go(g.right))
-            elif isinstance(g, ast.Iff):
-                r = go(g.left) == go(g.right)
-            elif isinstance(g, ast.Xor):
-                r = z3.Xor(go(g.left), go(g.right))
-            elif isinstance(g, ast.AtMostOne):
-                kids = [go(a) for a in g.args]
-                r = z3.AtMost(*kids, 1) if len(kids) > 1 else z3.BoolVal(True, ctx)
-            elif isinstance(g, ast.ExactlyOne):
-                kids = [go(a) for a in g.args]
-                r = z3.PbEq([(k, 1) for k in kids], 1) if len(kids) > 1 else kids[0]
-            else:
-                raise SolverError(f"not a bit-level formula: {g!r}")
-            memo[key] = r
-            return r
+    def _var(self, name: str, primed: bool):
+        return (self.nxt if primed else self.cur)[name]
 
-        return go(f)
+    def _in_set(self, g):
+        if isinstance(g, InSet):
+            return self._prime(g.set) if g.primed else g.set
+        return None
 
     def _prime(self, term):
         key = term.get_id()
