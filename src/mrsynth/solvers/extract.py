@@ -70,6 +70,24 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
             queue.append(key)
         return ids[key]
 
+    option_lists: dict[tuple[int, int | None, int | None], list[tuple[ast.Formula, int]]] = {}
+
+    def replies_wanted(j: int, k: int | None, i: int | None) -> list[tuple[ast.Formula, int]]:
+        """The targets of a state of goal ``j``, rank ``k``, env goal ``i``, most preferred first
+        (built once per triple: back ends may cache what they derive from a target)."""
+        key = (j, k, i)
+        if key not in option_lists:
+            ranks = fp.goals[j]
+            if k is None:  # an initial state outside the care set: one step into Z
+                options = [(InSet(fp.z_care), j)]
+            else:
+                options = [(ast.conj(sys_goals[j], InSet(fp.z)), (j + 1) % n_goals)]
+                if k > 0:
+                    options.append((InSet(ranks.y[k - 1]), j))
+                options.append((ast.conj(ast.neg(env_goals[i]), InSet(ranks.x[k][i])), j))
+            option_lists[key] = options
+        return option_lists[key]
+
     initial = tuple(dict.fromkeys(node(s, 0) for s in _strategy_initial_states(backend, fp.z)))
     while queue:
         state, j = queue.popleft()
@@ -79,14 +97,9 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         if k is None:
             if not backend.contains(fp.z, state):
                 raise SolverError(f"strategy reached a state outside the winning region: {state}")
-            # an initial state outside the care set: one step into the winning region
-            options = [(InSet(fp.z_care), j)]
+            options = replies_wanted(j, None, None)
         else:
-            i = _first_index(backend, ranks.x[k], state)
-            options = [(ast.conj(sys_goals[j], InSet(fp.z)), (j + 1) % n_goals)]
-            if k > 0:
-                options.append((InSet(ranks.y[k - 1]), j))
-            options.append((ast.conj(ast.neg(env_goals[i]), InSet(ranks.x[k][i])), j))
+            options = replies_wanted(j, k, _first_index(backend, ranks.x[k], state))
         out: list[int] = []
         for x_next in backend.env_moves(state):
             for target, j_next in options:
