@@ -68,6 +68,7 @@ class CegarBackend(Backend):
             b for lay in bitgame.layouts
             if lay.encoding == "binary" and not lay.variable.is_bool for b in lay.bits)
         self._losing_pool: dict[ast.Formula, list] = {}
+        self._compiled: dict[int, tuple[ast.Formula, Any]] = {}
         self.rho_e = ast.conj(*self.game.env_safety)
         self.rho_s = ast.conj(*self.game.sys_safety)
 
@@ -107,6 +108,19 @@ class CegarBackend(Backend):
         """The set ``base`` minus every cube (a cube: current-bit values)."""
 
     # ------------------------------------------------------------------ small helpers
+    @abc.abstractmethod
+    def compile(self, f: ast.Formula) -> Any:
+        """The back end's term of a bit-level formula whose leaves may be :class:`InSet`."""
+
+    def _compile_once(self, f: ast.Formula) -> Any:
+        """:meth:`compile`, once per formula object: formulas built once and asked for often
+        (rho_e, rho_s, frames, the strategy's targets) are translated once.  Keyed by identity,
+        holding the formula so that its id is not reused."""
+        hit = self._compiled.get(id(f))
+        if hit is None or hit[0] is not f:
+            hit = self._compiled[id(f)] = (f, self.compile(f))
+        return hit[1]
+
     def _solve(self, role: str, assumptions: Sequence[Any]) -> bool:
         self.counts["sat_calls"] += 1
         return self._solve_raw(role, assumptions)

@@ -164,7 +164,6 @@ class PysatBackend(CegarBackend):
             raise SolverError(f"python-sat cannot create solver {sat_solver!r}: {exc}") from exc
         self.defined: dict[str, set[int]] = {role: set() for role in self.solvers}
         self._acts = itertools.count()
-        self._fixed: dict[int, tuple[Any, int]] = {}
 
     def close(self) -> None:
         for s in self.solvers.values():
@@ -177,7 +176,7 @@ class PysatBackend(CegarBackend):
             pass
 
     # ------------------------------------------------------------------ formulas -> circuit
-    def compile(self, f: Any, primed_sets: bool = False) -> int:
+    def compile(self, f: Any) -> int:
         """Circuit literal of a bit-level formula whose leaves may be :class:`InSet`."""
         memo: dict[int, int] = {}
         c = self.c
@@ -269,12 +268,7 @@ class PysatBackend(CegarBackend):
             return node
         if isinstance(node, tuple):
             return self.c.AND([self._term(n) for n in node])
-        hit = self._fixed.get(id(node))
-        if hit is None or hit[0] is not node:
-            # Keyed by identity, holding the node so that its id is not reused; formulas built
-            # once and asked for often (rho_e, rho_s, the strategy's targets) compile once.
-            hit = self._fixed[id(node)] = (node, self.compile(node))
-        return hit[1]
+        return self._compile_once(node)
 
     def _indicator(self, role, node, primed=False):
         lit = self._term(node)

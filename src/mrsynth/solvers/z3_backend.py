@@ -62,7 +62,6 @@ class Z3Backend(CegarBackend):
         self.solvers = {role: z3.Solver(ctx=self.ctx) for role in ("env", "sys", "sets")}
         self._indicators: dict[str, dict[int, tuple[Any, Any]]] = {r: {} for r in self.solvers}
         self._primed: dict[int, tuple[Any, Any]] = {}
-        self._fixed: dict[int, Any] = {}
         self._fresh_ids = itertools.count()
         self._true = z3.BoolVal(True, self.ctx)
         self._false = z3.BoolVal(False, self.ctx)
@@ -116,11 +115,11 @@ class Z3Backend(CegarBackend):
         if self.cpre_method == "cegar":
             return super().cpre(target, within)
         self.counts["cpre_calls"] += 1
-        body = z3.And(self._formula_term(self.rho_s), self.compile(target))
+        body = z3.And(self._compile_once(self.rho_s), self.compile(target))
         xs = [self.nxt[n] for n in self.inputs]
         ys = [self.nxt[n] for n in self.outputs]
         inner = z3.Exists(ys, body) if ys else body
-        q = z3.Implies(self._formula_term(self.rho_e), inner)
+        q = z3.Implies(self._compile_once(self.rho_e), inner)
         q = z3.ForAll(xs, q) if xs else q
         goal = z3.Goal(ctx=self.ctx)
         goal.add(q)
@@ -131,20 +130,12 @@ class Z3Backend(CegarBackend):
         return term if within is None else z3.And(within, term)
 
     # ------------------------------------------------------------------ hooks
-    def _formula_term(self, f):
-        if f is self.rho_e or f is self.rho_s:
-            hit = self._fixed.get(id(f))
-            if hit is None:
-                hit = self._fixed[id(f)] = self.compile(f)
-            return hit
-        return self.compile(f)
-
     def _term(self, node):
         if isinstance(node, z3.ExprRef):
             return node
         if isinstance(node, tuple):
             return z3.And([self._term(n) for n in node])
-        return self._formula_term(node)
+        return self._compile_once(node)
 
     def _bit(self, name, primed):
         return (self.nxt if primed else self.cur)[name]
