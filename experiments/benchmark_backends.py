@@ -1,10 +1,14 @@
 """Time mrsynth's back ends against each other on the paper's examples and the patrol family.
 
 Every instance is solved by every back end (``explicit``, ``pysat``, ``z3``, ``z3-qe``), each run
-in its own process under a time limit (``mrsynth.compare.runner``), realizability plus a
-verified strategy; instances are timed ``--repeats`` times and the table reports the median and
-the ratio of each back end's median to the fastest back end's on that instance.  Once a back end
-runs out of time on a patrol grid, it is not given the larger grids of the same robot count.
+in its own process under a time limit (``mrsynth.compare.runner``); a run's time is
+realizability plus the strategy plus its independent verification (a strategy that fails
+verification is reported, not timed).  Instances are timed ``--repeats`` times and the table
+reports the median and the ratio of each back end's median to the fastest back end's on that
+instance.  Once a back end runs out of time on a patrol grid, it is not given the larger grids of
+the same robot count.  ``--fairness per-region`` uses the paper's per-region completion fairness
+(one environment goal per robot and region) instead of the default one goal per robot, and writes
+``benchmark_backends_per-region.*``.
 
 Run ``python experiments/benchmark_backends.py`` (about 20 minutes with the defaults);
 ``--quick`` for a few small instances.  Writes ``experiments/results/benchmark_backends.md``
@@ -26,6 +30,8 @@ from _common import EXAMPLES, RESULTS, header  # noqa: E402
 from mrsynth.compare.families import patrol  # noqa: E402
 from mrsynth.compare.runner import Limits, run_one  # noqa: E402
 from mrsynth.compare.specs import Run, Spec  # noqa: E402
+from mrsynth.encodings import FAIRNESS  # noqa: E402
+from mrsynth.loading import LoadOptions  # noqa: E402
 
 BACKENDS = ("explicit", "pysat", "z3", "z3-qe")
 
@@ -57,9 +63,12 @@ def main(argv=None) -> int:
     parser.add_argument("--max-side", type=int, default=5)
     parser.add_argument("--quick", action="store_true", help="a few small instances")
     parser.add_argument("--match", default="", help="only instances whose name contains this")
+    parser.add_argument("--fairness", choices=FAIRNESS, default="per-robot",
+                        help="interleaved: the form of the completion-fairness assumption")
     parser.add_argument("--out", type=Path, default=RESULTS, help="where to write the results")
     args = parser.parse_args(argv)
     limits = Limits(timeout=args.timeout, verify_timeout=args.timeout)
+    load = LoadOptions(fairness=args.fairness)
     rows = []
     given_up: set[tuple[str, int]] = set()
     for label, spec, motion, group in instances(args.quick, args.max_robots, args.max_side):
@@ -72,14 +81,18 @@ def main(argv=None) -> int:
                 continue
             times, status = [], None
             for _ in range(args.repeats):
-                result = run_one(Run(spec, motion, "binary", backend), limits)
+                result = run_one(Run(spec, motion, "binary", backend, load), limits)
                 status = result.status
                 row["bits"] = result.state_bits
                 if result.seconds is None:
                     break
-                times.append(result.seconds)
+                if result.verified is not True:
+                    status = f"not verified ({result.verified})"
+                    break
+                seconds = result.seconds + (result.verify_seconds or 0.0)
+                times.append(seconds)
                 row[f"{backend} states"] = result.strategy_states
-                if result.seconds > 10:  # long runs: one timing is enough
+                if seconds > 10:  # long runs: one timing is enough
                     break
             if times:
                 row[backend] = statistics.median(times)
@@ -98,8 +111,10 @@ def write(rows, args) -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     solvers = args.solvers
     lines = [header("Back ends side by side", "python experiments/benchmark_backends.py"
-                    + (" --quick" if args.quick else "")),
-             f"Realizability plus a verified strategy, binary region encoding; median of "
+                    + (" --quick" if args.quick else "")
+                    + (f" --fairness {args.fairness}" if args.fairness != "per-robot" else "")),
+             f"Seconds: realizability plus the strategy plus its independent verification, "
+             f"binary region encoding, {args.fairness} completion fairness; median of "
              f"{args.repeats} runs (one for runs over 10 s), each in its own process, time limit "
              f"{args.timeout:g} s. Ratio: the back end's median over the fastest back end's on "
              "the instance (1.0 = fastest).", "",
@@ -126,7 +141,8 @@ def write(rows, args) -> None:
                                              else row.get(s)) for s in solvers},
                          **{f"{s}_ratio": (f"{row[s] / best:.2f}" if isinstance(row.get(s), float)
                                            and best else "") for s in solvers}})
-    name = "benchmark_backends" + ("_quick" if args.quick else "")
+    name = ("benchmark_backends" + ("_quick" if args.quick else "")
+            + (f"_{args.fairness}" if args.fairness != "per-robot" else ""))
     (args.out / f"{name}.md").write_text("\n".join(lines) + "\n")
     with open(args.out / f"{name}.csv", "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(csv_rows[0]))
