@@ -256,11 +256,18 @@ def test_cli_compare_bad_spec_exits_2(tmp_path, capsys):
 # ---------------------------------------------------------------------------- bounded column
 
 
-def test_bounded_column_when_available():
-    pytest.importorskip("mrsynth.bounded")
+def test_bounded_column():
     row = run_one(Run(Spec.parse(EXAMPLE2), "interleaved", "binary", "pysat"),
                   Limits(timeout=120, bounded=True))
     assert row.status == "realizable" and row.verified is True
     assert isinstance(row.bounded_states, int) and row.bounded_memory >= 1
     assert row.bounded_states <= row.strategy_states
     assert f"| {row.bounded_memory}, {row.bounded_states} |" in to_markdown([row], bounded=True)
+
+
+def test_bounded_column_not_repeated_for_fixpoint_variants():
+    """z3-qe differs from z3 in the fixpoint only: its bounded cell stays empty, not a rerun."""
+    row = run_one(Run(Spec.parse(EXAMPLE2), "interleaved", "binary", "z3-qe"),
+                  Limits(timeout=120, bounded=True))
+    assert row.status == "realizable" and row.verified is True
+    assert row.bounded_states is None and row.bounded_memory is None

@@ -58,8 +58,10 @@ def add_parser(sub) -> None:
                    help="address-space limit of each run's process in MiB (default 4096; 0: none)")
     p.add_argument("--no-verify", action="store_true", help="skip the independent checks")
     p.add_argument("--bounded", action="store_true",
-                   help="add a column with the smallest controller found by bounded synthesis "
-                        "(when mrsynth.bounded is available)")
+                   help="add a column with the smallest controller found by bounded synthesis, "
+                        "with each of pysat, z3, explicit's own encoding (peers and z3-qe, "
+                        "whose option concerns the fixpoint only, get none); the bounded "
+                        "search has its own --timeout")
     p.add_argument("--jobs", type=int, default=1, metavar="N",
                    help="runs at once (default 1; more skews the timings)")
     p.add_argument("--allow-simultaneous-completion", action="store_true",

@@ -59,8 +59,8 @@ class Row:
     bounded_states, bounded_memory
         The controller found by bounded synthesis, when that column was asked for: its
         explicit size (comparable to ``strategy_states``) and its number of memory states (the
-        smallest possible); ``bounded_states`` says ``timeout``, ``none`` or ``n/a`` (bounded
-        synthesis not installed) when there is no controller.
+        smallest possible); ``bounded_states`` says ``timeout`` or ``none`` when there is no
+        controller.
     message
         Why a run failed, or what else is worth knowing.
     """

@@ -105,29 +105,23 @@ def _bounded(run: Run, bitgame, limits: Limits) -> dict[str, Any]:
     """The bounded-synthesis columns: the smallest controller's memory states and size.
 
     Uses :func:`mrsynth.bounded.bounded_synthesize` with the encoding of the run's back end
-    (``pysat``, ``z3``, ``explicit``); ``"n/a"`` when :mod:`mrsynth.bounded` is not there.
+    (``pysat``, ``z3``, ``explicit``).  Peers and back-end variants with options of their own
+    (``z3-qe``: the options concern the fixpoint only, so its bounded encoding would be plain z3's
+    again) get no bounded column.
     """
+    from ..bounded import bounded_synthesize
     from . import backends
 
     backend = backends.get(run.backend)
-    if backend.is_peer:
+    if backend.is_peer or backend.options:
         return {"bounded_states": None}
-    try:
-        from ..bounded import bounded_synthesize
-    except ImportError:
-        return {"bounded_states": "n/a"}
-    import inspect
-
-    kwargs: dict[str, Any] = {"solver": backend.solver, "max_states": limits.bounded_max_states}
-    if "timeout" in inspect.signature(bounded_synthesize).parameters:
-        kwargs["timeout"] = 0.95 * limits.timeout  # stop cleanly before the parent kills us
+    kwargs: dict[str, Any] = {"solver": backend.solver, "max_states": limits.bounded_max_states,
+                              "timeout": 0.95 * limits.timeout}  # stop before the parent kills us
     result = bounded_synthesize(bitgame, **kwargs)
-    found = getattr(result, "strategy", None)
+    found = result.strategy
     if found is None:
-        stats = getattr(result, "stats", {}) or {}
-        return {"bounded_states": TIMEOUT if stats.get("timed_out") else "none"}
-    out = {"bounded_states": len(found),
-           "bounded_memory": (result.stats or {}).get("memory_states")}
+        return {"bounded_states": TIMEOUT if result.stats.get("timed_out") else "none"}
+    out = {"bounded_states": len(found), "bounded_memory": result.stats.get("memory_states")}
     if limits.verify:
         from ..verify import verify
 
