@@ -288,16 +288,27 @@ class CegarBackend(Backend):
         return f
 
     def _shrink(self, chosen: list[int], s_lits, x_sys, x_env, goal, e) -> set[int]:
-        """Drop literals from a losing cube while the move stays allowed and unanswered on it."""
+        """Drop literals from a losing cube while the move stays allowed and unanswered on it.
+
+        Each literal is tried once; when dropping it is confirmed by two unsatisfiable calls,
+        the literals outside both of their cores go too (the two calls stay unsatisfiable under
+        the smaller cube, so no further call is needed for them).
+        """
         keep = list(chosen)
-        for k in list(chosen):
-            trial = [s_lits[t] for t in keep if t != k]
-            if self._solve(SYS, trial + x_sys + [goal]):
+        for k in chosen:
+            if k not in keep:
                 continue
-            if self._solve(ENV, trial + x_env + [self._negate(e)]):
+            trial = [t for t in keep if t != k]
+            sys_query = [s_lits[t] for t in trial] + x_sys + [goal]
+            if self._solve(SYS, sys_query):
                 continue
-            keep.remove(k)
-            self.counts["literals_dropped"] += 1
+            env_query = [s_lits[t] for t in trial] + x_env + [self._negate(e)]
+            if self._solve(ENV, env_query):
+                continue
+            needed = ({trial[p] for p in self._core(SYS, sys_query) if p < len(trial)}
+                      | {trial[p] for p in self._core(ENV, env_query) if p < len(trial)})
+            self.counts["literals_dropped"] += len(keep) - len(needed)
+            keep = [t for t in trial if t in needed]
         return set(keep)
 
     # ------------------------------------------------------------------ initial conditions
