@@ -115,3 +115,56 @@ def test_paper_examples(spec, motion, expected, region_encoding, config):
     assert result.realizable is expected
     if small:
         _check(bitgame, result)
+
+
+def _wide_game(n_noise: int, assumption: bool):
+    """A request/grant game beside ``n_noise`` input bits the system must copy.
+
+    ``grant'`` only after ``req``; goal []<>grant; with ``assumption``, []<>req; the outputs start
+    at 0.  Realizable exactly with the assumption (without it the environment never requests,
+    and its counterstrategy is one move per step, whatever the noise).  Its state space
+    has 2 * (n_noise + 1) bits, but every set of the fixpoint is a few literals over req, grant.
+    """
+    from mrsynth.spec.game import Game, Variable
+
+    req, grant = ast.Var("req"), ast.Var("grant")
+    noise = [f"n{i}" for i in range(n_noise)]
+    copies = [f"m{i}" for i in range(n_noise)]
+    env = tuple(Variable(v, "env") for v in ["req"] + noise)
+    sys = tuple(Variable(v, "sys") for v in ["grant"] + copies)
+    safety = tuple(ast.Iff(ast.Var(m, True), ast.Var(n, True)) for n, m in zip(noise, copies))
+    return Game(env, sys, sys_init=tuple(ast.neg(ast.Var(v)) for v in ["grant"] + copies),
+                sys_safety=safety + (ast.Implies(ast.Var("grant", True), req),),
+                env_liveness=(req,) if assumption else (), sys_liveness=(grant,))
+
+
+# z3's quantifier elimination is left out of the unrealizable game: eliminating the 25 input
+# bits of the environment's fixpoint did not finish in 10 minutes (the cube learning needs 0.3 s).
+WIDE_CASES = [(c, a) for c in zip(CONFIGS[1:], CONFIG_IDS[1:]) for a in (True, False)
+              if a or c[1] != "z3-qe"]
+
+
+@pytest.mark.parametrize("config,assumption", [(c[0], a) for c, a in WIDE_CASES],
+                         ids=[f"{c[1]}-{'realizable' if a else 'unrealizable'}"
+                              for c, a in WIDE_CASES])
+def test_state_space_too_large_to_list(config, assumption):
+    """50 state bits (2^50 states, 2^25 environment moves in each): the explicit reference
+    refuses the game; the SAT and SMT back ends decide it, since their sets stay small."""
+    from mrsynth.errors import GameTooLargeError
+
+    bitgame = bit_blast(_wide_game(24, assumption))
+    assert len(bitgame.state_bits) == 50
+    with pytest.raises(GameTooLargeError):
+        synthesize(bitgame, "explicit")
+    name, options = config
+    # a realizable game's strategy would list 2^25 inputs per node: realizability only there
+    result = synthesize(bitgame, name, options=options, strategy=False)
+    assert result.realizable is assumption
+    # replies are learned as ties m' <-> n', not per value of the 24 copied bits
+    assert result.stats.get("answered_cubes", 0) <= 50
+    if not assumption:
+        _check(bitgame, result)
+        assert len(result.counterstrategy.nodes) <= 8
+    # the same game, small enough to list, gets the same answer from the reference
+    small = bit_blast(_wide_game(2, assumption))
+    assert synthesize(small, "explicit").realizable is assumption

@@ -69,6 +69,7 @@ class CegarBackend(Backend):
             if lay.encoding == "binary" and not lay.variable.is_bool for b in lay.bits)
         self._losing_pool: dict[ast.Formula, list] = {}
         self._compiled: dict[int, tuple[ast.Formula, Any]] = {}
+        self._partners: dict[str, ast.Formula] | None = None
         self.rho_e = ast.conj(*self.game.env_safety)
         self.rho_s = ast.conj(*self.game.sys_safety)
 
@@ -225,7 +226,7 @@ class CegarBackend(Backend):
             x_env = self._move_lits(ENV, self.inputs, x, s[: self.n_inputs])
             x_const = self._lits(x_keys, x)
             if self._solve(SYS, s_lits + x_const + [goal]):
-                y_lits = self._lits(y_keys, self._values(SYS, y_keys))
+                y_lits = self._reply_lits(self._values(SYS, y_keys))
                 probe = act = None
                 if stable_goal is not None:
                     probe = s_lits + x_const + y_lits + [self._negate(stable_goal)]
@@ -260,6 +261,58 @@ class CegarBackend(Backend):
             self._add_clause(ENV, [self._negate(act_losing)] +
                              [self._negate(s_lits[k]) for k in sorted(chosen)])
         return cubes
+
+    def _reply_lits(self, values: Sequence[int]) -> list[Any]:
+        """Literals describing a reply found by the system solver, each output bit as a function
+        of the pair ``(s, x')`` it answers.
+
+        An output that rho_s ties to an input or state bit (``y' <-> x'``, ``y' <-> !y`` ...) is
+        described by that tie, true of every reply, rather than by its value: the cube of pairs
+        the reply answers is then free in the tied bit (without this, a system copying k input
+        bits would need 2^k answered cubes, one per value of the copied bits).  Every other
+        output is described by its value.  Each output gets exactly one literal that defines
+        it from ``(s, x')``, so the description holds for some reply at every pair.
+        """
+        partners = self._output_partners()
+        out = []
+        for name, v in zip(self.outputs, values):
+            tie = partners.get(name)
+            if tie is not None:
+                out.append(self._indicator(SYS, tie))
+            else:
+                bit = self._bit(name, True)
+                out.append(bit if v else self._negate(bit))
+        return out
+
+    def _output_partners(self) -> dict[str, ast.Formula]:
+        """Per output bit, a formula ``y' <-> b`` (or ``y' <-> !b``) that rho_s implies, with ``b``
+        a next input bit or a current state bit sharing a conjunct of rho_s with ``y'``
+        (decided once, by the system solver)."""
+        if self._partners is not None:
+            return self._partners
+        self._partners = {}
+        rho = self._indicator(SYS, self.rho_s)
+        outputs = set(self.outputs)
+        near: dict[str, set[tuple[str, bool]]] = {}
+        for conjunct in (self.rho_s.args if isinstance(self.rho_s, ast.And) else (self.rho_s,)):
+            keys = ast.variables(conjunct)
+            for name, primed in keys:
+                if primed and name in outputs:
+                    near.setdefault(name, set()).update(
+                        k for k in keys if not (k[1] and k[0] in outputs))
+        for name in self.outputs:
+            for other, primed in sorted(near.get(name, ())):
+                b = ast.Var(other, primed)
+                for tie in (ast.Iff(ast.Var(name, True), b),
+                            ast.Iff(ast.Var(name, True), ast.neg(b))):
+                    if not self._solve(SYS, [rho, self._negate(self._indicator(SYS, tie))]):
+                        self._partners[name] = tie
+                        break
+                if name in self._partners:
+                    break
+        if self._partners:
+            log.debug("outputs tied by rho_s: %s", sorted(self._partners))
+        return self._partners
 
     def _move_lits(self, role: str, names, values, current) -> list[Any]:
         """Literals describing a move relative to the current state.
@@ -407,12 +460,35 @@ class CegarBackend(Backend):
         return self._values(SYS, self._keys(self.outputs, True))
 
     def env_choice(self, state, target):
+        """A move of the environment after which every reply satisfies ``target``.
+
+        Found without listing the moves: the environment solver proposes a move allowed by
+        rho_e, the system solver looks for a reply outside ``target``; when there is one, every
+        move that the same reply beats the target with (the core) is excluded, and so on.
+        """
         bad = self._indicator(SYS, (self.rho_s, ast.neg(target)))
+        e = self._indicator(ENV, self.rho_e)
         s_lits = self._lits(self._keys(self.names, False), state)
-        for x in self.env_moves(state):
-            if not self._solve(SYS, s_lits + self._lits(self._keys(self.inputs, True), x) + [bad]):
-                return x
-        return None
+        x_keys = self._keys(self.inputs, True)
+        y_keys = self._keys(self.outputs, True)
+        act = self._fresh(ENV)
+        try:
+            while self._solve(ENV, s_lits + [e, act]):
+                x = self._values(ENV, x_keys)
+                x_lits = self._lits(x_keys, x)
+                if not self._solve(SYS, s_lits + x_lits + [bad]):
+                    return x
+                probe = (s_lits + x_lits + self._reply_lits(self._values(SYS, y_keys))
+                         + [self._negate(bad)])
+                if self._solve(SYS, probe):
+                    raise SolverError("internal: a reply both is and is not a bad one")
+                core = self._core(SYS, probe)
+                blocked = [x_lits[k - len(s_lits)] for k in core
+                           if len(s_lits) <= k < len(s_lits) + len(x_lits)]
+                self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in blocked])
+            return None
+        finally:
+            self._add_clause(ENV, [self._negate(act)])
 
     def stats(self):
         return dict(self.counts)
