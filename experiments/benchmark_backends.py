@@ -67,6 +67,8 @@ def main(argv=None) -> int:
                         help="interleaved: the form of the completion-fairness assumption")
     parser.add_argument("--out", type=Path, default=RESULTS, help="where to write the results")
     args = parser.parse_args(argv)
+    args.command = " ".join(["python experiments/benchmark_backends.py",
+                             *(sys.argv[1:] if argv is None else argv)])
     limits = Limits(timeout=args.timeout, verify_timeout=args.timeout)
     load = LoadOptions(fairness=args.fairness)
     rows = []
@@ -110,9 +112,7 @@ def main(argv=None) -> int:
 def write(rows, args) -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     solvers = args.solvers
-    lines = [header("Back ends side by side", "python experiments/benchmark_backends.py"
-                    + (" --quick" if args.quick else "")
-                    + (f" --fairness {args.fairness}" if args.fairness != "per-robot" else "")),
+    lines = [header("Back ends side by side", args.command),
              f"Seconds: realizability plus the strategy plus its independent verification, "
              f"binary region encoding, {args.fairness} completion fairness; median of "
              f"{args.repeats} runs (one for runs over 10 s), each in its own process, time limit "
