@@ -46,6 +46,19 @@ def test_example1_realizable(capsys, encoding):
     assert (code, out.splitlines()[0]) == (10, "REALIZABLE")
 
 
+@pytest.mark.parametrize("solver", ["pysat", pytest.param("z3", marks=pytest.mark.slow)])
+def test_example1_symbolic_back_ends_verified(capsys, tmp_path, solver):
+    """`mrsynth synth examples/example1.yaml --solver pysat|z3`: a strategy that verifies, and
+    whose file `mrsynth verify` accepts (z3 takes minutes: slow)."""
+    out_file = tmp_path / "ex1.json"
+    code, out, _ = run(capsys, "synth", EX1, "--solver", solver, "-o", str(out_file))
+    lines = out.splitlines()
+    assert (code, lines[0]) == (10, "REALIZABLE")
+    assert any("verified" in line for line in lines)
+    code, out, _ = run(capsys, "verify", EX1, str(out_file))
+    assert code == 0, out
+
+
 def test_json_is_one_object(capsys):
     code, out, _ = run(capsys, "synth", EX2, "--solver", "pysat", "--json")
     assert code == 10
