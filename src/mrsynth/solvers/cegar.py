@@ -286,22 +286,34 @@ class CegarBackend(Backend):
 
     def _output_partners(self) -> dict[str, ast.Formula]:
         """Per output bit, a formula ``y' <-> b`` (or ``y' <-> !b``) that rho_s implies, with ``b``
-        a next input bit or a current state bit sharing a conjunct of rho_s with ``y'``
-        (decided once, by the system solver)."""
+        a next input bit or a current state bit that a conjunct of rho_s relates to ``y'`` alone
+        (the conjuncts of two variables are the candidates; the system solver decides, once).
+
+        Only two-variable conjuncts are looked at: trying every bit near every output cost three
+        times the solving time on one-hot games (2 robots on 4x4, one at a time: 1.6 s -> 5.1 s).
+        """
         if self._partners is not None:
             return self._partners
         self._partners = {}
-        rho = self._indicator(SYS, self.rho_s)
         outputs = set(self.outputs)
-        near: dict[str, set[tuple[str, bool]]] = {}
-        for conjunct in (self.rho_s.args if isinstance(self.rho_s, ast.And) else (self.rho_s,)):
-            keys = ast.variables(conjunct)
-            for name, primed in keys:
-                if primed and name in outputs:
-                    near.setdefault(name, set()).update(
-                        k for k in keys if not (k[1] and k[0] in outputs))
+        candidates: dict[str, set[tuple[str, bool]]] = {}
+        stack = [self.rho_s]
+        while stack:
+            f = stack.pop()
+            if isinstance(f, ast.And):
+                stack.extend(f.args)
+                continue
+            keys = ast.variables(f)
+            if len(keys) != 2:
+                continue
+            for (name, primed), other in (tuple(keys), tuple(keys)[::-1]):
+                if primed and name in outputs and not (other[1] and other[0] in outputs):
+                    candidates.setdefault(name, set()).add(other)
+        if not candidates:
+            return self._partners
+        rho = self._indicator(SYS, self.rho_s)
         for name in self.outputs:
-            for other, primed in sorted(near.get(name, ())):
+            for other, primed in sorted(candidates.get(name, ())):
                 b = ast.Var(other, primed)
                 for tie in (ast.Iff(ast.Var(name, True), b),
                             ast.Iff(ast.Var(name, True), ast.neg(b))):
