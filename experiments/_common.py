@@ -5,6 +5,7 @@ from __future__ import annotations
 import datetime
 import os
 import platform
+import sys
 from pathlib import Path
 from typing import Iterable
 
@@ -46,6 +47,13 @@ def _git_state() -> str:
     if dirty:
         commit += " + uncommitted changes to " + ", ".join(sorted(dirty))
     return commit
+
+
+def command_line(script: str, argv: list[str] | None) -> str:
+    """How a result file names the run that made it: ``python experiments/SCRIPT`` and its
+    arguments (``argv``, or the process's own when ``main`` was called without)."""
+    args = sys.argv[1:] if argv is None else argv
+    return " ".join([f"python experiments/{script}", *args])
 
 
 def header(title: str, command: str, extra: Iterable[str] = ()) -> str:

@@ -25,7 +25,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _common import EXAMPLES, RESULTS, header  # noqa: E402
+from _common import EXAMPLES, RESULTS, command_line, header  # noqa: E402
 
 from mrsynth.compare.families import patrol  # noqa: E402
 from mrsynth.compare.runner import Limits, run_one  # noqa: E402
@@ -67,8 +67,7 @@ def main(argv=None) -> int:
                         help="interleaved: the form of the completion-fairness assumption")
     parser.add_argument("--out", type=Path, default=RESULTS, help="where to write the results")
     args = parser.parse_args(argv)
-    args.command = " ".join(["python experiments/benchmark_backends.py",
-                             *(sys.argv[1:] if argv is None else argv)])
+    args.command = command_line("benchmark_backends.py", argv)
     limits = Limits(timeout=args.timeout, verify_timeout=args.timeout)
     load = LoadOptions(fairness=args.fairness)
     rows = []

@@ -217,8 +217,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             rows.append(row)
             bar.update(1)
     out = _common.out_dir(args.out)
-    command = "python experiments/peers.py" + (
-        " " + " ".join(argv if argv is not None else sys.argv[1:])).rstrip()
+    command = _common.command_line("peers.py", argv)
     sentences = summarize(rows, mine, peers)
     versions = _peer_versions(peers)
     text = _common.header(

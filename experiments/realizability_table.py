@@ -122,8 +122,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     rows = run_all(runs, Limits(timeout=args.timeout, memory_mb=args.memory_mb),
                    progress=not args.no_progress)
     out = _common.out_dir(args.out)
-    command = "python experiments/realizability_table.py" + (
-        " " + " ".join(argv if argv is not None else sys.argv[1:])).rstrip()
+    command = _common.command_line("realizability_table.py", argv)
     text = _common.header(
         "Realizability of the paper's examples", command,
         [f"Every run in a process of its own, time limit {args.timeout:g} s, memory limit "

@@ -392,8 +392,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             else:
                 solvers.append(name)
         results = sweep(args, solvers)
-        command = "python experiments/scaling.py" + (
-            " " + " ".join(argv if argv is not None else sys.argv[1:])).rstrip()
+        command = _common.command_line("scaling.py", argv)
         head = _common.header(
             "What interleaved motion costs: patrol scaling (Section IV-B)", command,
             [f"Patrol family, {args.min_robots}..{args.max_robots} robots, grids up to "
