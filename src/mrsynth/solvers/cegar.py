@@ -313,15 +313,13 @@ class CegarBackend(Backend):
             return self._partners
         rho = self._indicator(SYS, self.rho_s)
         for name in self.outputs:
-            for other, primed in sorted(candidates.get(name, ())):
-                b = ast.Var(other, primed)
-                for tie in (ast.Iff(ast.Var(name, True), b),
-                            ast.Iff(ast.Var(name, True), ast.neg(b))):
-                    if not self._solve(SYS, [rho, self._negate(self._indicator(SYS, tie))]):
-                        self._partners[name] = tie
-                        break
-                if name in self._partners:
-                    break
+            ties = (ast.Iff(ast.Var(name, True), b)
+                    for other, primed in sorted(candidates.get(name, ()))
+                    for b in (ast.Var(other, primed), ast.neg(ast.Var(other, primed))))
+            tie = next((t for t in ties
+                        if not self._solve(SYS, [rho, self._negate(self._indicator(SYS, t))])), None)
+            if tie is not None:
+                self._partners[name] = tie
         if self._partners:
             log.debug("outputs tied by rho_s: %s", sorted(self._partners))
         return self._partners
