@@ -89,7 +89,7 @@ def game_summary(bitgame) -> dict[str, Any]:
 
 
 def _add_synth(sub) -> None:
-    from .solvers import SOLVERS
+    from .solvers import DEFAULT_SOLVER, SOLVERS
 
     p = sub.add_parser(
         "synth", help="decide realizability; build a strategy or counterstrategy",
@@ -105,7 +105,7 @@ bounded synthesis (--bounded):
   REALIZABLE with no controller, writes nothing to -o, and exits 10 all the same.""",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_spec_options(p)
-    p.add_argument("--solver", choices=SOLVERS, default="pysat",
+    p.add_argument("--solver", choices=SOLVERS, default=DEFAULT_SOLVER,
                    help="back end: explicit (reference, enumerates states), pysat (SAT, default), "
                         "z3 (SMT)")
     p.add_argument("--cpre-method", choices=("cegar", "qe"), default=None,

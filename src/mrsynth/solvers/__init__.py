@@ -5,7 +5,7 @@
 >>> result.realizable, len(result.strategy)          # doctest: +SKIP
 """
 
-from .registry import SOLVERS, available, get_backend
+from .registry import DEFAULT_SOLVER, SOLVERS, available, get_backend
 from .synthesis import SynthesisResult, synthesize
 
-__all__ = ["SOLVERS", "SynthesisResult", "available", "get_backend", "synthesize"]
+__all__ = ["DEFAULT_SOLVER", "SOLVERS", "SynthesisResult", "available", "get_backend", "synthesize"]

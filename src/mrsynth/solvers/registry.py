@@ -20,6 +20,9 @@ _BACKENDS: dict[str, tuple[str, str]] = {
 
 SOLVERS: tuple[str, ...] = tuple(_BACKENDS)
 
+#: the back end used when none is named (the command line, the Python API, compare)
+DEFAULT_SOLVER = "pysat"
+
 
 def get_backend(name: str) -> Type[Backend]:
     """The back-end class registered under ``name``.

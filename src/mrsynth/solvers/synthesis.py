@@ -12,7 +12,7 @@ from ..spec.game import InitSemantics
 from ..strategy import Strategy
 from .extract import extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
-from .registry import get_backend
+from .registry import DEFAULT_SOLVER, get_backend
 
 log = logging.getLogger(__name__)
 
@@ -39,7 +39,7 @@ def is_realizable(backend, fp) -> bool:
     return backend.uncovered_initial_input(good) is None
 
 
-def synthesize(bitgame: BitGame, solver: str = "pysat", *, strategy: bool = True,
+def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
                counterstrategy: bool = True, options: dict[str, Any] | None = None
                ) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
