@@ -17,8 +17,10 @@ from mrsynth.spec import ast
 from mrsynth.spec.bits import bit_blast
 from mrsynth.verify import verify
 
-#: every back end, and the z3 back end's second cpre method
-CONFIGS = [(name, {}) for name in SOLVERS] + [("z3", {"cpre_method": "qe"})]
+#: every back end, the z3 back end's second cpre method, and the BDD back end's partitioned
+#: relations with dynamic reordering
+CONFIGS = [(name, {}) for name in SOLVERS] + [("z3", {"cpre_method": "qe"}),
+                                              ("bdd", {"relation": "partitioned", "reorder": True})]
 CONFIG_IDS = [name + ("-" + "-".join(map(str, o.values())) if o else "") for name, o in CONFIGS]
 
 

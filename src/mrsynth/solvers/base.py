@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import abc
 from dataclasses import dataclass
-from typing import Any, ClassVar, Iterator
+from typing import Any, ClassVar, Iterator, Sequence
 
 from ..spec import ast
 from ..spec.bits import BitGame
@@ -146,6 +146,25 @@ class Backend(abc.ABC):
     def sys_reply(self, state: State, x_next: tuple[int, ...],
                   target: ast.Formula) -> tuple[int, ...] | None:
         """Some ``y'`` with rho_s & target on the transition, or None."""
+
+    def answer_moves(self, state: State, options: Sequence[ast.Formula]
+                     ) -> list[tuple[tuple[int, ...], tuple[int, ...] | None, int | None]]:
+        """The system's answer to every environment move of ``state``, by preference.
+
+        For every ``x'`` of :meth:`env_moves` (in its order): ``(x', y', k)`` with ``k`` the first
+        of ``options`` that some reply satisfies and ``y'`` :meth:`sys_reply`'s reply for it, or
+        ``(x', None, None)`` when no option has one.  Back ends may answer all moves at once.
+        """
+        out: list[tuple[tuple[int, ...], tuple[int, ...] | None, int | None]] = []
+        for x_next in self.env_moves(state):
+            for k, target in enumerate(options):
+                y_next = self.sys_reply(state, x_next, target)
+                if y_next is not None:
+                    out.append((tuple(x_next), tuple(y_next), k))
+                    break
+            else:
+                out.append((tuple(x_next), None, None))
+        return out
 
     @abc.abstractmethod
     def env_choice(self, state: State, target: ast.Formula) -> tuple[int, ...] | None:

@@ -101,14 +101,10 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         else:
             options = replies_wanted(j, k, _first_index(backend, ranks.x[k], state))
         out: list[int] = []
-        for x_next in backend.env_moves(state):
-            for target, j_next in options:
-                y_next = backend.sys_reply(state, x_next, target)
-                if y_next is not None:
-                    out.append(node(tuple(x_next) + tuple(y_next), j_next))
-                    break
-            else:
+        for x_next, y_next, chosen in backend.answer_moves(state, [t for t, _ in options]):
+            if y_next is None:
                 raise SolverError(f"no winning reply in state {state} to input {x_next}")
+            out.append(node(x_next + y_next, options[chosen][1]))
         succ[me] = out
     nodes = {
         nid: StrategyNode(nid, state, j, tuple(dict.fromkeys(succ[nid])))

@@ -16,6 +16,7 @@ _BACKENDS: dict[str, tuple[str, str]] = {
     "explicit": ("mrsynth.solvers.explicit_backend", "ExplicitBackend"),
     "pysat": ("mrsynth.solvers.pysat_backend", "PysatBackend"),
     "z3": ("mrsynth.solvers.z3_backend", "Z3Backend"),
+    "bdd": ("mrsynth.solvers.bdd_backend", "BddBackend"),
 }
 
 SOLVERS: tuple[str, ...] = tuple(_BACKENDS)

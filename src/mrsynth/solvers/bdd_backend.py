@@ -1,0 +1,441 @@
+"""The BDD back end: sets of states as binary decision diagrams on CUDD (``dd.cudd``).
+
+Every set of states is a BDD over the current copies of the state bits; a transition formula (a
+``cpre`` target, the safety relations) is a BDD over the current and the primed copies.  This is
+the representation of slugs, omega, Spectra and every fast GR(1) tool; what makes them fast, and
+is done here (Firman, Maoz, Ringert 2020 is the checklist):
+
+* a static variable order from the game's structure (:mod:`~mrsynth.solvers.bdd_order`): each
+  bit beside its primed copy, interacting variables close; optional dynamic reordering by CUDD's
+  group sifting, each bit grouped with its primed copy (``reorder=True``);
+* ``cpre`` by relational products: ``exists y'. rho_s & T`` and ``exists x'. rho_e & !R`` with
+  ``and_exists`` (conjunction and quantification in one pass of CUDD), on the monolithic
+  relations (``relation="monolithic"``, the default: fastest on the robot games measured in
+  ``experiments/results/benchmark_backends.md``) or on the conjuncts of rho_e and rho_s clustered
+  up to a size bound and scheduled so that each primed variable is quantified right after the last
+  cluster that mentions it (``relation="partitioned"``, conjunctive partitioning with early
+  quantification);
+* in the inner ``nu X``, the part of the target that does not depend on X is quantified once per
+  call, not once per iteration; fixpoint recycling, the care set and early detection of
+  unrealizability come from :mod:`~mrsynth.solvers.fixpoint`, as for every back end;
+* strategies and counterstrategies pick moves from BDDs: the moves of one state are the
+  assignments of the relation restricted to that state, and every choice is the least assignment
+  in the game's bit order, so that the controllers do not depend on the variable order (and are
+  the ones the explicit reference builds).
+
+Falls back to ``dd.autoref`` (the pure-Python BDD package of dd) with a logged warning when
+``dd.cudd`` does not import.
+
+References
+----------
+E. Firman, S. Maoz, J. O. Ringert. Performance heuristics for GR(1) synthesis and related
+algorithms. Acta Informatica 57:37-79, 2020.
+R. Bloem, B. Jobstmann, N. Piterman, A. Pnueli, Y. Sa'ar. Synthesis of Reactive(1) designs.
+JCSS 78(3):911-938, 2012.
+R. K. Ranjan, A. Aziz, R. K. Brayton, B. Plessier, C. Pixley. Efficient BDD algorithms for FSM
+synthesis and verification. IWLS 1995.
+"""
+
+from __future__ import annotations
+
+import logging
+import operator
+import warnings
+from typing import Any, Iterator
+
+from ..errors import SolverError
+from ..spec import ast
+from ..spec.bits import BitGame
+from .base import Backend, InSet, State
+from .bdd_order import bit_order, split_conjuncts
+
+log = logging.getLogger(__name__)
+
+try:  # pragma: no cover - which branch runs depends on the installed wheel
+    from dd import cudd as _dd
+
+    _and_exists = _dd.and_exists
+except ImportError:  # pragma: no cover
+    from dd import autoref as _dd
+
+    _and_exists = None
+    log.warning("dd.cudd does not import; the bdd back end runs on dd.autoref (pure Python, slower)")
+
+RELATIONS = ("monolithic", "partitioned")
+
+
+class BddBackend(Backend):
+    """Sets of states as BDDs on CUDD.
+
+    Parameters
+    ----------
+    bitgame
+        The game.
+    relation
+        ``"monolithic"`` (one BDD for rho_e and one for rho_s) or ``"partitioned"`` (clusters of
+        conjuncts with early quantification); see the module docstring.
+    reorder
+        Enable CUDD's dynamic reordering (group sifting, each bit kept beside its primed copy).
+    order
+        ``"structural"`` (interaction order, see :mod:`~mrsynth.solvers.bdd_order`) or
+        ``"declaration"`` (the game's bit order).
+    cluster_size
+        With ``relation="partitioned"``: the largest cluster (BDD nodes) made by conjoining
+        conjuncts.
+    """
+
+    name = "bdd"
+    description = "BDDs on CUDD (dd.cudd): relational products, structural variable order"
+    options = {"relation": "monolithic | partitioned", "reorder": "dynamic reordering (bool)",
+               "order": "structural | declaration", "cluster_size": "partition bound (nodes)"}
+
+    def __init__(self, bitgame: BitGame, *, relation: str = "monolithic", reorder: bool = False,
+                 order: str = "structural", cluster_size: int = 2000) -> None:
+        super().__init__(bitgame)
+        if relation not in RELATIONS:
+            raise SolverError(f"unknown relation form {relation!r} (choose from "
+                              f"{', '.join(RELATIONS)})")
+        if order not in ("structural", "declaration"):
+            raise SolverError(f"unknown variable order {order!r} (choose structural or declaration)")
+        self.relation = relation
+        self.bdd = _dd.BDD()
+        self.bdd.configure(reordering=False)  # dd.cudd turns it on by default; see ``reorder``
+        bits = bitgame.state_bits
+        self._cur = {b: f"v{k}" for k, b in enumerate(bits)}
+        self._nxt = {b: f"v{k}'" for k, b in enumerate(bits)}
+        ordered = bit_order(bitgame, structural=order == "structural")
+        for b in ordered:
+            self.bdd.declare(self._cur[b], self._nxt[b])
+        self._cur_names = [self._cur[b] for b in bits]            # state-bit order
+        self._in_names = self._cur_names[: self.n_inputs]
+        self._xp_names = [self._nxt[b] for b in bitgame.input_bits]
+        self._yp_names = [self._nxt[b] for b in bitgame.output_bits]
+        self._prime_map = {self._cur[b]: self._nxt[b] for b in bits}
+        self._compiled: dict[int, tuple[ast.Formula, Any]] = {}
+        self._targets: dict[int, tuple[ast.Formula, Any]] = {}
+        self._primed: dict[int, tuple[Any, Any]] = {}
+        self._counts = {"cpre": 0, "nu_iterations": 0}
+        self._last_state: tuple[State | None, dict[str, bool]] = (None, {})
+        g = self.game
+        self._env_parts = [self._compile(f) for f in split_conjuncts(g.env_safety)]
+        self._sys_parts = [self._compile(f) for f in split_conjuncts(g.sys_safety)]
+        self.rho_e = self._conj_all(self._env_parts)
+        self.rho_s = self._conj_all(self._sys_parts)
+        if relation == "partitioned":
+            self._sys_schedule = self._schedule(self._sys_parts, self._yp_names, cluster_size)
+            self._env_schedule = self._schedule(self._env_parts, self._xp_names, cluster_size)
+        if reorder:
+            self.bdd.group({self._cur[b]: 2 for b in ordered})
+            self.bdd.configure(reordering=True)
+        log.info("bdd game: %d bits, rho_e %d nodes, rho_s %d nodes (%s, order %s)", len(bits),
+                 self.rho_e.dag_size, self.rho_s.dag_size, relation, order)
+
+    # ------------------------------------------------------------------ formulas -> BDDs
+    def _conj_all(self, parts: list[Any]) -> Any:
+        out = self.bdd.true
+        for p in sorted(parts, key=lambda u: u.dag_size):
+            out &= p
+        return out
+
+    def _compile(self, f: ast.Formula) -> Any:
+        """The BDD of a formula (:class:`InSet` leaves read their sets, primed or not)."""
+        return self._translate(f, {})[0]
+
+    def _translate(self, f, memo: dict[int, tuple[Any, bool]]) -> tuple[Any, bool]:
+        """(BDD, whether it depends on a set); set-free subformulas are cached for good."""
+        key = id(f)
+        hit = self._compiled.get(key)
+        if hit is not None and hit[0] is f:
+            return hit[1], False
+        if key in memo:
+            return memo[key]
+        b = self.bdd
+        sets = False
+        if isinstance(f, ast.Const):
+            u = b.true if f.value else b.false
+        elif isinstance(f, ast.Var):
+            u = b.var((self._nxt if f.primed else self._cur)[f.name])
+        elif isinstance(f, InSet):
+            u, sets = (self._prime(f.set) if f.primed else f.set), True
+        else:
+            parts = [self._translate(a, memo) for a in ast.children(f)]
+            sets = any(s for _, s in parts)
+            args = [u for u, _ in parts]
+            if isinstance(f, ast.Not):
+                u = ~args[0]
+            elif isinstance(f, ast.And):
+                u = b.true
+                for a in args:
+                    u &= a
+            elif isinstance(f, ast.Or):
+                u = b.false
+                for a in args:
+                    u |= a
+            elif isinstance(f, ast.Implies):
+                u = ~args[0] | args[1]
+            elif isinstance(f, ast.Iff):
+                u = b.apply("<=>", args[0], args[1])
+            elif isinstance(f, ast.Xor):
+                u = b.apply("xor", args[0], args[1])
+            elif isinstance(f, (ast.AtMostOne, ast.ExactlyOne)):
+                none, one = b.true, b.false
+                for a in args:
+                    one = (one & ~a) | (none & a)
+                    none &= ~a
+                u = one if isinstance(f, ast.ExactlyOne) else none | one
+            else:
+                raise SolverError(f"not a bit-level formula: {f!r}")
+        if sets:
+            memo[key] = (u, True)
+        else:
+            self._compiled[key] = (f, u)
+        return u, sets
+
+    def _prime(self, u: Any) -> Any:
+        """``u`` read in the next step (current bits renamed to their primed copies)."""
+        hit = self._primed.get(id(u))
+        if hit is not None and hit[0] is u:
+            return hit[1]
+        if len(self._primed) > 256:
+            self._primed.clear()
+        v = self.bdd.let(self._prime_map, u)
+        self._primed[id(u)] = (u, v)
+        return v
+
+    def _target(self, target: ast.Formula) -> Any:
+        """The BDD of a strategy-extraction target, cached by the target object."""
+        hit = self._targets.get(id(target))
+        if hit is not None and hit[0] is target:
+            return hit[1]
+        if len(self._targets) > 4096:
+            self._targets.clear()
+        u = self._compile(target)
+        self._targets[id(target)] = (target, u)
+        return u
+
+    # ------------------------------------------------------------------ relational products
+    def _schedule(self, parts: list[Any], qvars: list[str], bound: int) -> list[tuple[Any, list[str]]]:
+        """Clusters of ``parts`` with the variables of ``qvars`` each quantifies (early quantification).
+
+        Conjuncts are taken greedily: next, the one that lets the most variables be quantified
+        (those all of whose remaining conjuncts it is) and brings in the fewest new ones; a cluster
+        grows while its BDD stays within ``bound`` nodes.
+        """
+        q = set(qvars)
+        supports = [set(p.support) & q for p in parts]
+        remaining = list(range(len(parts)))
+        ordered: list[int] = []
+        seen: set[str] = set()
+        while remaining:
+            def score(k: int) -> tuple[int, int, int]:
+                others = set().union(*(supports[m] for m in remaining if m != k))
+                freed = len(supports[k] - others)
+                return (-freed, len(supports[k] - seen), k)
+
+            best = min(remaining, key=score)
+            remaining.remove(best)
+            ordered.append(best)
+            seen |= supports[best]
+        clusters: list[tuple[Any, set[str]]] = []
+        for k in ordered:
+            if clusters:
+                merged = clusters[-1][0] & parts[k]
+                if merged.dag_size <= bound:
+                    clusters[-1] = (merged, clusters[-1][1] | supports[k])
+                    continue
+            clusters.append((parts[k], set(supports[k])))
+        last: dict[str, int] = {}
+        for c, (_, sup) in enumerate(clusters):
+            for v in sup:
+                last[v] = c
+        schedule = []
+        for c, (u, _) in enumerate(clusters):
+            schedule.append((u, sorted(v for v in qvars if last.get(v) == c)))
+        return schedule
+
+    def _and_exists(self, u: Any, v: Any, qvars: list[str]) -> Any:
+        if _and_exists is not None:
+            return _and_exists(u, v, qvars)
+        return self.bdd.exist(qvars, u & v)  # pragma: no cover
+
+    def _exists_reply(self, t: Any) -> Any:
+        """``exists y'. rho_s & t``."""
+        if self.relation == "monolithic":
+            return self._and_exists(self.rho_s, t, self._yp_names)
+        free = [v for v in self._yp_names if v in t.support and
+                not any(v in s for _, s in self._sys_schedule)]
+        r = self.bdd.exist(free, t) if free else t
+        for cluster, qv in self._sys_schedule:
+            r = self._and_exists(r, cluster, qv)
+        return r
+
+    def _forall_move(self, r: Any) -> Any:
+        """``forall x'. rho_e -> r``."""
+        if self.relation == "monolithic":
+            return ~self._and_exists(self.rho_e, ~r, self._xp_names)
+        bad = ~r
+        free = [v for v in self._xp_names if v in bad.support and
+                not any(v in s for _, s in self._env_schedule)]
+        if free:
+            bad = self.bdd.exist(free, bad)
+        for cluster, qv in self._env_schedule:
+            bad = self._and_exists(bad, cluster, qv)
+        return ~bad
+
+    # ------------------------------------------------------------------ algebra of sets
+    def true(self):
+        return self.bdd.true
+
+    def false(self):
+        return self.bdd.false
+
+    def from_formula(self, formula):
+        return self._compile(formula)
+
+    def conj(self, a, b):
+        return a & b
+
+    def disj(self, a, b):
+        return a | b
+
+    def neg(self, a):
+        return ~a
+
+    def is_empty(self, a) -> bool:
+        return a == self.bdd.false
+
+    def equal(self, a, b) -> bool:
+        return a == b
+
+    def subset(self, a, b) -> bool:
+        return (a & ~b) == self.bdd.false
+
+    def cpre(self, target, within=None):
+        self._counts["cpre"] += 1
+        out = self._forall_move(self._exists_reply(self._compile(target)))
+        return out if within is None else out & within
+
+    def nu(self, stable, guard, start, *, family=None):
+        """``nu X. start & cpre(stable | guard & X')`` with the X-free part quantified once."""
+        fixed = self._compile(stable)
+        waiting = self._compile(guard) & ~fixed
+        answered_fixed = self._exists_reply(fixed)
+        x = start
+        while True:
+            self._counts["nu_iterations"] += 1
+            self._counts["cpre"] += 1
+            answered = answered_fixed | self._exists_reply(waiting & self._prime(x))
+            x_next = self._forall_move(answered) & x
+            if x_next == x:
+                return x
+            x = x_next
+
+    # ------------------------------------------------------------------ initial conditions
+    def initial_inputs(self) -> Iterator[tuple[int, ...]]:
+        yield from self._assignments(self._compile(self.game.theta_e), self._in_names)
+
+    def uncovered_initial_input(self, good):
+        outputs = self._cur_names[self.n_inputs:]
+        covered = self.bdd.exist(outputs, good) if outputs else good
+        bad = self._compile(self.game.theta_e) & ~covered
+        return next(self._assignments(bad, self._in_names), None)
+
+    # ------------------------------------------------------------------ explicit queries
+    def _assignments(self, u: Any, names: list[str]) -> Iterator[tuple[int, ...]]:
+        """The assignments to ``names`` (all of ``u``'s support) in lexicographic order, lazily."""
+        if u == self.bdd.false:
+            return
+        if not names:
+            yield ()
+            return
+        head, rest = names[0], names[1:]
+        for value in (False, True):
+            sub = self.bdd.let({head: value}, u)
+            if sub != self.bdd.false:
+                for tail in self._assignments(sub, rest):
+                    yield (int(value),) + tail
+
+    def _assign(self, state: State, names: list[str] | None = None) -> dict[str, bool]:
+        if names is None:  # the current state: asked for again and again during extraction
+            if self._last_state[0] != state:
+                self._last_state = (state, {n: bool(v) for n, v in zip(self._cur_names, state)})
+            return dict(self._last_state[1])
+        return {n: bool(v) for n, v in zip(names, state)}
+
+    def _restrict(self, u: Any, state: State, x_next: tuple[int, ...] | None = None) -> Any:
+        values = self._assign(state)
+        if x_next is not None:
+            values.update(self._assign(x_next, self._xp_names))
+        return self.bdd.let(values, u)
+
+    def states(self, a, *, inputs=None) -> Iterator[State]:
+        if inputs is not None:
+            a = self.bdd.let(self._assign(inputs, self._in_names), a)
+            for rest in self._assignments(a, self._cur_names[self.n_inputs:]):
+                yield tuple(inputs) + rest
+            return
+        yield from self._assignments(a, self._cur_names)
+
+    def contains(self, a, state) -> bool:
+        return self.bdd.let(self._assign(state), a) == self.bdd.true
+
+    def env_moves(self, state):
+        yield from self._assignments(self._restrict(self.rho_e, state), self._xp_names)
+
+    def sys_replies(self, state, x_next):
+        yield from self._assignments(self._restrict(self.rho_s, state, x_next), self._yp_names)
+
+    def sys_reply(self, state, x_next, target):
+        u = self._restrict(self.rho_s, state, x_next) & \
+            self._restrict(self._target(target), state, x_next)
+        return next(self._assignments(u, self._yp_names), None)
+
+    def answer_moves(self, state, options):
+        """Every move of ``state`` answered at once: per option, the moves it answers and, for each,
+        the least reply (one relational step per option, not one query per move)."""
+        values = self._assign(state)
+        let, false = self.bdd.let, self.bdd.false
+        replies = let(values, self.rho_s)
+        remaining = let(values, self.rho_e)
+        names = self._xp_names + self._yp_names
+        n_x = len(self._xp_names)
+        bits_of = operator.itemgetter(*names) if len(names) > 1 else (
+            lambda a: tuple(a[n] for n in names))
+        found = []
+        for k, target in enumerate(options):
+            if remaining == false:
+                break
+            b = replies & let(values, self._target(target)) & remaining
+            if b == false:
+                continue
+            remaining &= ~self.bdd.exist(self._yp_names, b)
+            for a in self.bdd.pick_iter(self._least_replies(b), care_vars=names):
+                bits = tuple(map(int, bits_of(a)))
+                found.append((bits[:n_x], bits[n_x:], k))
+        found.extend((x, None, None) for x in self._assignments(remaining, self._xp_names))
+        found.sort(key=lambda t: t[0])
+        return found
+
+    def _least_replies(self, b: Any) -> Any:
+        """``b`` (over x', y') with, for every x', only its least y' in the game's bit order."""
+        for v in self._yp_names:
+            can_zero = self.bdd.exist(self._yp_names, b & ~self.bdd.var(v))
+            b &= ~self.bdd.var(v) | ~can_zero
+        return b
+
+    def env_choice(self, state, target):
+        replies_ok = ~self._restrict(self.rho_s, state) | self._restrict(self._target(target), state)
+        good = self._restrict(self.rho_e, state) & self.bdd.forall(self._yp_names, replies_ok)
+        return next(self._assignments(good, self._xp_names), None)
+
+    # ------------------------------------------------------------------ reporting
+    def stats(self) -> dict[str, Any]:
+        with warnings.catch_warnings():  # dd warns that the unit of "mem" changed in 0.5.7
+            warnings.simplefilter("ignore")
+            s = self.bdd.statistics()
+        out = {"cpre": self._counts["cpre"], "nu_iterations": self._counts["nu_iterations"],
+               "bdd_nodes": int(s.get("n_nodes", 0)), "bdd_peak_nodes": int(s.get("peak_nodes", 0)),
+               "rho_e_nodes": self.rho_e.dag_size, "rho_s_nodes": self.rho_s.dag_size}
+        if "n_reorderings" in s:
+            out["reorderings"] = int(s["n_reorderings"])
+        return out
