@@ -54,6 +54,8 @@ def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
 
 def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000) -> Strategy:
     """The system's explicit strategy over the part reachable from the initial states."""
+    if not fp.complete:
+        raise SolverError("the fixpoint stopped early (unrealizable): it has no strategy")
     game = backend.game
     sys_goals, env_goals = game.sys_goals, game.env_goals
     n_goals = len(sys_goals)

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 from ..spec import ast
 from .base import Backend, InSet
@@ -64,6 +64,7 @@ class Fixpoint:
     iterations: dict[str, int]
     z_care: Any = None
     care: Any = None
+    complete: bool = True
 
 
 def _unprime(f: ast.Formula) -> ast.Formula:
@@ -88,8 +89,24 @@ def care_formula(game) -> ast.Formula:
     return ast.conj(*parts)
 
 
-def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
-    """Compute the system's winning region Z of ``backend``'s game."""
+def winning_region(backend: Backend, *, recycle: bool = True,
+                   lost: Callable[[Any], bool] | None = None) -> Fixpoint:
+    """Compute the system's winning region Z of ``backend``'s game.
+
+    Parameters
+    ----------
+    backend
+        The set representation of the game.
+    recycle
+        Start every ``nu X`` from its value in the previous Z iteration.
+    lost
+        Early detection of unrealizability: a test of an over-approximation of Z (a set that
+        contains the final Z).  After every Z iteration that shrinks Z, when ``lost`` is true of
+        the current Z (with its one-step extension outside the care set) the iteration stops: Z
+        only shrinks, so the answer cannot change.  The result then has ``complete=False``; its
+        ``z`` still contains the winning region (enough for a counterstrategy), but its ranks are
+        not those of the fixpoint (no strategy can be read off them).
+    """
     game = backend.game
     sys_goals = game.sys_goals
     env_goals = game.env_goals
@@ -125,15 +142,22 @@ def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
                 ranks.y.append(y)
                 ranks.x.append(xs)
                 k += 1
+                if backend.equal(y, z):  # Y cannot grow past Z: the next rank would repeat it
+                    break
             goals.append(ranks)
             if not backend.subset(z, y):
                 z = backend.conj(z, y)
                 changed = True
         log.debug("Z iteration %d done (changed=%s)", counts["z"], changed)
-        if not changed:
+        if not changed or lost is not None:
             outside = backend.cpre(InSet(z), within=backend.neg(care))
-            return Fixpoint(z=backend.disj(z, outside), goals=goals, iterations=counts,
-                            z_care=z, care=care)
+            whole = backend.disj(z, outside)
+            if not changed:
+                return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care)
+            if lost(whole):
+                log.info("unrealizable after Z iteration %d: an initial state is lost", counts["z"])
+                return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care,
+                                complete=False)
 
 
 @dataclass

@@ -29,14 +29,25 @@ class SynthesisResult:
     stats: dict[str, Any] = field(default_factory=dict)
 
 
-def is_realizable(backend, fp) -> bool:
-    """Read realizability off the winning region Z under the game's initial semantics."""
+def initial_states_win(backend, z) -> bool:
+    """Whether the initial condition holds in ``z`` under the game's initial semantics."""
     game = backend.game
-    good = backend.conj(backend.from_formula(game.theta_s), fp.z)
+    good = backend.conj(backend.from_formula(game.theta_s), z)
     if game.init_semantics is InitSemantics.ROBOTICS:
         init = backend.conj(backend.from_formula(game.theta_e), backend.from_formula(game.theta_s))
-        return backend.subset(init, fp.z)
+        return backend.subset(init, z)
     return backend.uncovered_initial_input(good) is None
+
+
+def is_realizable(backend, fp) -> bool:
+    """Read realizability off the winning region Z under the game's initial semantics."""
+    return initial_states_win(backend, fp.z)
+
+
+def solve_fixpoint(backend):
+    """The winning region, stopped early once an initial state is lost (see ``lost`` of
+    :func:`~mrsynth.solvers.fixpoint.winning_region`)."""
+    return winning_region(backend, lost=lambda z: not initial_states_win(backend, z))
 
 
 def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
@@ -57,7 +68,7 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     """
     start = time.perf_counter()
     backend = get_backend(solver)(bitgame, **(options or {}))
-    fp = winning_region(backend)
+    fp = solve_fixpoint(backend)
     realizable = is_realizable(backend, fp)
     result = SynthesisResult(realizable=realizable, solver=solver, seconds=0.0)
     result.stats["fixpoint_iterations"] = dict(fp.iterations)
