@@ -170,3 +170,16 @@ def test_state_space_too_large_to_list(config, assumption):
     # the same game, small enough to list, gets the same answer from the reference
     small = bit_blast(_wide_game(2, assumption))
     assert synthesize(small, "explicit").realizable is assumption
+
+
+def test_explicit_memory_budget_refuses_before_listing():
+    """The explicit back end estimates each enumeration step and refuses one over its budget with
+    a clear error (instead of growing until the machine kills it); with room it decides."""
+    from mrsynth.errors import GameTooLargeError
+    from mrsynth.solvers.explicit_backend import ExplicitBackend, default_memory_budget
+
+    bitgame = bit_blast(_wide_game(8, True))
+    with pytest.raises(GameTooLargeError, match="memory budget"):
+        ExplicitBackend(bitgame, memory_budget=10_000)
+    assert synthesize(bitgame, "explicit").realizable is True
+    assert default_memory_budget() > 2**28

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import functools
 import logging
+import os
 from typing import Any, Iterator
 
 import numpy as np
@@ -28,6 +29,18 @@ from .base import Backend, InSet, State
 log = logging.getLogger(__name__)
 
 Key = tuple[str, bool]
+
+#: memory per listed transition: its source, move and destination indices, the source and
+#: destination states gathered by ``cpre``, and cached guard masks
+_BYTES_PER_TRANSITION = 96
+
+
+def default_memory_budget() -> int:
+    """A quarter of the machine's physical memory (4 GiB where it cannot be read)."""
+    try:
+        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") // 4
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return 4 * 2**30
 
 
 def _split(formulas) -> list[ast.Formula]:
@@ -90,16 +103,21 @@ class ExplicitBackend(Backend):
         The game.
     max_states, max_transitions
         Size limits; a larger game is refused with :class:`~mrsynth.errors.GameTooLargeError`.
+    memory_budget
+        Bytes the enumeration may use (default: :func:`default_memory_budget`); the memory of
+        each step is estimated before the step is taken, and a game that would need more is
+        refused with :class:`~mrsynth.errors.GameTooLargeError` instead of exhausting the machine.
     """
 
     name = "explicit"
     description = "explicit-state reference solver (numpy masks over reachable states)"
 
     def __init__(self, bitgame: BitGame, *, max_states: int = 400_000,
-                 max_transitions: int = 8_000_000) -> None:
+                 max_transitions: int = 8_000_000, memory_budget: int | None = None) -> None:
         super().__init__(bitgame)
         self.max_states = max_states
         self.max_transitions = max_transitions
+        self.memory_budget = default_memory_budget() if memory_budget is None else memory_budget
         self.names = bitgame.state_bits
         self.bit_index = {n: k for k, n in enumerate(self.names)}
         self._guard_cache: dict[ast.Formula, np.ndarray] = {}
@@ -118,6 +136,9 @@ class ExplicitBackend(Backend):
         for c in conjuncts:
             ready = max((position[v] for v in ast.variables(c) if v in position), default=-1)
             schedule.setdefault(ready, []).append(c)
+        # evaluating a conjunct keeps one array per node of it (and 4-byte counters)
+        nodes = {level: max(4 * sum(1 for _ in ast.walk(c)) for c in cs)
+                 for level, cs in schedule.items()}
         origin = np.arange(rows, dtype=np.int64)
         table = dict(table)
 
@@ -139,7 +160,9 @@ class ExplicitBackend(Backend):
             if 2 * n > 4 * self.max_transitions:
                 raise GameTooLargeError(
                     f"the explicit solver would enumerate more than {4 * self.max_transitions} "
-                    "partial assignments; use the pysat or z3 back end")
+                    "partial assignments; use the bdd back end")
+            # the doubled table beside the old one, with the origins and pruning temporaries
+            self._check_memory(2 * n * (3 * (len(table) + 1) + 8 + nodes.get(t, 0)))
             origin = np.repeat(origin, 2)
             table = {k: np.repeat(a, 2) for k, a in table.items()}
             table[key] = np.tile(np.array([False, True]), n)
@@ -194,10 +217,11 @@ class ExplicitBackend(Backend):
             triple_pair.append(t_origin + n_pairs)
             n_pairs += n_p
             n_triples += n_t
+            self._check_memory(n_triples * _BYTES_PER_TRANSITION)
             if n_triples > self.max_transitions:
                 raise GameTooLargeError(
                     f"the game has more than {self.max_transitions} transitions, over the explicit "
-                    "solver's limit; use the pysat or z3 back end")
+                    "solver's limit; use the bdd back end")
             new = []
             dst_idx = np.empty(n_t, dtype=np.int64)
             index = self.index
@@ -212,7 +236,7 @@ class ExplicitBackend(Backend):
             if len(states) > self.max_states:
                 raise GameTooLargeError(
                     f"the game has more than {self.max_states} reachable states, over the explicit "
-                    "solver's limit; use the pysat or z3 back end")
+                    "solver's limit; use the bdd back end")
             first += len(frontier)
             frontier = np.array(new, dtype=np.int64)
         self.S = np.array(states, dtype=np.int64)
@@ -226,6 +250,12 @@ class ExplicitBackend(Backend):
         self._states_with_moves, self._move_starts = _groups(self.pair_src)
         log.info("explicit game: %d states, %d moves, %d transitions", self.n,
                  len(self.pair_src), len(self.triple_pair))
+
+    def _check_memory(self, need: int) -> None:
+        if need > self.memory_budget:
+            raise GameTooLargeError(
+                f"the explicit solver would need about {need / 2**30:.1f} GiB, over its memory "
+                f"budget of {self.memory_budget / 2**30:.1f} GiB; use the bdd back end")
 
     # ------------------------------------------------------------------ helpers
     def _bits(self, states: np.ndarray, name: str) -> np.ndarray:
