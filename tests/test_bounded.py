@@ -424,3 +424,26 @@ def test_vacuous_game_needs_no_memory():
 def test_bad_arguments(kwargs):
     with pytest.raises(SolverError):
         bounded_synthesize(bit_blast(hub()), **kwargs)
+
+
+def test_auto_takes_the_sat_encoding_and_falls_back_to_z3():
+    """``auto`` solves small games with the SAT encoding and, when the winning part of the game
+    is too large to list, with the z3 encoding, saying which and why."""
+    small = bit_blast(hand_solved.copy_with_assumption())
+    result = bounded_synthesize(small)
+    assert result.solver == "bounded-pysat" and "auto" in result.stats
+    _verified(small, result)
+
+
+def test_auto_falls_back_to_z3_on_a_game_too_large_to_list(monkeypatch):
+    from mrsynth.errors import GameTooLargeError
+
+    def refuse(*args, **kwargs):
+        raise GameTooLargeError("too many transitions to list")
+
+    monkeypatch.setattr("mrsynth.bounded.synthesis.winning_graph", refuse)
+    bitgame = bit_blast(hand_solved.copy_with_assumption())
+    result = bounded_synthesize(bitgame)
+    assert result.solver == "bounded-z3"
+    assert "too many transitions" in result.stats["auto"]["reason"]
+    _verified(bitgame, result)

@@ -191,3 +191,18 @@ def test_help_explains_bounded_timeout(capsys):
         main(["synth", "--help"])
     out = capsys.readouterr().out
     assert "--timeout SECONDS" in out and "exits 10 all the same" in out
+
+
+def test_default_solver_is_auto_and_says_what_it_chose():
+    """Without --solver, synth picks a back end; --json names it and why (Example 1 is the
+    issue's command: REALIZABLE with a verified strategy)."""
+    import json as _json
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "mrsynth.cli", "synth", "examples/example1.yaml",
+                          "--json"], capture_output=True, text=True, cwd=ROOT)
+    assert out.returncode == 10, out.stderr
+    record = _json.loads(out.stdout)
+    assert record["realizable"] and record["verified"] is True
+    assert record["solver"] == "bdd" and "CUDD" in record["solver_reason"]

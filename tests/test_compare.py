@@ -49,7 +49,7 @@ def test_plan_every_combination_and_slugs_without_motion(tmp_path):
     runs = plan([Spec.parse(EXAMPLE2), Spec.from_path(game)],
                 motions=["interleaved", "one-at-a-time"], region_encodings=["binary", "onehot"],
                 backends=list(SOLVERS))
-    assert len(runs) == 2 * 2 * 3 + 2 * 3
+    assert len(runs) == 2 * 2 * len(SOLVERS) + 2 * len(SOLVERS)
     slugs_runs = [r for r in runs if r.spec.path == str(game)]
     assert {r.encoding_label for r in slugs_runs} == {NO_MOTION}
     assert slugs_runs[0].game_key == (str(game), NO_MOTION, "binary")

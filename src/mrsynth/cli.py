@@ -89,7 +89,7 @@ def game_summary(bitgame) -> dict[str, Any]:
 
 
 def _add_synth(sub) -> None:
-    from .solvers import DEFAULT_SOLVER, SOLVERS
+    from .solvers import DEFAULT_SOLVER, SOLVER_CHOICES
 
     p = sub.add_parser(
         "synth", help="decide realizability; build a strategy or counterstrategy",
@@ -105,9 +105,12 @@ bounded synthesis (--bounded):
   REALIZABLE with no controller, writes nothing to -o, and exits 10 all the same.""",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_spec_options(p)
-    p.add_argument("--solver", choices=SOLVERS, default=DEFAULT_SOLVER,
-                   help="back end: explicit (reference, enumerates states), pysat (SAT, default), "
-                        "z3 (SMT)")
+    p.add_argument("--solver", choices=SOLVER_CHOICES, default=DEFAULT_SOLVER,
+                   help="back end: auto (default: mrsynth picks one for the game and says which "
+                        "and why in --json and -v), bdd (BDDs on CUDD), explicit (reference, "
+                        "enumerates states), pysat (SAT), z3 (SMT); with --bounded: the "
+                        "encoding, auto (pysat, or z3 when the game is too large to list), "
+                        "pysat, z3 or explicit")
     p.add_argument("--cpre-method", choices=("cegar", "qe"), default=None,
                    help="z3 only, not with --bounded: cube learning on z3 solvers (cegar, "
                         "default) or z3's quantifier elimination (qe)")
@@ -119,8 +122,8 @@ bounded synthesis (--bounded):
                    help="with --bounded: stop the search for the smallest controller this many "
                         "seconds after the start (the answer is computed regardless; see below)")
     p.add_argument("--json", action="store_true",
-                   help="print exactly one JSON object (realizable, encoding, solver, seconds, "
-                        "game, strategy_states, stats, verified)")
+                   help="print exactly one JSON object (realizable, encoding, solver, "
+                        "solver_reason, seconds, game, strategy_states, stats, verified)")
     p.add_argument("-o", "--output", metavar="FILE",
                    help="write the strategy or counterstrategy as slugs-style JSON")
     p.add_argument("--no-verify", action="store_true",
@@ -191,6 +194,7 @@ def _run_synth(args: argparse.Namespace) -> int:
         "region_encoding": args.region_encoding,
         "solver": result.solver,
         "seconds": round(result.seconds, 6),
+        "solver_reason": (result.stats.get("auto") or {}).get("reason"),
         "game": game_summary(bitgame),
         "stats": result.stats,
         "verified": verified,
@@ -208,7 +212,9 @@ def _run_synth(args: argparse.Namespace) -> int:
         print(f"spec: {args.spec} ({args.encoding}, {args.region_encoding} regions)")
         print(f"game: {g['variables']} variables, {g['bits']} state bits "
               f"({g['input_bits']} input, {g['output_bits']} output)")
-        print(f"solver: {result.solver}, {result.seconds:.3f} s")
+        chosen = result.stats.get("auto")
+        print(f"solver: {result.solver}, {result.seconds:.3f} s"
+              + (f" (auto: {chosen['reason']})" if chosen else ""))
         if controller is not None:
             check = {True: "verified", False: "VERIFICATION FAILED", None: "not verified"}[verified]
             print(f"{controller.kind}: {len(controller)} states, {check}")

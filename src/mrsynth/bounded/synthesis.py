@@ -25,13 +25,18 @@ from .search import ExhaustiveSearch
 log = logging.getLogger(__name__)
 
 ENCODINGS: tuple[str, ...] = ("pysat", "z3", "explicit")
-"""The encodings :func:`bounded_synthesize` offers (its ``solver`` argument)."""
+"""The encodings :func:`bounded_synthesize` offers."""
+
+CHOICES: tuple[str, ...] = ("auto",) + ENCODINGS
+"""What its ``solver`` argument takes: an encoding, or ``auto``, which takes the explicit-state
+SAT encoding (``pysat``) and, when the winning part of the game is too large to list, the
+input-symbolic SMT encoding (``z3``)."""
 
 
 def _check_arguments(solver, max_states, timeout) -> None:
-    if solver not in ENCODINGS:
+    if solver not in CHOICES:
         raise SolverError(f"unknown bounded synthesis encoding {solver!r} "
-                          f"(choose from {', '.join(ENCODINGS)})")
+                          f"(choose from {', '.join(CHOICES)})")
     if max_states is not None and (isinstance(max_states, bool) or not isinstance(max_states, int)
                                    or max_states < 1):
         raise SolverError(f"max_states must be a positive integer or None, not {max_states!r}")
@@ -42,20 +47,17 @@ def _check_arguments(solver, max_states, timeout) -> None:
 
 def _fixpoint_backend(bitgame: BitGame, solver: str, fixpoint_solver: str | None, prune: bool):
     if fixpoint_solver is None:
-        # the explicit encodings list the game with the explicit back end's fast queries; the z3
-        # encoding prunes with the z3 back end's winning region, or needs only the answer
-        fixpoint_solver = {"z3": "z3" if prune else "pysat"}.get(solver, "explicit")
-        try:
-            return fixpoint_solver, get_backend(fixpoint_solver)(bitgame)
-        except GameTooLargeError:
-            log.info("game too large for the explicit back end; computing Z with pysat")
-            return "pysat", get_backend("pysat")(bitgame)
+        # the explicit encodings list the winning part of the game with the BDD back end's
+        # queries; the z3 encoding prunes with the z3 back end's winning region, or needs only
+        # the answer
+        fixpoint_solver = "z3" if solver == "z3" and prune else "bdd"
+        return fixpoint_solver, get_backend(fixpoint_solver)(bitgame)
     if solver == "z3" and prune and fixpoint_solver != "z3":
         raise SolverError("pruning the z3 encoding needs the winning region from the z3 back end")
     return fixpoint_solver, get_backend(fixpoint_solver)(bitgame)
 
 
-def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: int | None = None,
+def bounded_synthesize(bitgame: BitGame, *, solver: str = "auto", max_states: int | None = None,
                        timeout: float | None = None, fixpoint_solver: str | None = None,
                        minimize_strategy: bool = True, lazy: bool = True,
                        sat_solver: str = "cadical195", prune: bool = False) -> SynthesisResult:
@@ -72,6 +74,8 @@ def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: i
     bitgame
         The bit-level game.
     solver
+        ``"auto"`` (default): ``"pysat"``, or ``"z3"`` when the winning part of the game is too
+        large to list (``stats["auto"]`` says which and why);
         ``"pysat"``: the explicit-state SAT encoding (:mod:`~mrsynth.bounded.sat_encoding`);
         ``"z3"``: the input-symbolic SMT encoding (:mod:`~mrsynth.bounded.smt_encoding`);
         ``"explicit"``: exhaustive search over machines (:mod:`~mrsynth.bounded.search`), the
@@ -130,6 +134,22 @@ def bounded_synthesize(bitgame: BitGame, *, solver: str = "pysat", max_states: i
     TACAS 2017.
     """
     _check_arguments(solver, max_states, timeout)
+    if solver == "auto":
+        started = time.perf_counter()
+        kwargs = dict(max_states=max_states, timeout=timeout, fixpoint_solver=fixpoint_solver,
+                      minimize_strategy=minimize_strategy, lazy=lazy, sat_solver=sat_solver,
+                      prune=prune)
+        try:
+            result = bounded_synthesize(bitgame, solver="pysat", **kwargs)
+            reason = "the winning part of the game is small enough to list: SAT encoding"
+        except GameTooLargeError as err:
+            log.info("bounded auto: %s; taking the z3 encoding", err)
+            if timeout is not None:
+                kwargs["timeout"] = max(timeout - (time.perf_counter() - started), 1e-3)
+            result = bounded_synthesize(bitgame, solver="z3", **kwargs)
+            reason = f"z3 encoding: the SAT encoding refused the game ({err})"
+        result.stats["auto"] = {"solver": result.solver, "reason": reason}
+        return result
     start = time.perf_counter()
     deadline = None if timeout is None else start + timeout
     name = f"bounded-{solver}"

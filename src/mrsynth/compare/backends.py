@@ -55,6 +55,8 @@ class CompareBackend:
 def _registry() -> dict[str, CompareBackend]:
     out = {name: CompareBackend(name, solver=name, description=f"mrsynth's {name} back end")
            for name in SOLVERS}
+    out["auto"] = CompareBackend("auto", solver="auto",
+                                 description="the back end mrsynth picks for the game (--solver auto)")
     out["z3-qe"] = CompareBackend("z3-qe", solver="z3", options={"cpre_method": "qe"},
                                   description="mrsynth's z3 back end, cpre by quantifier "
                                               "elimination")
@@ -100,9 +102,11 @@ def unavailable_reason(name: str) -> str | None:
     """Why the solver ``name`` cannot run here (a peer not installed), or ``None`` when it can."""
     backend = get(name)
     if not backend.is_peer:
-        from ..solvers import get_backend
+        from ..solvers import AUTO, get_backend
         from ..errors import SolverError
 
+        if backend.solver == AUTO:
+            return None
         try:
             get_backend(backend.solver)
         except SolverError as err:

@@ -224,6 +224,9 @@ def run_one(run: Run, limits: Limits = Limits()) -> Row:
                 _update(row, msg)
             elif kind == "solved":
                 _update(row, msg)
+                chosen = (row.stats or {}).get("auto")
+                if chosen:
+                    row.message = f"auto chose {chosen['solver']}"
                 checking = limits.verify and row.strategy_states is not None
                 phase = "verifying" if checking else "bounded"
                 deadline = time.monotonic() + (verify_timeout if checking else limits.timeout)

@@ -24,7 +24,7 @@ examples:
 def add_parser(sub) -> None:
     """Add the ``simulate`` subcommand to the subparsers object ``sub``."""
     from ..cli import _add_spec_options
-    from ..solvers import SOLVERS
+    from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
 
     p = sub.add_parser(
         "simulate", help="replay a strategy or counterstrategy in a pymunk physics world",
@@ -37,8 +37,9 @@ def add_parser(sub) -> None:
     _add_spec_options(p)
     p.add_argument("--strategy", metavar="FILE",
                    help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs)")
-    p.add_argument("--solver", choices=SOLVERS, default="explicit",
-                   help="back end used when synthesizing (default: explicit)")
+    p.add_argument("--solver", choices=SOLVER_CHOICES, default=DEFAULT_SOLVER,
+                   help="back end used when synthesizing (default: auto, the one mrsynth picks for the "
+                        "game)")
     p.add_argument("--environment", metavar="ENV", default=None,
                    help="random (default for a strategy), counterstrategy (default for an "
                         "unrealizable spec) or a YAML file of timed sensor events")
@@ -147,5 +148,5 @@ def _strategy(args: argparse.Namespace, bitgame):
     if controller is None:
         raise SimulationError("synthesis gave neither a strategy nor a counterstrategy")
     print(f"{'REALIZABLE' if result.realizable else 'UNREALIZABLE'} "
-          f"({args.solver}, {result.seconds:.2f} s)")
+          f"({result.solver}, {result.seconds:.2f} s)")
     return controller

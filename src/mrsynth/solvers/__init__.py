@@ -5,7 +5,8 @@
 >>> result.realizable, len(result.strategy)          # doctest: +SKIP
 """
 
-from .registry import DEFAULT_SOLVER, SOLVERS, available, get_backend
+from .auto import AUTO, choose_backend
+from .registry import DEFAULT_SOLVER, SOLVER_CHOICES, SOLVERS, available, get_backend
 from .synthesis import SynthesisResult, synthesize
 
-__all__ = ["DEFAULT_SOLVER", "SOLVERS", "SynthesisResult", "available", "get_backend", "synthesize"]
+__all__ = ["AUTO", "DEFAULT_SOLVER", "SOLVERS", "SOLVER_CHOICES", "choose_backend", "SynthesisResult", "available", "get_backend", "synthesize"]

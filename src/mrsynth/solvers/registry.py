@@ -21,8 +21,11 @@ _BACKENDS: dict[str, tuple[str, str]] = {
 
 SOLVERS: tuple[str, ...] = tuple(_BACKENDS)
 
+#: what a user may name: every back end, or ``auto`` (:mod:`mrsynth.solvers.auto`)
+SOLVER_CHOICES: tuple[str, ...] = ("auto",) + SOLVERS
+
 #: the back end used when none is named (the command line, the Python API, compare)
-DEFAULT_SOLVER = "pysat"
+DEFAULT_SOLVER = "auto"
 
 
 def get_backend(name: str) -> Type[Backend]:

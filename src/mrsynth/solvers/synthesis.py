@@ -12,6 +12,7 @@ from ..spec.game import InitSemantics
 from ..strategy import Strategy
 from .extract import extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
+from .auto import AUTO, choose_backend
 from .registry import DEFAULT_SOLVER, get_backend
 
 log = logging.getLogger(__name__)
@@ -60,18 +61,26 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     bitgame
         The bit-level game.
     solver
-        A registry name (``explicit``, ``pysat``, ``z3``).
+        A registry name (``explicit``, ``pysat``, ``z3``, ``bdd``) or ``auto``: the back end
+        :func:`~mrsynth.solvers.auto.choose_backend` picks; ``result.solver`` names it and
+        ``result.stats["auto"]`` says why.
     strategy, counterstrategy
         Whether to build the explicit strategy (realizable) or counterstrategy (unrealizable).
     options
         Keyword options of the back end.
     """
     start = time.perf_counter()
+    chosen = None
+    if solver == AUTO:
+        chosen = choose_backend(bitgame)
+        solver = chosen.solver
     backend = get_backend(solver)(bitgame, **(options or {}))
     fp = solve_fixpoint(backend)
     realizable = is_realizable(backend, fp)
     result = SynthesisResult(realizable=realizable, solver=solver, seconds=0.0)
     result.stats["fixpoint_iterations"] = dict(fp.iterations)
+    if chosen is not None:
+        result.stats["auto"] = {"solver": chosen.solver, "reason": chosen.reason}
     if realizable and strategy:
         result.strategy = extract_strategy(backend, fp)
     elif not realizable and counterstrategy:
