@@ -98,3 +98,20 @@ class StrategyError(MrsynthError):
 
 class SimulationError(MrsynthError):
     """A simulated run broke one of the checks that guard it."""
+
+
+class SynthesisTimeout(SolverError):
+    """Solving ran past its deadline (see :class:`mrsynth.solvers.progress.Monitor`).
+
+    ``progress`` is the last :class:`~mrsynth.solvers.progress.Progress` reached, ``limit`` the
+    time limit in seconds.
+    """
+
+    def __init__(self, message: str, *, progress=None, limit: float | None = None) -> None:
+        super().__init__(message)
+        self.progress = progress
+        self.limit = limit
+
+
+class OptionsConflictError(MrsynthError):
+    """An option given by the caller contradicts the one a strategy file was made with."""

@@ -26,6 +26,7 @@ from ..spec.game import InitSemantics
 from ..strategy import Strategy, StrategyNode
 from .base import Backend, InSet, State
 from .fixpoint import EnvFixpoint, Fixpoint
+from .progress import Monitor, unlimited
 
 log = logging.getLogger(__name__)
 
@@ -52,8 +53,14 @@ def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
     return out
 
 
-def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000) -> Strategy:
-    """The system's explicit strategy over the part reachable from the initial states."""
+def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000,
+                     monitor: Monitor | None = None) -> Strategy:
+    """The system's explicit strategy over the part reachable from the initial states.
+
+    ``monitor`` is told the number of nodes before each node is expanded and may stop the
+    extraction (:class:`~mrsynth.errors.SynthesisTimeout`).
+    """
+    monitor = monitor or unlimited()
     game = backend.game
     sys_goals, env_goals = game.sys_goals, game.env_goals
     n_goals = len(sys_goals)
@@ -90,6 +97,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
 
     initial = tuple(dict.fromkeys(node(s, 0) for s in _strategy_initial_states(backend, fp.z)))
     while queue:
+        monitor.check("strategy", nodes=len(ids))
         state, j = queue.popleft()
         me = ids[(state, j)]
         ranks = fp.goals[j]
@@ -118,8 +126,12 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
 
 
 def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
-                            max_nodes: int = 200_000) -> Strategy:
-    """The environment's explicit counterstrategy from a losing initial state."""
+                            max_nodes: int = 200_000, monitor: Monitor | None = None) -> Strategy:
+    """The environment's explicit counterstrategy from a losing initial state.
+
+    ``monitor`` may stop the extraction, as in :func:`extract_strategy`.
+    """
+    monitor = monitor or unlimited()
     game = backend.game
     sys_goals, env_goals = game.sys_goals, game.env_goals
     n_env = len(env_goals)
@@ -167,6 +179,7 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
         starts = list(backend.states(backend.from_formula(game.theta_s), inputs=x0))
         initial = tuple(fresh(s) for s in starts)
     while queue:
+        monitor.check("counterstrategy", nodes=len(ids))
         key = queue.popleft()
         state, m, j, i = key
         me = ids[key]

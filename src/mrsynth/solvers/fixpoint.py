@@ -36,6 +36,7 @@ from typing import Any
 
 from ..spec import ast
 from .base import Backend, InSet
+from .progress import Monitor, unlimited
 
 log = logging.getLogger(__name__)
 
@@ -88,8 +89,14 @@ def care_formula(game) -> ast.Formula:
     return ast.conj(*parts)
 
 
-def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
-    """Compute the system's winning region Z of ``backend``'s game."""
+def winning_region(backend: Backend, *, recycle: bool = True,
+                   monitor: Monitor | None = None) -> Fixpoint:
+    """Compute the system's winning region Z of ``backend``'s game.
+
+    ``monitor`` is told each (Z iteration, goal, rank, env goal) before its ``nu X`` and may stop
+    the computation (:class:`~mrsynth.errors.SynthesisTimeout`).
+    """
+    monitor = monitor or unlimited()
     game = backend.game
     sys_goals = game.sys_goals
     env_goals = game.env_goals
@@ -115,6 +122,7 @@ def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
                     if x is None:
                         x = z
                     counts["x"] += 1
+                    monitor.check("fixpoint", z=counts["z"], goal=j, rank=k, env_goal=i)
                     x = backend.nu(stable, ast.neg(je), x, family=(counts["z"], j))
                     memo[(j, k, i)] = x
                     xs.append(x)
@@ -158,8 +166,13 @@ class EnvFixpoint:
     zb_care: Any = None
 
 
-def env_winning_region(backend: Backend) -> EnvFixpoint:
-    """Compute the environment's winning region with the memory a counterstrategy needs."""
+def env_winning_region(backend: Backend, *, monitor: Monitor | None = None) -> EnvFixpoint:
+    """Compute the environment's winning region with the memory a counterstrategy needs.
+
+    ``monitor`` is told each iteration and may stop the computation, as in
+    :func:`winning_region`.
+    """
+    monitor = monitor or unlimited()
     game = backend.game
     sys_goals = game.sys_goals
     env_goals = game.env_goals
@@ -183,6 +196,8 @@ def env_winning_region(backend: Backend) -> EnvFixpoint:
                     iterates = []
                     while True:
                         counts["x"] += 1
+                        monitor.check("env_fixpoint", z=counts["z"], goal=len(layer.yb),
+                                      env_goal=len(xb_all))
                         target = ast.conj(escape, InSet(yb), ast.disj(je, InSet(xb)))
                         xb_next = backend.conj(care, backend.epre(target))
                         if backend.equal(xb_next, xb):

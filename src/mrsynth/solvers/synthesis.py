@@ -12,6 +12,7 @@ from ..spec.game import InitSemantics
 from ..strategy import Strategy
 from .extract import extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
+from .progress import Monitor
 from .registry import DEFAULT_SOLVER, get_backend
 
 log = logging.getLogger(__name__)
@@ -40,8 +41,8 @@ def is_realizable(backend, fp) -> bool:
 
 
 def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
-               counterstrategy: bool = True, options: dict[str, Any] | None = None
-               ) -> SynthesisResult:
+               counterstrategy: bool = True, options: dict[str, Any] | None = None,
+               monitor: Monitor | None = None) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
 
     Parameters
@@ -54,19 +55,22 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         Whether to build the explicit strategy (realizable) or counterstrategy (unrealizable).
     options
         Keyword options of the back end.
+    monitor
+        Told how far the solve has got; its deadline stops it with
+        :class:`~mrsynth.errors.SynthesisTimeout` (default: no deadline).
     """
     start = time.perf_counter()
     backend = get_backend(solver)(bitgame, **(options or {}))
-    fp = winning_region(backend)
+    fp = winning_region(backend, monitor=monitor)
     realizable = is_realizable(backend, fp)
     result = SynthesisResult(realizable=realizable, solver=solver, seconds=0.0)
     result.stats["fixpoint_iterations"] = dict(fp.iterations)
     if realizable and strategy:
-        result.strategy = extract_strategy(backend, fp)
+        result.strategy = extract_strategy(backend, fp, monitor=monitor)
     elif not realizable and counterstrategy:
-        efp = env_winning_region(backend)
+        efp = env_winning_region(backend, monitor=monitor)
         result.stats["env_fixpoint_iterations"] = dict(efp.iterations)
-        result.counterstrategy = extract_counterstrategy(backend, fp, efp)
+        result.counterstrategy = extract_counterstrategy(backend, fp, efp, monitor=monitor)
     result.stats.update(backend.stats())
     result.seconds = time.perf_counter() - start
     for s in (result.strategy, result.counterstrategy):
