@@ -20,6 +20,7 @@ from .errors import MrsynthError, SpecError
 log = logging.getLogger(__name__)
 
 EXIT_REALIZABLE, EXIT_UNREALIZABLE, EXIT_ERROR = 10, 20, 2
+EXIT_TIMEOUT = 124  # as timeout(1)
 
 DESCRIPTION = """\
 Synthesize correct-by-construction controllers for robot teams from GR(1) tasks
@@ -29,11 +30,13 @@ SPEC is a task file (.yaml: workspace, robots, GR(1) formulas over robot proposi
 or a slugs file (.structuredslugs, .slugsin)."""
 
 EPILOG = """\
-exit status: 10 realizable, 20 unrealizable (SYNTCOMP), 2 bad input, 0/1 for verify
+exit status: 10 realizable, 20 unrealizable (SYNTCOMP), 2 bad input, 0/1 for verify,
+  124 out of time (synth --timeout)
 examples:
   mrsynth synth examples/example2.yaml --encoding one-at-a-time
   mrsynth synth examples/example1.yaml --solver z3 -o ex1.json
-  mrsynth verify examples/example1.yaml ex1.json"""
+  mrsynth verify examples/example1.yaml ex1.json
+  mrsynth show examples/example2.yaml ex2.json --png ex2-controller.png"""
 
 
 def _add_spec_options(p: argparse.ArgumentParser) -> None:
@@ -41,48 +44,53 @@ def _add_spec_options(p: argparse.ArgumentParser) -> None:
     from .spec.bits import ENCODINGS
 
     p.add_argument("spec", metavar="SPEC", help="task file (.yaml) or slugs file")
-    p.add_argument("--encoding", choices=MOTIONS, default="interleaved",
+    # defaults None: "not given", so that a strategy file's recorded options can fill them in
+    p.add_argument("--encoding", choices=MOTIONS, default=None,
                    help="motion model of a task file: activation and completion as separate "
                         "events (interleaved, default) or instantaneous motion of one robot per "
                         "step (one-at-a-time)")
-    p.add_argument("--region-encoding", choices=ENCODINGS, default="binary",
+    p.add_argument("--region-encoding", choices=ENCODINGS, default=None,
                    help="region (and integer) variables as ceil(log2 n) bits with a range "
                         "constraint (binary, default) or one bit per value (onehot)")
-    p.add_argument("--allow-simultaneous-completion", action="store_true",
+    p.add_argument("--allow-simultaneous-completion", action="store_true", default=None,
                    help="interleaved: drop the assumption that at most one robot completes a "
                         "motion per step")
-    p.add_argument("--fairness", choices=FAIRNESS, default="per-robot",
+    p.add_argument("--fairness", choices=FAIRNESS, default=None,
                    help="interleaved: one completion-fairness goal per robot (default) or the "
                         "paper's one per robot and region")
-    p.add_argument("--robotics-semantics", action="store_true",
+    p.add_argument("--robotics-semantics", action="store_true", default=None,
                    help="every state satisfying both initial conditions must be winning "
                         "(slugs' --sysInitRoboticsSemantics); default: for every initial input "
                         "some initial output wins")
 
 
-def load_options(args: argparse.Namespace):
-    """The :class:`~mrsynth.loading.LoadOptions` of parsed spec options."""
-    from .loading import LoadOptions
+def given_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The load options given on the command line, by :class:`~mrsynth.loading.LoadOptions`
+    field; ``None`` for each not given."""
+    return {"motion": args.encoding, "region_encoding": args.region_encoding,
+            "at_most_one_completion": False if args.allow_simultaneous_completion else None,
+            "fairness": args.fairness, "robotics_semantics": args.robotics_semantics}
 
-    return LoadOptions(motion=args.encoding, region_encoding=args.region_encoding,
-                       at_most_one_completion=not args.allow_simultaneous_completion,
-                       fairness=args.fairness, robotics_semantics=args.robotics_semantics)
+
+def load_options(args: argparse.Namespace):
+    """The :class:`~mrsynth.loading.LoadOptions` of parsed spec options (defaults where none)."""
+    from .provenance import merge
+
+    return merge(given_options(args), None)
+
+
+def load_with_strategy(args: argparse.Namespace, strategy_file: str):
+    """The game of ``args.spec`` with the options ``strategy_file`` records, and its strategy."""
+    from .api import load_with_strategy as load
+
+    return load(args.spec, strategy_file, **given_options(args))
 
 
 def game_summary(bitgame) -> dict[str, Any]:
     """Variable and bit counts of a game, for reports."""
-    src = bitgame.source
-    return {
-        "name": src.name,
-        "variables": len(src.variables),
-        "inputs": len(src.inputs),
-        "outputs": len(src.outputs),
-        "bits": len(bitgame.state_bits),
-        "input_bits": len(bitgame.input_bits),
-        "output_bits": len(bitgame.output_bits),
-        "env_goals": len(src.env_liveness),
-        "sys_goals": len(src.sys_liveness),
-    }
+    from .api import game_summary as summary
+
+    return summary(bitgame)
 
 
 # ---------------------------------------------------------------------------- synth
@@ -102,7 +110,11 @@ bounded synthesis (--bounded):
   bounds the search for the smallest controller that follows it; --timeout (counted from the
   start, the fixpoint included) interrupts that search. When the search ends without a
   controller (none has at most K memory states, or the time ran out), mrsynth says so, prints
-  REALIZABLE with no controller, writes nothing to -o, and exits 10 all the same.""",
+  REALIZABLE with no controller, writes nothing to -o, and exits 10 all the same.
+--timeout without --bounded:
+  bounds the whole run (building the game, solving, checking). When it expires, one line on
+  stderr says how far the solve got, nothing is written, and the exit status is 124.
+  On a terminal a status line shows the progress of a solve that takes over a second.""",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_spec_options(p)
     p.add_argument("--solver", choices=SOLVERS, default=DEFAULT_SOLVER,
@@ -116,8 +128,9 @@ bounded synthesis (--bounded):
     p.add_argument("--max-states", type=int, default=None, metavar="K",
                    help="with --bounded: largest controller size to try")
     p.add_argument("--timeout", type=float, default=None, metavar="SECONDS",
-                   help="with --bounded: stop the search for the smallest controller this many "
-                        "seconds after the start (the answer is computed regardless; see below)")
+                   help="stop after this many seconds (exit 124); with --bounded: stop only the "
+                        "search for the smallest controller (the answer is computed regardless; "
+                        "see below)")
     p.add_argument("--json", action="store_true",
                    help="print exactly one JSON object (realizable, encoding, solver, seconds, "
                         "game, strategy_states, stats, verified)")
@@ -131,9 +144,8 @@ bounded synthesis (--bounded):
 def _synth_options(args: argparse.Namespace) -> dict[str, Any]:
     """Check the option combinations of ``synth``; the back end's keyword options."""
     if not args.bounded:
-        for flag, value in (("--max-states", args.max_states), ("--timeout", args.timeout)):
-            if value is not None:
-                raise MrsynthError(f"{flag} applies to --bounded only")
+        if args.max_states is not None:
+            raise MrsynthError("--max-states applies to --bounded only")
     # --max-states is checked by bounded_synthesize; NaN passes a "<= 0" test, hence "not > 0"
     if args.timeout is not None and not args.timeout > 0:
         raise MrsynthError(f"--timeout must be a positive number of seconds, not {args.timeout}")
@@ -155,29 +167,28 @@ def _timed_out_message(timeout: float, lower_bound: int | None) -> str:
 
 
 def _run_synth(args: argparse.Namespace) -> int:
-    from .loading import load_bitgame
-    from .solvers import synthesize
-    from .verify import verify
+    from .api import synthesize
+    from .errors import SynthesisTimeout
+    from .statusline import StatusLine
 
     options = _synth_options(args)
-    bitgame = load_bitgame(args.spec, load_options(args))
-    if args.bounded:
-        from .bounded import bounded_synthesize
-
-        result = bounded_synthesize(bitgame, solver=args.solver, max_states=args.max_states,
-                                    timeout=args.timeout)
-    else:
-        result = synthesize(bitgame, args.solver, options=options)
-    controller = result.strategy if result.realizable else result.counterstrategy
-    verified = None
+    load = load_options(args)
+    with StatusLine(sys.stderr, enabled=not args.json) as status:
+        try:
+            result = synthesize(args.spec, args.solver, check=not args.no_verify,
+                                bounded=args.bounded, max_states=args.max_states,
+                                timeout=args.timeout, on_progress=status, solver_options=options,
+                                **given_options(args))
+        except SynthesisTimeout as err:
+            status.close()
+            print(f"mrsynth: timeout: {err}", file=sys.stderr)
+            return EXIT_TIMEOUT
+    bitgame, controller, verified = result.game, result.controller, result.verified
     if controller is not None:
-        controller.meta.update({"spec": str(args.spec), "encoding": args.encoding,
-                                "region_encoding": args.region_encoding})
-        if not args.no_verify:
-            report = verify(bitgame, controller)
-            verified = report.ok
-            if not report.ok:
-                log.error("verification failed: %s", "; ".join(report.problems[:5]))
+        controller.meta.update({"spec": str(args.spec), "encoding": load.motion,
+                                "region_encoding": load.region_encoding})
+        if verified is False:
+            log.error("verification failed: %s", "; ".join(result.report.problems[:5]))
     if args.output and controller is not None:
         from .interop.strategy_json import write_strategy_json
 
@@ -187,10 +198,11 @@ def _run_synth(args: argparse.Namespace) -> int:
         "realizable": result.realizable,
         "answer": answer,
         "spec": str(args.spec),
-        "encoding": args.encoding,
-        "region_encoding": args.region_encoding,
+        "encoding": load.motion,
+        "region_encoding": load.region_encoding,
         "solver": result.solver,
         "seconds": round(result.seconds, 6),
+        "timings": {k: round(v, 6) for k, v in result.timings.items()},
         "game": game_summary(bitgame),
         "stats": result.stats,
         "verified": verified,
@@ -205,7 +217,7 @@ def _run_synth(args: argparse.Namespace) -> int:
     else:
         print(answer)
         g = record["game"]
-        print(f"spec: {args.spec} ({args.encoding}, {args.region_encoding} regions)")
+        print(f"spec: {args.spec} ({load.motion}, {load.region_encoding} regions)")
         print(f"game: {g['variables']} variables, {g['bits']} state bits "
               f"({g['input_bits']} input, {g['output_bits']} output)")
         print(f"solver: {result.solver}, {result.seconds:.3f} s")
@@ -243,12 +255,10 @@ def _add_verify(sub) -> None:
 
 
 def _run_verify(args: argparse.Namespace) -> int:
-    from .interop.strategy_json import read_strategy_json
-    from .loading import load_bitgame
-    from .verify import format_report, verify
+    from .api import verify
+    from .verify import format_report
 
-    bitgame = load_bitgame(args.spec, load_options(args))
-    strategy = read_strategy_json(args.strategy, bitgame)
+    bitgame, strategy = load_with_strategy(args, args.strategy)
     report = verify(bitgame, strategy)
     if args.json:
         print(json.dumps({"ok": report.ok, "kind": strategy.kind, "states": len(strategy),
@@ -269,6 +279,7 @@ COMMANDS: list[str] = [
     "mrsynth.interop.cli:add_parser",
     "mrsynth.compare.cli:add_parser",
     "mrsynth.sim.cli:add_parser",
+    "mrsynth.pictures.cli:add_parser",
 ]
 
 

@@ -7,6 +7,7 @@ Task files (``.yaml``/``.yml``) go through a motion encoding; slugs files (``.st
 
 from __future__ import annotations
 
+import hashlib
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -35,12 +36,21 @@ class LoadOptions:
     robotics_semantics: bool = False
 
 
+def file_sha256(path: str | os.PathLike) -> str:
+    """The SHA-256 (hex) of a file's bytes: the content hash strategies record of their spec."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
 def is_task_file(path: str | os.PathLike) -> bool:
     return Path(path).suffix.lower() in TASK_SUFFIXES
 
 
 def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) -> BitGame:
     """Read ``path`` and build its bit-level game.
+
+    The game's ``meta`` records the file (``spec_file``), its SHA-256 (``spec_sha256``) and
+    ``options`` (``load_options``), which strategies made from it carry into their files
+    (:mod:`mrsynth.provenance`).
 
     Raises
     ------
@@ -70,6 +80,9 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
     if options.robotics_semantics:
         game = replace(game, init_semantics=InitSemantics.ROBOTICS)
     try:
-        return bit_blast(game, options.region_encoding)
+        bitgame = bit_blast(game, options.region_encoding)
     except SpecError as err:
         raise err.located(file=str(path))
+    bitgame.meta.update({"spec_file": str(path), "load_options": options,
+                         "spec_sha256": file_sha256(path)})
+    return bitgame

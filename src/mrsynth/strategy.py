@@ -19,7 +19,12 @@ are read too (see :mod:`mrsynth.interop.strategy_json`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Any, Literal
+
+if TYPE_CHECKING:
+    import networkx as nx
+
+    from .spec.bits import BitGame
 
 Kind = Literal["strategy", "counterstrategy"]
 
@@ -50,6 +55,9 @@ class Strategy:
         Ids of the initial nodes.
     meta
         Free-form facts (encoding, solver, ...), written to JSON as they are.
+    bitgame
+        The game the strategy is for, when known (not written to JSON, not compared): lets
+        :meth:`to_networkx` and the pictures speak of regions instead of bits.
     """
 
     kind: Kind
@@ -58,6 +66,7 @@ class Strategy:
     nodes: dict[int, StrategyNode]
     initial: tuple[int, ...]
     meta: dict = field(default_factory=dict)
+    bitgame: "BitGame | None" = field(default=None, repr=False, compare=False)
 
     @property
     def inputs(self) -> tuple[str, ...]:
@@ -75,3 +84,22 @@ class Strategy:
 
     def output_part(self, node: StrategyNode) -> tuple[int, ...]:
         return node.state[self.n_inputs:]
+
+    def to_networkx(self, bitgame: "BitGame | None" = None) -> "nx.DiGraph":
+        """This controller as a :class:`networkx.DiGraph` (:func:`mrsynth.controller_graph.to_networkx`)."""
+        from .controller_graph import to_networkx
+
+        return to_networkx(self, bitgame)
+
+    @classmethod
+    def from_networkx(cls, graph: "nx.DiGraph", bitgame: "BitGame | None" = None) -> "Strategy":
+        """The controller of a graph (:func:`mrsynth.controller_graph.from_networkx`)."""
+        from .controller_graph import from_networkx
+
+        return from_networkx(graph, bitgame)
+
+    def _repr_png_(self) -> bytes:
+        """The controller graph as PNG bytes, for Jupyter."""
+        from .pictures.controller import controller_png
+
+        return controller_png(self)

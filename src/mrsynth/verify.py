@@ -456,11 +456,18 @@ def verify(bitgame: BitGame, strategy: Strategy, *,
     """Check ``strategy`` against ``bitgame``: :func:`verify_strategy` or
     :func:`verify_counterstrategy` according to ``strategy.kind``.
 
+    ``strategy`` may also be a :class:`networkx.DiGraph` made by
+    :func:`mrsynth.controller_graph.to_networkx` (or alike); it is read back first.
+
     Raises
     ------
     StrategyError
         If the kind is unknown or the strategy is over other variables than the game.
     """
+    if not isinstance(strategy, Strategy):
+        from .controller_graph import from_networkx
+
+        strategy = from_networkx(strategy, bitgame)
     if strategy.kind == "strategy":
         return verify_strategy(bitgame, strategy, max_per_check=max_per_check)
     if strategy.kind == "counterstrategy":

@@ -1,0 +1,474 @@
+"""The Python interface of mrsynth: load, synthesize, verify, simulate, compare.
+
+The command line's ``synth`` and ``verify`` are written over these functions, so a script and the
+command line compute the same things.  Everything is re-exported from :mod:`mrsynth`.
+
+Examples
+--------
+>>> import mrsynth
+>>> game = mrsynth.load("examples/example2.yaml", motion="one-at-a-time")   # doctest: +SKIP
+>>> mrsynth.synthesize(game).answer                                        # doctest: +SKIP
+'UNREALIZABLE'
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Callable, Sequence, Union
+
+from .errors import MrsynthError, StrategyError
+from .solvers.registry import DEFAULT_SOLVER
+from .spec.bits import BitGame
+from .strategy import Strategy
+
+if TYPE_CHECKING:
+    import networkx as nx
+
+    from .compare.rows import Row
+    from .sim.trace import Trace
+    from .solvers.progress import Progress
+    from .verify import Report
+
+log = logging.getLogger(__name__)
+
+PathLike = Union[str, os.PathLike]
+GameLike = Union[BitGame, PathLike]
+ControllerLike = Union[Strategy, "nx.DiGraph", PathLike]
+
+
+def _given(motion, region_encoding, fairness, at_most_one_completion, robotics_semantics
+           ) -> dict[str, Any]:
+    return {"motion": motion, "region_encoding": region_encoding, "fairness": fairness,
+            "at_most_one_completion": at_most_one_completion,
+            "robotics_semantics": robotics_semantics}
+
+
+def load(path: PathLike, *, motion: str | None = None, region_encoding: str | None = None,
+         fairness: str | None = None, at_most_one_completion: bool | None = None,
+         robotics_semantics: bool | None = None) -> BitGame:
+    """Read a task file (``.yaml``) or a slugs file and build its bit-level game.
+
+    Parameters
+    ----------
+    path
+        The specification file.
+    motion
+        ``"interleaved"`` (default: activation and completion apart) or ``"one-at-a-time"``;
+        task files only.
+    region_encoding
+        ``"binary"`` (default) or ``"onehot"``: how region and integer variables become bits.
+    fairness
+        ``"per-robot"`` (default) or ``"per-region"`` completion fairness (interleaved only).
+    at_most_one_completion
+        The interleaving assumption (default ``True``).
+    robotics_semantics
+        Every state satisfying both initial conditions must be winning (default ``False``).
+
+    Returns
+    -------
+    BitGame
+        The game; its ``meta`` records the file, its hash and these options.
+
+    Raises
+    ------
+    SpecError
+        The file is malformed or of an unknown kind (with file, line and column).
+    OSError
+        The file cannot be read.
+    """
+    from .provenance import merge
+
+    options = merge(_given(motion, region_encoding, fairness, at_most_one_completion,
+                           robotics_semantics), None)
+    from .loading import load_bitgame
+
+    return load_bitgame(path, options)
+
+
+def _game(game_or_path: GameLike, **given: Any) -> BitGame:
+    if isinstance(game_or_path, BitGame):
+        if any(v is not None for v in given.values()):
+            raise MrsynthError("load options apply to a file, not to a game already built "
+                               "(pass the path, or load the game with them)")
+        return game_or_path
+    return load(game_or_path, **given)
+
+
+def game_summary(bitgame: BitGame) -> dict[str, Any]:
+    """The size of a game: variables, bits and goals."""
+    src = bitgame.source
+    return {
+        "name": src.name,
+        "variables": len(src.variables),
+        "inputs": len(src.inputs),
+        "outputs": len(src.outputs),
+        "bits": len(bitgame.state_bits),
+        "input_bits": len(bitgame.input_bits),
+        "output_bits": len(bitgame.output_bits),
+        "env_goals": len(src.env_liveness),
+        "sys_goals": len(src.sys_liveness),
+    }
+
+
+@dataclass
+class Result:
+    """What :func:`synthesize` found.
+
+    Attributes
+    ----------
+    realizable
+        The answer.
+    solver
+        The back end that computed it.
+    game
+        The bit-level game solved.
+    controller
+        The strategy (realizable) or the environment's counterstrategy (unrealizable), or
+        ``None`` when none was asked for (or bounded synthesis found none).
+    timings
+        Seconds: ``load``, ``solve`` (fixpoint and extraction), ``verify``, ``total``.
+    stats
+        The back end's work figures.
+    verified
+        The independent verifier's verdict on the controller, ``None`` when not checked.
+    report
+        The verifier's :class:`~mrsynth.verify.Report`, when checked.
+    """
+
+    realizable: bool
+    solver: str
+    game: BitGame
+    controller: Strategy | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+    stats: dict[str, Any] = field(default_factory=dict)
+    verified: bool | None = None
+    report: "Report | None" = None
+
+    @property
+    def answer(self) -> str:
+        """``"REALIZABLE"`` or ``"UNREALIZABLE"``."""
+        return "REALIZABLE" if self.realizable else "UNREALIZABLE"
+
+    @property
+    def size(self) -> dict[str, Any]:
+        """The game's variables, bits and goals (:func:`game_summary`)."""
+        return game_summary(self.game)
+
+    @property
+    def seconds(self) -> float:
+        """Seconds spent solving (fixpoint and extraction)."""
+        return self.timings.get("solve", 0.0)
+
+    @property
+    def strategy(self) -> Strategy | None:
+        """The system's strategy, if realizable and built."""
+        return self.controller if self.realizable else None
+
+    @property
+    def counterstrategy(self) -> Strategy | None:
+        """The environment's counterstrategy, if unrealizable and built."""
+        return None if self.realizable else self.controller
+
+    def to_networkx(self) -> "nx.DiGraph":
+        """The controller as a :class:`networkx.DiGraph` (see :mod:`mrsynth.controller_graph`).
+
+        Raises
+        ------
+        StrategyError
+            There is no controller.
+        """
+        if self.controller is None:
+            raise StrategyError("the result has no controller")
+        return self.controller.to_networkx(self.game)
+
+    def write(self, path: PathLike) -> None:
+        """Write the controller as slugs-style JSON (with the options it was made with).
+
+        Raises
+        ------
+        StrategyError
+            There is no controller.
+        """
+        if self.controller is None:
+            raise StrategyError("the result has no controller to write")
+        from .interop.strategy_json import write_strategy_json
+
+        Path(path).write_text(write_strategy_json(self.controller), encoding="utf-8")
+
+    def _repr_png_(self) -> bytes | None:
+        if self.controller is None:
+            return None
+        from .pictures.controller import controller_png
+
+        return controller_png(self.controller, self.game)
+
+
+def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
+               check: bool = True, bounded: bool = False, max_states: int | None = None,
+               timeout: float | None = None,
+               on_progress: "Callable[[Progress], None] | None" = None,
+               solver_options: dict[str, Any] | None = None, motion: str | None = None,
+               region_encoding: str | None = None, fairness: str | None = None,
+               at_most_one_completion: bool | None = None,
+               robotics_semantics: bool | None = None) -> Result:
+    """Decide realizability; build and check the strategy or counterstrategy.
+
+    Parameters
+    ----------
+    game_or_path
+        A game from :func:`load`, or a specification file (then the load options apply).
+    solver
+        The back end (:data:`mrsynth.solvers.SOLVERS`).
+    strategy
+        Build the controller (``False``: realizability only).
+    check
+        Verify the controller with the independent checker (:func:`verify`).
+    bounded
+        Look for the controller with the fewest memory states (:mod:`mrsynth.bounded`);
+        ``max_states`` bounds it.
+    timeout
+        Seconds.  Without ``bounded``: for the whole call (loading, solving, checking), else
+        :class:`~mrsynth.errors.SynthesisTimeout`.  With ``bounded``: for the search of the
+        smallest controller only, as :func:`mrsynth.bounded.bounded_synthesize` documents.
+    on_progress
+        Called with a :class:`~mrsynth.solvers.progress.Progress` at every inner iteration.
+    solver_options
+        Keyword options of the back end (such as z3's ``cpre_method``).
+    motion, region_encoding, fairness, at_most_one_completion, robotics_semantics
+        As for :func:`load`, when ``game_or_path`` is a path.
+
+    Returns
+    -------
+    Result
+
+    Raises
+    ------
+    SpecError
+        A bad specification file.
+    SynthesisTimeout
+        Out of time (``timeout`` without ``bounded``).
+    MrsynthError
+        Bad arguments.
+    """
+    from .solvers.progress import Monitor
+
+    if timeout is not None and not timeout > 0:
+        raise MrsynthError(f"the timeout must be a positive number of seconds, not {timeout}")
+    monitor = Monitor(timeout=None if bounded else timeout, on_progress=on_progress)
+    start = time.perf_counter()
+    game = _game(game_or_path, motion=motion, region_encoding=region_encoding,
+                 fairness=fairness, at_most_one_completion=at_most_one_completion,
+                 robotics_semantics=robotics_semantics)
+    timings = {"load": time.perf_counter() - start}
+    monitor.check("load")
+    if bounded:
+        if solver_options:
+            raise MrsynthError("back-end options do not apply to bounded synthesis")
+        from .bounded import bounded_synthesize
+
+        solved = bounded_synthesize(game, solver=solver, max_states=max_states, timeout=timeout)
+    else:
+        if max_states is not None:
+            raise MrsynthError("max_states applies to bounded synthesis only")
+        from .solvers import synthesize as solve
+
+        solved = solve(game, solver, strategy=strategy, counterstrategy=strategy,
+                       options=solver_options, monitor=monitor)
+    timings["solve"] = solved.seconds
+    controller = solved.strategy if solved.realizable else solved.counterstrategy
+    result = Result(realizable=solved.realizable, solver=solved.solver, game=game,
+                    controller=controller, timings=timings, stats=solved.stats)
+    if controller is not None:
+        from .provenance import stamp
+
+        controller.bitgame = game
+        stamp(controller, game)
+        if check:
+            monitor.check("verify")
+            t0 = time.perf_counter()
+            result.report = verify(game, controller)
+            timings["verify"] = time.perf_counter() - t0
+            result.verified = result.report.ok
+            monitor.check("verify", done=True)
+    timings["total"] = time.perf_counter() - start
+    return result
+
+
+def load_with_strategy(spec: PathLike, strategy: PathLike, *, motion: str | None = None,
+                       region_encoding: str | None = None, fairness: str | None = None,
+                       at_most_one_completion: bool | None = None,
+                       robotics_semantics: bool | None = None) -> tuple[BitGame, Strategy]:
+    """Load ``spec`` with the options recorded in the strategy file ``strategy``, and read it.
+
+    An option given here must agree with the file's record; options the file does not record
+    (slugs' files) take the value given, or the default.
+
+    Raises
+    ------
+    OptionsConflictError
+        A given option contradicts the file's record.
+    StrategyError
+        The strategy file is malformed or not for this game.
+    SpecError
+        The specification file is malformed.
+    """
+    from .interop.strategy_json import read_strategy_json
+    from .loading import load_bitgame
+    from .provenance import check_spec_hash, merge, read_record
+
+    if not Path(strategy).exists():
+        raise StrategyError(f"{strategy}: no such file")
+    recorded, digest = read_record(strategy)
+    options = merge(_given(motion, region_encoding, fairness, at_most_one_completion,
+                           robotics_semantics), recorded, source=str(strategy))
+    check_spec_hash(spec, digest, source=str(strategy))
+    game = load_bitgame(spec, options)
+    controller = read_strategy_json(strategy, game)
+    controller.bitgame = game
+    return game, controller
+
+
+def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -> "Report":
+    """Check a strategy or counterstrategy against the game with the independent verifier.
+
+    Parameters
+    ----------
+    game_or_path
+        A game, or the specification file.
+    controller
+        A :class:`~mrsynth.strategy.Strategy`, a :class:`networkx.DiGraph` of one
+        (:mod:`mrsynth.controller_graph`), or a strategy JSON file (whose recorded options build
+        the game when ``game_or_path`` is a file).
+    **options
+        Load options, as for :func:`load`.
+
+    Returns
+    -------
+    Report
+        ``report.ok`` and the problems found.
+
+    Raises
+    ------
+    StrategyError, SpecError, OptionsConflictError
+        Bad input.
+    """
+    from .verify import verify as check
+
+    if isinstance(controller, (str, os.PathLike)):
+        if isinstance(game_or_path, BitGame):
+            from .interop.strategy_json import read_strategy_json
+
+            if any(v is not None for v in options.values()):
+                raise MrsynthError("load options apply to a file, not to a game already built")
+            return check(game_or_path, read_strategy_json(controller, game_or_path))
+        game, strategy = load_with_strategy(game_or_path, controller, **options)
+        return check(game, strategy)
+    return check(_game(game_or_path, **options), controller)
+
+
+def simulate(game_or_path: GameLike, controller: ControllerLike | None = None, *,
+             environment: str | None = None, steps: int = 200, seed: int = 0,
+             period: float = 0.5, toggle_probability: float = 0.2,
+             max_time: float | None = None, solver: str = "explicit",
+             **options: Any) -> "Trace":
+    """Run a controller as the paper's hybrid controller in a headless pymunk world.
+
+    Parameters
+    ----------
+    game_or_path
+        A game made from a task file, or the task file.
+    controller
+        A strategy, its graph, or a strategy file; ``None``: synthesize one with ``solver``
+        (a counterstrategy, for an unrealizable task, is acted out).
+    environment
+        ``"random"`` (default for a strategy), ``"counterstrategy"`` or a YAML file of timed
+        sensor events.
+    steps, seed, period, toggle_probability, max_time
+        As the ``simulate`` command's options.
+    **options
+        Load options, as for :func:`load`.
+
+    Returns
+    -------
+    Trace
+        The run (``trace.write(path)``; pictures with :mod:`mrsynth.sim.render`).
+
+    Raises
+    ------
+    SimulationError
+        A check of the run failed, or the game has no workspace.
+    """
+    from .sim.abstraction import DiscreteModel
+    from .sim.environment import RandomEnvironment, load_events
+    from .sim.executor import ExecutorOptions, generators
+    from .sim.executor import simulate as run
+
+    if isinstance(controller, (str, os.PathLike)) and not isinstance(game_or_path, BitGame):
+        game, strategy = load_with_strategy(game_or_path, controller, **options)
+    else:
+        game = _game(game_or_path, **options)
+        if controller is None:
+            solved = synthesize(game, solver)
+            strategy = solved.controller
+        elif isinstance(controller, Strategy):
+            strategy = controller
+        elif isinstance(controller, (str, os.PathLike)):
+            from .interop.strategy_json import read_strategy_json
+
+            strategy = read_strategy_json(controller, game)
+        else:
+            from .controller_graph import from_networkx
+
+            strategy = from_networkx(controller, game)
+    model = DiscreteModel(game)
+    run_rng, env_rng = generators(seed)
+    env = None
+    if strategy.kind == "strategy":
+        if environment in (None, "random"):
+            env = RandomEnvironment(model.sensors, env_rng, toggle_probability=toggle_probability,
+                                    period=period)
+        elif environment == "counterstrategy":
+            raise MrsynthError("a strategy runs against a random or scripted environment")
+        else:
+            env = load_events(environment, model.sensors)
+    return run(game, strategy, environment=env, rng=run_rng,
+               options=ExecutorOptions(decision_period=period, max_steps=steps,
+                                       max_time=max_time))
+
+
+def compare(specs: Sequence[PathLike], *, motions: Sequence[str] = ("interleaved",),
+            region_encodings: Sequence[str] = ("binary",),
+            solvers: Sequence[str] = (DEFAULT_SOLVER,), timeout: float = 60.0,
+            check: bool = True, jobs: int = 1) -> "list[Row]":
+    """Solve every spec under every motion, region encoding and solver, each in a child process.
+
+    Parameters
+    ----------
+    specs
+        Specification files, or families such as ``"patrol:2:3x3"``.
+    motions, region_encodings, solvers
+        What to combine (solvers may include the peers ``omega`` and ``slugs``).
+    timeout
+        Seconds per run.
+    check
+        Verify every controller.
+    jobs
+        Runs at once.
+
+    Returns
+    -------
+    list of Row
+        One row per run (``mrsynth.compare.to_markdown(rows)`` for a table).
+    """
+    from .compare import Limits, Spec, plan, run_all
+
+    parsed = [Spec.parse(str(s)) for s in specs]
+    for s in parsed:
+        s.check()
+    runs = plan(parsed, motions=list(motions), region_encodings=list(region_encodings),
+                backends=list(solvers))
+    return run_all(runs, Limits(timeout=timeout, verify=check), jobs=jobs, progress=False)
