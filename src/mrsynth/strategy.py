@@ -86,7 +86,8 @@ class Strategy:
         return node.state[self.n_inputs:]
 
     def to_networkx(self, bitgame: "BitGame | None" = None) -> "nx.DiGraph":
-        """This controller as a :class:`networkx.DiGraph` (:func:`mrsynth.controller_graph.to_networkx`)."""
+        """This controller as a :class:`networkx.DiGraph`
+        (:func:`mrsynth.controller_graph.to_networkx`)."""
         from .controller_graph import to_networkx
 
         return to_networkx(self, bitgame)

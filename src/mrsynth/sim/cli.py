@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import logging
-from pathlib import Path
 
 from ..errors import MrsynthError, SimulationError
 
@@ -75,9 +74,14 @@ def run_simulate(args: argparse.Namespace) -> int:
 
     if args.steps < 0:
         raise MrsynthError("--steps must be >= 0")
-    bitgame = load_bitgame(args.spec, load_options(args))
+    if args.strategy:  # the game as the strategy file records it was made
+        from ..cli import load_with_strategy
+
+        bitgame, strategy = load_with_strategy(args, args.strategy)
+    else:
+        bitgame = load_bitgame(args.spec, load_options(args))
+        strategy = _strategy(args, bitgame)
     model = DiscreteModel(bitgame)
-    strategy = _strategy(args, bitgame)
     run_rng, env_rng = generators(args.seed)
     env_arg = args.environment
     environment = None
@@ -110,7 +114,7 @@ def run_simulate(args: argparse.Namespace) -> int:
             log.warning("partial trace written to %s", args.trace)
         raise
     trace.meta.update({"seed": args.seed, "spec_file": str(args.spec),
-                       "region_encoding": args.region_encoding})
+                       "region_encoding": bitgame.encoding})
     if args.trace:
         trace.write(args.trace)
     if args.png or args.gif:
@@ -133,13 +137,7 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 
 def _strategy(args: argparse.Namespace, bitgame):
-    """The strategy from ``--strategy`` or from synthesis (a counterstrategy if unrealizable)."""
-    if args.strategy:
-        from ..interop.strategy_json import read_strategy_json
-
-        if not Path(args.strategy).exists():
-            raise MrsynthError(f"{args.strategy}: no such file")
-        return read_strategy_json(args.strategy, bitgame)
+    """The strategy from synthesis (a counterstrategy if unrealizable)."""
     from ..solvers import synthesize
 
     result = synthesize(bitgame, args.solver)

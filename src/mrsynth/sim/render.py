@@ -16,7 +16,7 @@ import math
 import os
 import textwrap
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -100,18 +100,34 @@ def _positions(trace: Trace) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _draw_workspace(ax, trace: Trace, *, label_size: float = 11) -> None:
-    for name, poly in trace.regions.items():
+    draw_regions(ax, trace.regions, label_size=label_size)
+
+
+def draw_regions(ax, regions: Mapping[str, Sequence[Sequence[float]]], *,
+                 label_size: float = 11) -> None:
+    """Draw a workspace on ``ax``: the regions filled and named, the outer walls, equal axes.
+
+    Parameters
+    ----------
+    ax
+        A matplotlib axes.
+    regions
+        Region name -> polygon (a list of ``(x, y)`` corners).
+    label_size
+        Font size of the region names.
+    """
+    for name, poly in regions.items():
         ax.add_patch(Polygon(poly, closed=True, facecolor=REGION_FILL, edgecolor=REGION_EDGE,
                              linewidth=0.8, zorder=0))
         x, y = _label_point(poly)
         ax.text(x, y, name, ha="left", va="top", fontsize=label_size, color="#8a8378",
                 style="italic", zorder=1)
-    walls = _outline(trace)
+    walls = _outline(regions)
     for (a, b) in walls:
         ax.plot([a[0], b[0]], [a[1], b[1]], color=WALL, linewidth=2.2, solid_capstyle="round",
                 zorder=2)
-    xs = [p[0] for poly in trace.regions.values() for p in poly]
-    ys = [p[1] for poly in trace.regions.values() for p in poly]
+    xs = [p[0] for poly in regions.values() for p in poly]
+    ys = [p[1] for poly in regions.values() for p in poly]
     pad = 0.04 * max(max(xs) - min(xs), max(ys) - min(ys))
     ax.set_xlim(min(xs) - pad, max(xs) + pad)
     ax.set_ylim(min(ys) - pad, max(ys) + pad)
@@ -132,12 +148,13 @@ def _label_point(poly) -> tuple[float, float]:
     return (float(corner[0] + pad), float(corner[1] - pad))
 
 
-def _outline(trace: Trace) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+def _outline(regions: Mapping[str, Sequence[Sequence[float]]]
+             ) -> list[tuple[tuple[float, float], tuple[float, float]]]:
     """The outer walls, recomputed from the polygons (edges no other region shares)."""
     from ..workspace import Region, Workspace
     from .world import outer_walls
 
-    ws = Workspace(tuple(Region(n, p) for n, p in trace.regions.items()))
+    ws = Workspace(tuple(Region(n, p) for n, p in regions.items()))
     return outer_walls(ws)
 
 
