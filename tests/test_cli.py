@@ -170,7 +170,7 @@ def test_bounded_timeout_says_so(capsys, tmp_path, solver):
 
 
 @pytest.mark.parametrize("options,message", [
-    (["--timeout", "5"], "--timeout applies to --bounded only"),
+    (["--timeout", "0"], "--timeout must be a positive number of seconds"),
     (["--max-states", "2"], "--max-states applies to --bounded only"),
     (["--bounded", "--solver", "z3", "--cpre-method", "qe"],
      "--cpre-method does not apply to --bounded"),
