@@ -332,3 +332,23 @@ def test_repr_png(ex2, ex2_counter):
 def test_show_rejects(capsys, argv, message):
     code, out, err = run(capsys, *argv)
     assert code == 2 and message in err and err.count("\n") == 1
+
+
+# ---------------------------------------------------------------------------- simulate, compare
+
+
+def test_simulate_from_python(ex2, tmp_path):
+    trace = mrsynth.simulate(ex2.game, ex2.controller, steps=8, seed=3)
+    again = mrsynth.simulate(ex2.game, ex2.to_networkx(), steps=8, seed=3)
+    assert len(trace.steps) == len(again.steps) > 1
+    assert [s.time for s in trace.steps] == [s.time for s in again.steps]
+    ex2.write(tmp_path / "s.json")
+    from_file = mrsynth.simulate(EX2, str(tmp_path / "s.json"), steps=8, seed=3)
+    assert len(from_file.steps) == len(trace.steps)
+
+
+def test_compare_from_python():
+    rows = mrsynth.compare([EX2], motions=["one-at-a-time", "interleaved"],
+                           solvers=["explicit"], timeout=120)
+    assert [(r.encoding, r.status, r.verified) for r in rows] == [
+        ("one-at-a-time", "unrealizable", True), ("interleaved", "realizable", True)]

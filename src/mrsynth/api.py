@@ -232,7 +232,8 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
         ``max_states`` bounds it.
     timeout
         Seconds.  Without ``bounded``: for the whole call (loading, solving, checking), else
-        :class:`~mrsynth.errors.SynthesisTimeout`.  With ``bounded``: for the search of the
+        :class:`~mrsynth.errors.SynthesisTimeout` (noticed between two inner iterations of the
+        solve; loading and checking are not interrupted).  With ``bounded``: for the search of the
         smallest controller only, as :func:`mrsynth.bounded.bounded_synthesize` documents.
     on_progress
         Called with a :class:`~mrsynth.solvers.progress.Progress` at every inner iteration.
@@ -443,7 +444,9 @@ def simulate(game_or_path: GameLike, controller: ControllerLike | None = None, *
 def compare(specs: Sequence[PathLike], *, motions: Sequence[str] = ("interleaved",),
             region_encodings: Sequence[str] = ("binary",),
             solvers: Sequence[str] = (DEFAULT_SOLVER,), timeout: float = 60.0,
-            check: bool = True, jobs: int = 1) -> "list[Row]":
+            check: bool = True, jobs: int = 1, fairness: str | None = None,
+            at_most_one_completion: bool | None = None,
+            robotics_semantics: bool | None = None) -> "list[Row]":
     """Solve every spec under every motion, region encoding and solver, each in a child process.
 
     Parameters
@@ -458,6 +461,8 @@ def compare(specs: Sequence[PathLike], *, motions: Sequence[str] = ("interleaved
         Verify every controller.
     jobs
         Runs at once.
+    fairness, at_most_one_completion, robotics_semantics
+        As for :func:`load`, for every run.
 
     Returns
     -------
@@ -465,10 +470,13 @@ def compare(specs: Sequence[PathLike], *, motions: Sequence[str] = ("interleaved
         One row per run (``mrsynth.compare.to_markdown(rows)`` for a table).
     """
     from .compare import Limits, Spec, plan, run_all
+    from .provenance import merge
 
     parsed = [Spec.parse(str(s)) for s in specs]
     for s in parsed:
         s.check()
+    options = merge(_given(None, None, fairness, at_most_one_completion, robotics_semantics),
+                    None)
     runs = plan(parsed, motions=list(motions), region_encodings=list(region_encodings),
-                backends=list(solvers))
+                backends=list(solvers), load_options=options)
     return run_all(runs, Limits(timeout=timeout, verify=check), jobs=jobs, progress=False)

@@ -113,7 +113,9 @@ bounded synthesis (--bounded):
   REALIZABLE with no controller, writes nothing to -o, and exits 10 all the same.
 --timeout without --bounded:
   bounds the whole run (building the game, solving, checking). When it expires, one line on
-  stderr says how far the solve got, nothing is written, and the exit status is 124.
+  stderr says how far the solve got, nothing is written, and the exit status is 124. The
+  solve notices the deadline between two inner iterations; building the game and the check
+  are not interrupted, the deadline is noticed when they end.
   On a terminal a status line shows the progress of a solve that takes over a second.""",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_spec_options(p)

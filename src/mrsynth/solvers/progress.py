@@ -15,7 +15,7 @@ Examples
 >>> m = Monitor(timeout=None)
 >>> m.check("fixpoint", z=1, goal=0, rank=0)
 >>> m.last.text()
-'fixpoint: Z iteration 1, goal 0, rank 0'
+'winning region: Z iteration 1, goal 0, rank 0'
 """
 
 from __future__ import annotations
