@@ -68,8 +68,13 @@ def test_public_names():
     from mrsynth.solvers import DEFAULT_SOLVER
 
     importlib.import_module("mrsynth.verify")
-    importlib.import_module("mrsynth.compare")
+    importlib.import_module("mrsynth.compare.runner")
     assert callable(mrsynth.verify) and callable(mrsynth.compare)
+    # ... and stay the modules, so that dotted paths reach inside them
+    from mrsynth.verify import format_report  # noqa: F401
+
+    assert mrsynth.compare.runner.run_all is importlib.import_module(
+        "mrsynth.compare.runner").run_all
     assert mrsynth.DEFAULT_SOLVER == DEFAULT_SOLVER
 
 

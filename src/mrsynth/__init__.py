@@ -13,20 +13,39 @@ The Python interface (:mod:`mrsynth.api`)::
 
 __version__ = "0.1.0"
 
-# The submodules named like the functions below are imported first, so that importing them later
-# (``from mrsynth.verify import ...``) cannot rebind ``mrsynth.verify`` from the function to the
-# module.
-from . import compare as _compare_package  # noqa: E402,F401
-from . import verify as _verify_module  # noqa: E402,F401
-from .api import (Result, compare, game_summary, load, load_with_strategy,  # noqa: E402
-                  simulate, synthesize, verify)
+import types as _types
+
+from . import api as _api  # noqa: E402
+from . import compare, verify  # noqa: E402
+from .api import (Result, game_summary, load, load_with_strategy, simulate,  # noqa: E402
+                  synthesize)
+
+
+class _CallableModule(_types.ModuleType):
+    """A submodule that is also the interface's function of the same name.
+
+    ``mrsynth.verify`` and ``mrsynth.compare`` stay the modules they are (so that
+    ``mrsynth.compare.runner``, ``from mrsynth.verify import verify`` and patching by dotted path
+    keep working), and calling one calls :func:`mrsynth.api.verify` or
+    :func:`mrsynth.api.compare`.
+    """
+
+    def __call__(self, *args, **kwargs):
+        return getattr(_api, self.__name__.rpartition(".")[2])(*args, **kwargs)
+
+
+for _module in (compare, verify):
+    _module.__class__ = _CallableModule
+del _module
+
 from .controller_graph import from_networkx, to_networkx  # noqa: E402
 from .errors import (MrsynthError, OptionsConflictError, SpecError, StrategyError,  # noqa: E402
                      SynthesisTimeout)
 from .solvers.registry import DEFAULT_SOLVER, SOLVERS  # noqa: E402
 from .strategy import Strategy  # noqa: E402
 
-# ``explain`` (why a specification is unrealizable) joins the interface as ``mrsynth.explain``.
+# ``explain`` (why a specification is unrealizable) joins the interface as ``mrsynth.explain``;
+# if that is a module holding a function ``explain``, add it to the loop above (and to api.py).
 
 __all__ = [
     "DEFAULT_SOLVER", "MrsynthError", "OptionsConflictError", "Result", "SOLVERS", "SpecError",
