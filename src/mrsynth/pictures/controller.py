@@ -138,8 +138,12 @@ def controller_figure(strategy: Strategy, bitgame: BitGame | None = None, *,
     node_size = 180 if small else 2600  # also the margin where arrows stop
     goals = sorted({d["goal"] for _, d in graph.nodes(data=True)})
     initial = [v for v, d in graph.nodes(data=True) if d["initial"]]
-    nx.draw_networkx_edges(graph, pos, ax=ax, node_size=node_size, edge_color="#777777",
-                           width=0.8, arrowsize=10, connectionstyle="arc3,rad=0.12")
+    if graph.number_of_edges() <= 500:
+        nx.draw_networkx_edges(graph, pos, ax=ax, node_size=node_size, edge_color="#777777",
+                               width=0.8, arrowsize=10, connectionstyle="arc3,rad=0.12")
+    else:  # one patch per arrow would take minutes: straight lines without heads
+        nx.draw_networkx_edges(graph, pos, ax=ax, arrows=False, edge_color="#777777",
+                               width=0.3, alpha=0.25)
     if small:
         nx.draw_networkx_nodes(graph, pos, ax=ax, node_size=node_size, edgecolors="#333333",
                                linewidths=0.8, node_color=[goal_colour(d["goal"])
@@ -172,9 +176,9 @@ def controller_figure(strategy: Strategy, bitgame: BitGame | None = None, *,
     handles = [Patch(facecolor=goal_colour(g), edgecolor="#333333", label=f"{word} {g}")
                for g in goals]
     handles.append(Patch(facecolor="white", edgecolor="black", linewidth=2.5, label="initial"))
-    ax.legend(handles=handles, loc="lower right", fontsize=8, frameon=True)
+    ax.legend(handles=handles, loc="lower right", fontsize=8 if n <= 60 else 16, frameon=True)
     ax.set_title(title or f"{strategy.kind}: {n} nodes, {graph.number_of_edges()} edges",
-                 fontsize=11)
+                 fontsize=11 if n <= 60 else 22)
     return fig
 
 
