@@ -36,6 +36,7 @@ from typing import Any, Callable
 
 from ..spec import ast
 from .base import Backend, InSet
+from .progress import Monitor, unlimited
 
 log = logging.getLogger(__name__)
 
@@ -90,7 +91,8 @@ def care_formula(game) -> ast.Formula:
 
 
 def winning_region(backend: Backend, *, recycle: bool = True,
-                   lost: Callable[[Any], bool] | None = None) -> Fixpoint:
+                   lost: Callable[[Any], bool] | None = None,
+                   monitor: Monitor | None = None) -> Fixpoint:
     """Compute the system's winning region Z of ``backend``'s game.
 
     Parameters
@@ -106,7 +108,11 @@ def winning_region(backend: Backend, *, recycle: bool = True,
         only shrinks, so the answer cannot change.  The result then has ``complete=False``; its
         ``z`` still contains the winning region (enough for a counterstrategy), but its ranks are
         not those of the fixpoint (no strategy can be read off them).
+    monitor
+        Told each (Z iteration, goal, rank, env goal) before its ``nu X``; it may stop the
+        computation (:class:`~mrsynth.errors.SynthesisTimeout`).
     """
+    monitor = monitor or unlimited()
     game = backend.game
     sys_goals = game.sys_goals
     env_goals = game.env_goals
@@ -132,6 +138,7 @@ def winning_region(backend: Backend, *, recycle: bool = True,
                     if x is None:
                         x = z
                     counts["x"] += 1
+                    monitor.check("fixpoint", z=counts["z"], goal=j, rank=k, env_goal=i)
                     x = backend.nu(stable, ast.neg(je), x, family=(counts["z"], j))
                     memo[(j, k, i)] = x
                     xs.append(x)
@@ -182,8 +189,13 @@ class EnvFixpoint:
     zb_care: Any = None
 
 
-def env_winning_region(backend: Backend) -> EnvFixpoint:
-    """Compute the environment's winning region with the memory a counterstrategy needs."""
+def env_winning_region(backend: Backend, *, monitor: Monitor | None = None) -> EnvFixpoint:
+    """Compute the environment's winning region with the memory a counterstrategy needs.
+
+    ``monitor`` is told each iteration and may stop the computation, as in
+    :func:`winning_region`.
+    """
+    monitor = monitor or unlimited()
     game = backend.game
     sys_goals = game.sys_goals
     env_goals = game.env_goals
@@ -207,6 +219,8 @@ def env_winning_region(backend: Backend) -> EnvFixpoint:
                     iterates = []
                     while True:
                         counts["x"] += 1
+                        monitor.check("env_fixpoint", z=counts["z"], goal=len(layer.yb),
+                                      env_goal=len(xb_all))
                         target = ast.conj(escape, InSet(yb), ast.disj(je, InSet(xb)))
                         xb_next = backend.conj(care, backend.epre(target))
                         if backend.equal(xb_next, xb):
