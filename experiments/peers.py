@@ -59,7 +59,7 @@ from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row
 from mrsynth.compare.specs import Run
 from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
-from mrsynth.spec.bits import ENCODINGS
+from mrsynth.game.bits import ENCODINGS
 
 PEERS = ("omega", "slugs")
 #: named instances: the paper's examples and patrol games of growing size

@@ -27,7 +27,7 @@ from mrsynth.compare import Limits, Spec, disagreements, plan, run_all, to_csv, 
 from mrsynth.compare.rows import Row, verification_failures
 from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
-from mrsynth.spec.bits import ENCODINGS
+from mrsynth.game.bits import ENCODINGS
 
 #: the paper's strategy size for Example 1, interleaved, with slugs
 PAPER_EXAMPLE1_STATES = 204

@@ -41,7 +41,7 @@ from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row
 from mrsynth.compare.specs import Run
 from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
-from mrsynth.spec.bits import ENCODINGS
+from mrsynth.game.bits import ENCODINGS
 
 #: the grids of the sweep, smallest first
 GRIDS: tuple[tuple[int, int], ...] = ((2, 2), (2, 3), (3, 3), (3, 4), (4, 4), (4, 5), (5, 5),

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from hypothesis import strategies as st
 
-from mrsynth.spec import ast
-from mrsynth.spec.bits import int_variable
-from mrsynth.spec.game import Game, InitSemantics, Variable
+from mrsynth.logic import ast
+from mrsynth.game.bits import int_variable
+from mrsynth.game.game import Game, InitSemantics, Variable
 
 
 def _atoms(bools: list[tuple[str, bool]], ints: list[tuple[str, bool, int, int]]):

@@ -1,14 +1,14 @@
 """Tiny GR(1) games whose answers are worked out by hand, shared by the conformance tests.
 
-Each function returns a finite-domain :class:`~mrsynth.spec.game.Game`; its docstring argues the
+Each function returns a finite-domain :class:`~mrsynth.game.game.Game`; its docstring argues the
 expected answer, and :data:`EXPECTED` lists it (True: realizable).
 """
 
 from __future__ import annotations
 
-from mrsynth.spec import ast
-from mrsynth.spec.bits import int_variable
-from mrsynth.spec.game import Game, InitSemantics, Variable
+from mrsynth.logic import ast
+from mrsynth.game.bits import int_variable
+from mrsynth.game.game import Game, InitSemantics, Variable
 
 x, y = ast.Var("x"), ast.Var("y")
 x1, x2 = ast.Var("x1"), ast.Var("x2")

@@ -13,8 +13,8 @@ from hypothesis import HealthCheck, given, settings
 import gamegen
 import hand_solved
 from mrsynth.solvers import SOLVERS, synthesize
-from mrsynth.spec import ast
-from mrsynth.spec.bits import bit_blast
+from mrsynth.logic import ast
+from mrsynth.game.bits import bit_blast
 from mrsynth.verify import verify
 
 #: every back end, and the z3 back end's second cpre method
@@ -125,7 +125,7 @@ def _wide_game(n_noise: int, assumption: bool):
     and its counterstrategy is one move per step, whatever the noise).  Its state space
     has 2 * (n_noise + 1) bits, but every set of the fixpoint is a few literals over req, grant.
     """
-    from mrsynth.spec.game import Game, Variable
+    from mrsynth.game.game import Game, Variable
 
     req, grant = ast.Var("req"), ast.Var("grant")
     noise = [f"n{i}" for i in range(n_noise)]

@@ -23,9 +23,9 @@ from mrsynth.errors import SolverError
 from mrsynth.loading import LoadOptions, load_bitgame
 from mrsynth.solvers import get_backend, synthesize
 from mrsynth.solvers.fixpoint import winning_region
-from mrsynth.spec import ast
-from mrsynth.spec.bits import bit_blast, int_variable
-from mrsynth.spec.game import Game, InitSemantics, Variable
+from mrsynth.logic import ast
+from mrsynth.game.bits import bit_blast, int_variable
+from mrsynth.game.game import Game, InitSemantics, Variable
 from mrsynth.strategy import Strategy, StrategyNode
 from mrsynth.verify import verify
 

@@ -17,9 +17,9 @@ import hand_solved  # noqa: E402
 from mrsynth.compare import omega_peer  # noqa: E402
 from mrsynth.compare.specs import Spec  # noqa: E402
 from mrsynth.solvers import synthesize  # noqa: E402
-from mrsynth.spec import ast  # noqa: E402
-from mrsynth.spec.bits import bit_blast  # noqa: E402
-from mrsynth.spec.game import Game, Variable  # noqa: E402
+from mrsynth.logic import ast  # noqa: E402
+from mrsynth.game.bits import bit_blast  # noqa: E402
+from mrsynth.game.game import Game, Variable  # noqa: E402
 
 EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "examples")
 

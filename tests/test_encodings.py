@@ -10,9 +10,9 @@ import pytest
 
 from mrsynth.encodings import MOTIONS, EncodingOptions, encode, encode_bits
 from mrsynth.errors import SpecError, TemporalFormError
-from mrsynth.spec import ast
-from mrsynth.spec.game import Domain
-from mrsynth.spec.taskfile import load_task, parse_task
+from mrsynth.logic import ast
+from mrsynth.game.game import Domain
+from mrsynth.task.taskfile import load_task, parse_task
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 

@@ -8,7 +8,7 @@ import pytest
 
 from mrsynth.cli import main
 from mrsynth.interop import read_game_file, read_slugsin, read_structuredslugs
-from mrsynth.spec.bits import bit_blast
+from mrsynth.game.bits import bit_blast
 
 DATA = Path(__file__).parent / "data" / "slugs"
 

@@ -17,10 +17,10 @@ import pytest
 from mrsynth import errors
 from mrsynth.errors import SpecError, UnsupportedError
 from mrsynth.interop import read_game_file, read_slugsin, read_structuredslugs
-from mrsynth.spec import ast
-from mrsynth.spec.ast import (And, Add, Compare, Const, Iff, Implies, IntConst, IntVar, Not, Or,
+from mrsynth.logic import ast
+from mrsynth.logic.ast import (And, Add, Compare, Const, Iff, Implies, IntConst, IntVar, Not, Or,
                               Var, Xor)
-from mrsynth.spec.game import Domain, InitSemantics, Variable
+from mrsynth.game.game import Domain, InitSemantics, Variable
 
 DATA = Path(__file__).parent / "data" / "slugs"
 SPEC_FILES = sorted(p for p in DATA.iterdir() if p.suffix in (".structuredslugs", ".slugsin"))

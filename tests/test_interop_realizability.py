@@ -18,8 +18,8 @@ from mrsynth.interop import (read_game_file, read_slugsin, read_strategy_json,
                              read_structuredslugs, write_slugsin, write_strategy_json,
                              write_structuredslugs)
 from mrsynth.solvers import available, synthesize
-from mrsynth.spec.bits import bit_blast
-from mrsynth.spec.game import Domain, InitSemantics, Variable
+from mrsynth.game.bits import bit_blast
+from mrsynth.game.game import Domain, InitSemantics, Variable
 from mrsynth.verify import verify
 
 DATA = Path(__file__).parent / "data" / "slugs"

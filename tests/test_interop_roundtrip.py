@@ -11,7 +11,7 @@ import gamegen
 from mrsynth.interop import read_slugsin, read_structuredslugs, write_slugsin, write_structuredslugs
 from mrsynth.loading import LoadOptions, load_bitgame
 from mrsynth.solvers import SOLVERS, synthesize
-from mrsynth.spec.bits import bit_blast
+from mrsynth.game.bits import bit_blast
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 CASES = [(spec, motion, regions) for spec in ("example1.yaml", "example2.yaml")

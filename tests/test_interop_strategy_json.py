@@ -10,7 +10,7 @@ import pytest
 from mrsynth import __version__
 from mrsynth.errors import StrategyError
 from mrsynth.interop import read_slugsin, read_strategy_json, write_strategy_json
-from mrsynth.spec.bits import bit_blast
+from mrsynth.game.bits import bit_blast
 from mrsynth.strategy import Strategy, StrategyNode
 
 DATA = Path(__file__).parent / "data" / "slugs"

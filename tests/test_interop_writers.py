@@ -1,8 +1,8 @@
 """Writers of slugs' input formats: what they write reads back to the same game.
 
 Round trips are checked on games built by hand (and on random formulas): the same variables,
-the same bits after :func:`~mrsynth.spec.bits.bit_blast`, and every formula equivalent to the
-original, by evaluating both with :func:`~mrsynth.spec.ast.evaluate` on every assignment of the
+the same bits after :func:`~mrsynth.game.bits.bit_blast`, and every formula equivalent to the
+original, by evaluating both with :func:`~mrsynth.logic.ast.evaluate` on every assignment of the
 bits (or values) they mention.
 """
 
@@ -20,11 +20,11 @@ from mrsynth.errors import SpecError, UnsupportedError
 from mrsynth.interop import (read_slugsin, read_structuredslugs, to_slugsin, to_structuredslugs,
                              write_slugsin, write_structuredslugs)
 from mrsynth.interop.sections import SECTIONS
-from mrsynth.spec import ast
-from mrsynth.spec.ast import (Add, And, AtMostOne, Compare, Const, ExactlyOne, Iff, Implies,
+from mrsynth.logic import ast
+from mrsynth.logic.ast import (Add, And, AtMostOne, Compare, Const, ExactlyOne, Iff, Implies,
                               IntConst, IntVar, Not, Or, Var, Xor)
-from mrsynth.spec.bits import bit_blast
-from mrsynth.spec.game import Domain, Game, InitSemantics, Variable
+from mrsynth.game.bits import bit_blast
+from mrsynth.game.game import Domain, Game, InitSemantics, Variable
 
 DATA = Path(__file__).parent / "data" / "slugs"
 PARTS = ("env_init", "sys_init", "env_safety", "sys_safety", "env_liveness", "sys_liveness")

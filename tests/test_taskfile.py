@@ -8,10 +8,10 @@ import pytest
 
 from mrsynth.errors import (FormulaSyntaxError, SpecError, TemporalFormError, UnknownNameError,
                             WorkspaceError)
-from mrsynth.spec import ast
-from mrsynth.spec.formula import parse_formula
-from mrsynth.spec.task import Robot, Task
-from mrsynth.spec.taskfile import load_task, parse_task
+from mrsynth.logic import ast
+from mrsynth.logic.formula import parse_formula
+from mrsynth.task.task import Robot, Task
+from mrsynth.task.taskfile import load_task, parse_task
 from mrsynth.workspace import grid_workspace
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"

@@ -14,11 +14,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mrsynth.errors import SpecError, StrategyError
-from mrsynth.spec import ast
-from mrsynth.spec.ast import (FALSE, TRUE, And, AtMostOne, Const, ExactlyOne, Iff, Implies, Not,
+from mrsynth.logic import ast
+from mrsynth.logic.ast import (FALSE, TRUE, And, AtMostOne, Const, ExactlyOne, Iff, Implies, Not,
                               Or, Var, Xor)
-from mrsynth.spec.bits import BitGame, bit_blast, int_variable
-from mrsynth.spec.game import Game, InitSemantics, boolean_inputs, boolean_outputs
+from mrsynth.game.bits import BitGame, bit_blast, int_variable
+from mrsynth.game.game import Game, InitSemantics, boolean_inputs, boolean_outputs
 from mrsynth.strategy import Strategy, StrategyNode
 from mrsynth.verify import (Report, allowed_assignments, evaluate3, format_report, restrict,
                             verify, verify_counterstrategy, verify_strategy)

@@ -38,7 +38,7 @@ examples:
 
 def _add_spec_options(p: argparse.ArgumentParser) -> None:
     from .encodings import FAIRNESS, MOTIONS
-    from .spec.bits import ENCODINGS
+    from .game.bits import ENCODINGS
 
     p.add_argument("spec", metavar="SPEC", help="task file (.yaml) or slugs file")
     p.add_argument("--encoding", choices=MOTIONS, default="interleaved",

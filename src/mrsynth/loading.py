@@ -12,8 +12,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from .errors import SpecError
-from .spec.bits import BitGame, bit_blast
-from .spec.game import InitSemantics
+from .game.bits import BitGame, bit_blast
+from .game.game import InitSemantics
 
 TASK_SUFFIXES = (".yaml", ".yml")
 SLUGS_SUFFIXES = (".structuredslugs", ".slugsin")
@@ -50,7 +50,7 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
     suffix = Path(path).suffix.lower()
     if suffix in TASK_SUFFIXES:
         from .encodings import EncodingOptions, encode
-        from .spec.taskfile import load_task
+        from .task.taskfile import load_task
 
         task = load_task(path)
         enc = EncodingOptions(region_encoding=options.region_encoding,

@@ -1,7 +1,7 @@
 """Independent checker of explicit strategies and counterstrategies against a bit-level game.
 
 The checker shares no code with the solvers: it reads the game's formulas, evaluates them on the
-strategy's states and edges with the reference semantics :func:`mrsynth.spec.ast.evaluate`, and
+strategy's states and edges with the reference semantics :func:`mrsynth.logic.ast.evaluate`, and
 enumerates moves with its own three-valued (Kleene) partial evaluator.  It model-checks the
 explicit graph, in the spirit of networkx's ``validate_flows``: whatever produced the strategy,
 the answer is re-checked from the specification alone.
@@ -50,7 +50,7 @@ S. C. Kleene. Introduction to Metamathematics, section 64 (strong three-valued l
 
 Examples
 --------
->>> from mrsynth.spec import ast
+>>> from mrsynth.logic import ast
 >>> f = ast.And((ast.Var("a"), ast.Var("b")))
 >>> evaluate3(f, {("a", False): True})
 >>> evaluate3(f, {("a", False): False})
@@ -71,9 +71,9 @@ from itertools import islice
 import networkx as nx
 
 from .errors import SpecError, StrategyError
-from .spec import ast
-from .spec.bits import BitGame
-from .spec.game import InitSemantics
+from .logic import ast
+from .game.bits import BitGame
+from .game.game import InitSemantics
 from .strategy import Strategy
 
 logger = logging.getLogger(__name__)
@@ -96,7 +96,7 @@ def evaluate3(f: ast.Formula, env: Mapping[Key, bool]) -> bool | None:
     Parameters
     ----------
     f
-        A formula made of :class:`~mrsynth.spec.ast.Const`, ``Var``, ``Not``, ``And``, ``Or``,
+        A formula made of :class:`~mrsynth.logic.ast.Const`, ``Var``, ``Not``, ``And``, ``Or``,
         ``Implies``, ``Iff``, ``Xor``, ``AtMostOne`` and ``ExactlyOne``.
     env
         ``(name, primed) -> bool`` for the variables whose value is known; the others are unknown.
@@ -106,7 +106,7 @@ def evaluate3(f: ast.Formula, env: Mapping[Key, bool]) -> bool | None:
     bool or None
         ``True`` or ``False`` when every completion of ``env`` gives that value as far as the
         strong Kleene rules can tell, ``None`` (unknown) otherwise.  On a total assignment the
-        result equals :func:`mrsynth.spec.ast.evaluate`.
+        result equals :func:`mrsynth.logic.ast.evaluate`.
 
     Raises
     ------
@@ -178,7 +178,7 @@ def evaluate3(f: ast.Formula, env: Mapping[Key, bool]) -> bool | None:
 def restrict(f: ast.Formula, env: Mapping[Key, bool]) -> ast.Formula:
     """The residual formula of ``f`` once the variables of ``env`` are fixed.
 
-    The result is a :class:`~mrsynth.spec.ast.Const` exactly when :func:`evaluate3` is not
+    The result is a :class:`~mrsynth.logic.ast.Const` exactly when :func:`evaluate3` is not
     ``None`` (the folding follows the strong Kleene rules and nothing more), otherwise a formula
     over the variables ``env`` leaves unknown that agrees with ``f`` on every completion.
 

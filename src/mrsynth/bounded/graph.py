@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import GameTooLargeError, SolverError
 from ..solvers.base import Backend, State
 from ..solvers.explicit_backend import evaluate_array
-from ..spec.game import InitSemantics
+from ..game.game import InitSemantics
 from .timeout import Timeout
 
 log = logging.getLogger(__name__)

@@ -25,7 +25,7 @@ from typing import Iterable, Iterator, Mapping
 
 import networkx as nx
 
-from ..spec.bits import BitGame
+from ..game.bits import BitGame
 from ..strategy import Strategy, StrategyNode
 from .graph import WinningGraph
 

@@ -49,8 +49,8 @@ import z3
 from ..errors import SolverError
 from ..solvers.base import Backend
 from ..solvers.z3_terms import to_z3
-from ..spec.bits import BitGame
-from ..spec.game import InitSemantics
+from ..game.bits import BitGame
+from ..game.game import InitSemantics
 from ..strategy import Strategy, StrategyNode
 from .timeout import Timeout
 

@@ -14,7 +14,7 @@ from ..solvers.extract import extract_counterstrategy, extract_strategy
 from ..solvers.fixpoint import env_winning_region, winning_region
 from ..solvers.registry import get_backend
 from ..solvers.synthesis import SynthesisResult, is_realizable
-from ..spec.bits import BitGame
+from ..game.bits import BitGame
 from .graph import initial_groups, winning_graph
 from .machine import Machine, fixpoint_machine_size, to_strategy
 from .sat_encoding import dangerous_components, rank_schedule, ranks_needed

@@ -33,7 +33,7 @@ examples:
 def add_parser(sub) -> None:
     """Add the ``compare`` subcommand to the subparsers object ``sub``."""
     from ..encodings import FAIRNESS, MOTIONS
-    from ..spec.bits import ENCODINGS
+    from ..game.bits import ENCODINGS
     from .backends import BACKENDS, DEFAULT_BACKENDS
     from .rows import FORMATS
 

@@ -10,8 +10,8 @@ it must keep a beacon on (one environment and one system Boolean per robot), as 
 from __future__ import annotations
 
 from ..errors import SpecError
-from ..spec import ast
-from ..spec.task import Robot, Task
+from ..logic import ast
+from ..task.task import Robot, Task
 from ..workspace import grid_workspace
 
 

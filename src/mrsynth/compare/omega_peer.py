@@ -1,6 +1,6 @@
 """Peer: solve a bit-level game with omega, TuLiP's symbolic GR(1) solver on BDDs (``dd``).
 
-The game is handed to omega bit for bit (each bit of the :class:`~mrsynth.spec.bits.BitGame`
+The game is handed to omega bit for bit (each bit of the :class:`~mrsynth.game.bits.BitGame`
 becomes a Boolean variable of an :class:`omega.symbolic.temporal.Automaton`, renamed to a plain
 identifier), so both tools solve exactly the same game.  Formulas are built into BDDs directly
 (no round trip through omega's parser).  omega then computes the winning region with
@@ -61,9 +61,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import MrsynthError, SolverError
-from ..spec import ast
-from ..spec.bits import BitGame
-from ..spec.game import InitSemantics
+from ..logic import ast
+from ..game.bits import BitGame
+from ..game.game import InitSemantics
 from ..solvers.synthesis import SynthesisResult
 
 log = logging.getLogger(__name__)

@@ -20,8 +20,8 @@ import tempfile
 import time
 
 from ..errors import SolverError
-from ..spec.bits import BitGame
-from ..spec.game import InitSemantics
+from ..game.bits import BitGame
+from ..game.game import InitSemantics
 from ..solvers.synthesis import SynthesisResult
 
 #: the environment variable that names the slugs binary (default: ``slugs`` on PATH)

@@ -1,6 +1,6 @@
 """What a comparison solves: specifications (files or in-memory tasks) and the runs over them.
 
-A :class:`Spec` is a task file, a slugs file or an in-memory :class:`~mrsynth.spec.task.Task`
+A :class:`Spec` is a task file, a slugs file or an in-memory :class:`~mrsynth.task.task.Task`
 (such as :func:`mrsynth.compare.families.patrol`); a :class:`Run` is one spec under one motion
 encoding, one region encoding and one solver.  Both are small picklable values, so that a run can
 be sent to the child process that carries it out, which builds the game itself.
@@ -27,8 +27,8 @@ from typing import Iterable, Sequence
 
 from ..errors import SpecError
 from ..loading import LoadOptions, is_task_file, load_bitgame
-from ..spec.bits import BitGame
-from ..spec.task import Task
+from ..game.bits import BitGame
+from ..task.task import Task
 
 #: the text of the encoding column where the motion encoding does not apply (slugs files)
 NO_MOTION = "-"
@@ -93,7 +93,7 @@ class Spec:
         if self.path is None:
             return
         if is_task_file(self.path):
-            from ..spec.taskfile import load_task
+            from ..task.taskfile import load_task
 
             load_task(self.path)
         else:
@@ -120,8 +120,8 @@ class Spec:
             from dataclasses import replace
 
             from ..encodings import EncodingOptions, encode
-            from ..spec.bits import bit_blast
-            from ..spec.game import InitSemantics
+            from ..game.bits import bit_blast
+            from ..game.game import InitSemantics
 
             enc = EncodingOptions(region_encoding=region_encoding,
                                   at_most_one_completion=base.at_most_one_completion,

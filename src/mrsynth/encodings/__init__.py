@@ -1,13 +1,13 @@
-"""Motion encodings: pure functions from a :class:`~mrsynth.spec.task.Task` to a GR(1) game.
+"""Motion encodings: pure functions from a :class:`~mrsynth.task.task.Task` to a GR(1) game.
 
-:func:`encode` gives the finite-domain :class:`~mrsynth.spec.game.Game` (region variables are
+:func:`encode` gives the finite-domain :class:`~mrsynth.game.game.Game` (region variables are
 enumerations); :func:`encode_bits` bit-blasts it with the chosen region encoding.  Nothing here
 holds a solver: an encoding only writes formulas.  The variable names are listed in
 :mod:`mrsynth.encodings.names`.
 
 Examples
 --------
->>> from mrsynth.spec.taskfile import parse_task
+>>> from mrsynth.task.taskfile import parse_task
 >>> task = parse_task('''
 ... workspace: {grid: {rows: 1, cols: 2}}
 ... robots: [{name: bot, start: r1}]
@@ -23,9 +23,9 @@ Examples
 from __future__ import annotations
 
 from ..errors import SpecError
-from ..spec.bits import BitGame, bit_blast
-from ..spec.game import Game
-from ..spec.task import Task
+from ..game.bits import BitGame, bit_blast
+from ..game.game import Game
+from ..task.task import Task
 from . import names
 from .interleaved import encode_interleaved
 from .one_at_a_time import encode_one_at_a_time

@@ -5,10 +5,10 @@ from __future__ import annotations
 from typing import Callable, Literal
 
 from ..errors import SpecError, TemporalFormError
-from ..spec import ast
-from ..spec.bits import int_variable
-from ..spec.game import Game, Variable
-from ..spec.task import SECTIONS, Task
+from ..logic import ast
+from ..game.bits import int_variable
+from ..game.game import Game, Variable
+from ..task.task import SECTIONS, Task
 from . import names
 
 Owner = Literal["env", "sys"]

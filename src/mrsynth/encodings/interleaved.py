@@ -30,9 +30,9 @@ ICRA 2014.
 
 from __future__ import annotations
 
-from ..spec import ast
-from ..spec.game import Game
-from ..spec.task import Task
+from ..logic import ast
+from ..game.game import Game
+from ..task.task import Task
 from . import common, names
 from .options import EncodingOptions
 

@@ -23,9 +23,9 @@ et al., CASE 2008" in SEMANTICS.md section 2a).
 
 from __future__ import annotations
 
-from ..spec import ast
-from ..spec.game import Game
-from ..spec.task import Task
+from ..logic import ast
+from ..game.game import Game
+from ..task.task import Task
 from . import common, names
 from .options import EncodingOptions
 

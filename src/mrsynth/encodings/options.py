@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import SpecError
-from ..spec.bits import ENCODINGS
+from ..game.bits import ENCODINGS
 
 #: The motion models: SEMANTICS.md section 2b (this paper) and 2a (Kress-Gazit et al. 2008).
 MOTIONS: tuple[str, ...] = ("interleaved", "one-at-a-time")

@@ -1,11 +1,11 @@
 """slugs' formats in and out: ``.structuredslugs``, ``.slugsin`` and explicit JSON strategies.
 
-Readers give the project's finite-domain :class:`~mrsynth.spec.game.Game` with slugs' default
+Readers give the project's finite-domain :class:`~mrsynth.game.game.Game` with slugs' default
 forall-exists initial semantics; writers produce files slugs reads.  Conventions follow slugs
 (repository VerifiableRobotics/slugs): an integer ``x: a...b`` is stored as the bits of
 ``value - a``, least significant first, named ``x@0.a.b``, ``x@1``, ...; when ``b - a + 1`` is not a
 power of two its owner gets a range constraint (on the value in its initial condition and on the
-next value in its safety) -- this is :func:`mrsynth.spec.bits.bit_blast`.
+next value in its safety) -- this is :func:`mrsynth.game.bits.bit_blast`.
 
 Choices, where slugs leaves room:
 

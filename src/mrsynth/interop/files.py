@@ -6,7 +6,7 @@ import os
 from pathlib import Path
 
 from ..errors import UnsupportedError
-from ..spec.game import Game
+from ..game.game import Game
 from .slugsin import read_slugsin
 from .structuredslugs import read_structuredslugs
 

@@ -26,11 +26,11 @@ from pathlib import Path
 
 from .. import __version__
 from ..errors import FormulaSyntaxError, SpecError, UnsupportedError
-from ..spec.game import Game, InitSemantics
+from ..game.game import Game, InitSemantics
 
 logger = logging.getLogger(__name__)
 
-#: Section header -> the name of the part of :class:`~mrsynth.spec.game.Game` it fills
+#: Section header -> the name of the part of :class:`~mrsynth.game.game.Game` it fills
 #: (``inputs`` and ``outputs`` hold declarations).
 SECTIONS: dict[str, str] = {
     "[INPUT]": "inputs",
@@ -206,7 +206,7 @@ def build_game(doc: Document, inputs, outputs, parts: dict[str, list], *, format
     Raises
     ------
     SpecError
-        Whatever :meth:`~mrsynth.spec.game.Game.validate` finds (unknown names, a next operator
+        Whatever :meth:`~mrsynth.game.game.Game.validate` finds (unknown names, a next operator
         or variable where GR(1) forbids it), located in ``doc.filename``.
     """
     game = Game(

@@ -28,8 +28,8 @@ from lark import Lark, Token
 from lark.exceptions import UnexpectedCharacters
 
 from ..errors import FormulaSyntaxError, SpecError, UnknownNameError
-from ..spec import ast
-from ..spec.game import Game, Variable
+from ..logic import ast
+from ..game.game import Game, Variable
 from .sections import Document, SourceLine, build_game, grammar, load_source, split_sections
 
 #: The tokens that are operators of slugsin and can therefore not name a variable.
@@ -191,7 +191,7 @@ def _declare(doc: Document) -> tuple[list[Variable], list[Variable]]:
 
 
 def read_slugsin(path_or_text: str | os.PathLike, *, filename: str | None = None) -> Game:
-    """Read a ``.slugsin`` file (or its text) into a :class:`~mrsynth.spec.game.Game`.
+    """Read a ``.slugsin`` file (or its text) into a :class:`~mrsynth.game.game.Game`.
 
     Parameters
     ----------

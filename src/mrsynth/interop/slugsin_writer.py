@@ -1,6 +1,6 @@
 """Writer of slugs' plain input format, ``.slugsin``, from a bit-level game.
 
-The variables are the bits of a :class:`~mrsynth.spec.bits.BitGame` (slugs' own names
+The variables are the bits of a :class:`~mrsynth.game.bits.BitGame` (slugs' own names
 ``x@0.lo.hi``, ``x@1``, ... for binary integers; ``x@=label`` for one-hot ones), one formula a
 line in prefix notation over ``! & | ^ 0 1``: ``a -> b`` is written ``| ! a b``, ``a <-> b`` is
 ``! ^ a b``, and ``AtMostOne`` / ``ExactlyOne`` become a sequential counter (``any_i`` = one of the
@@ -12,9 +12,9 @@ A subformula that occurs more than once in a line is written once, into a memory
 from __future__ import annotations
 
 from ..errors import SpecError
-from ..spec import ast
-from ..spec.bits import BitGame
-from ..spec.game import Game
+from ..logic import ast
+from ..game.bits import BitGame
+from ..game.game import Game
 from .sections import SECTIONS, header_comments
 from .slugsin import OPERATOR_TOKENS
 
@@ -181,8 +181,8 @@ def write_slugsin(bitgame: BitGame | Game) -> str:
     Parameters
     ----------
     bitgame
-        A :class:`~mrsynth.spec.bits.BitGame` (its Boolean :attr:`~BitGame.game` is written), or a
-        :class:`~mrsynth.spec.game.Game` whose variables are all Boolean.
+        A :class:`~mrsynth.game.bits.BitGame` (its Boolean :attr:`~BitGame.game` is written), or a
+        :class:`~mrsynth.game.game.Game` whose variables are all Boolean.
 
     Returns
     -------

@@ -30,8 +30,8 @@ from typing import Any
 
 from .. import __version__
 from ..errors import StrategyError
-from ..spec import ast
-from ..spec.bits import BitGame
+from ..logic import ast
+from ..game.bits import BitGame
 from ..strategy import Strategy, StrategyNode
 
 FORMAT_VERSION = 0

@@ -4,7 +4,7 @@ Follows slugs' translator ``tools/StructuredSlugsParser/compiler.py`` and its gr
 ``grammar.wi`` (repository VerifiableRobotics/slugs):
 
 * ``[INPUT]`` and ``[OUTPUT]`` declare one variable a line: ``name`` (a Boolean) or
-  ``name: a...b`` (an integer in ``a..b``, a :class:`~mrsynth.spec.game.Domain`).  Names are
+  ``name: a...b`` (an integer in ``a..b``, a :class:`~mrsynth.game.game.Domain`).  Names are
   slugs' words (letters, digits, ``_`` and ``.``, not starting with a digit) without ``@`` and
   ``'``, and not one of the keywords ``X F G U W next TRUE FALSE LEASTSIGNIFICANTBITOVERWRITES``.
 * A formula line is infix (precedence and associativity in ``structuredslugs.lark``; note that,
@@ -40,8 +40,8 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedToken
 from lark.lexer import Lexer
 
 from ..errors import FormulaSyntaxError, SpecError, UnknownNameError, UnsupportedError
-from ..spec import ast
-from ..spec.game import Domain, Game, Variable
+from ..logic import ast
+from ..game.game import Domain, Game, Variable
 from .sections import (Document, SourceLine, build_game, grammar, labels_directives, load_source,
                        split_sections)
 from .slugsin import flatten, parse_prefix
@@ -106,7 +106,7 @@ def _pos(token: Token) -> tuple[int, int]:
 
 @v_args(inline=True)
 class _ToAst(Transformer):
-    """Parse tree -> :mod:`mrsynth.spec.ast` (stateless; used inside the LALR parser)."""
+    """Parse tree -> :mod:`mrsynth.logic.ast` (stateless; used inside the LALR parser)."""
 
     def iff_op(self, a, _op, b):
         return ast.Iff(a, b)
@@ -370,7 +370,7 @@ class _Reader:
 
 
 def read_structuredslugs(path_or_text: str | os.PathLike, *, filename: str | None = None) -> Game:
-    """Read a ``.structuredslugs`` file (or its text) into a :class:`~mrsynth.spec.game.Game`.
+    """Read a ``.structuredslugs`` file (or its text) into a :class:`~mrsynth.game.game.Game`.
 
     Parameters
     ----------

@@ -23,9 +23,9 @@ import json
 from itertools import combinations
 
 from ..errors import SpecError, UnsupportedError
-from ..spec import ast
-from ..spec.bits import BitGame
-from ..spec.game import Game
+from ..logic import ast
+from ..game.bits import BitGame
+from ..game.game import Game
 from .sections import SECTIONS, header_comments
 from .structuredslugs import KEYWORDS, NAME_RE
 
@@ -116,7 +116,7 @@ def write_structuredslugs(game: Game) -> str:
     Parameters
     ----------
     game
-        A :class:`~mrsynth.spec.game.Game` (not a :class:`~mrsynth.spec.bits.BitGame`: write the
+        A :class:`~mrsynth.game.game.Game` (not a :class:`~mrsynth.game.bits.BitGame`: write the
         bit level with :func:`~mrsynth.interop.write_slugsin`).
 
     Returns

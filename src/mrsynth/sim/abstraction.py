@@ -19,9 +19,9 @@ import networkx as nx
 
 from ..encodings import names
 from ..errors import SimulationError
-from ..spec import ast
-from ..spec.bits import BitGame
-from ..spec.task import Task
+from ..logic import ast
+from ..game.bits import BitGame
+from ..task.task import Task
 from ..strategy import Strategy, StrategyNode
 
 INTERLEAVED, ONE_AT_A_TIME = "interleaved", "one-at-a-time"

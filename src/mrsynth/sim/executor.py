@@ -43,7 +43,7 @@ import numpy as np
 
 from ..encodings import names
 from ..errors import SimulationError
-from ..spec.bits import BitGame
+from ..game.bits import BitGame
 from ..strategy import Strategy, StrategyNode
 from ..workspace import geometry
 from .abstraction import DiscreteModel, NodeView

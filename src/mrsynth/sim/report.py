@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections import deque
 from typing import Sequence
 
-from ..spec import ast
+from ..logic import ast
 from ..strategy import Strategy
 from .abstraction import DiscreteModel
 from .trace import Trace

@@ -23,8 +23,8 @@ import abc
 from dataclasses import dataclass
 from typing import Any, ClassVar, Iterator
 
-from ..spec import ast
-from ..spec.bits import BitGame
+from ..logic import ast
+from ..game.bits import BitGame
 
 State = tuple[int, ...]
 
@@ -49,7 +49,7 @@ class Backend(abc.ABC):
     """A representation of sets of states of one bit-level game.
 
     Subclasses declare ``name`` (the registry key) and ``description``; the constructor takes
-    the :class:`~mrsynth.spec.bits.BitGame` and keyword-only options.
+    the :class:`~mrsynth.game.bits.BitGame` and keyword-only options.
     """
 
     name: ClassVar[str]

@@ -33,7 +33,7 @@ import logging
 from typing import Any, Iterator, Sequence
 
 from ..errors import SolverError
-from ..spec import ast
+from ..logic import ast
 from .base import Backend, InSet, State
 
 log = logging.getLogger(__name__)

@@ -21,8 +21,8 @@ from typing import Any, Iterator
 import numpy as np
 
 from ..errors import GameTooLargeError
-from ..spec import ast
-from ..spec.bits import BitGame
+from ..logic import ast
+from ..game.bits import BitGame
 from .base import Backend, InSet, State
 
 log = logging.getLogger(__name__)

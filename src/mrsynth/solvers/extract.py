@@ -21,8 +21,8 @@ from collections import deque
 from typing import Any
 
 from ..errors import SolverError
-from ..spec import ast
-from ..spec.game import InitSemantics
+from ..logic import ast
+from ..game.game import InitSemantics
 from ..strategy import Strategy, StrategyNode
 from .base import Backend, InSet, State
 from .fixpoint import EnvFixpoint, Fixpoint

@@ -34,7 +34,7 @@ import logging
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..spec import ast
+from ..logic import ast
 from .base import Backend, InSet
 
 log = logging.getLogger(__name__)

@@ -28,7 +28,7 @@ from pysat.formula import IDPool
 from pysat.solvers import Solver
 
 from ..errors import SolverError
-from ..spec import ast
+from ..logic import ast
 from .base import InSet
 from .cegar import ENV, SETS, SYS, CegarBackend
 

@@ -7,8 +7,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..spec.bits import BitGame
-from ..spec.game import InitSemantics
+from ..game.bits import BitGame
+from ..game.game import InitSemantics
 from ..strategy import Strategy
 from .extract import extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region

@@ -6,7 +6,7 @@ the back end also has :class:`~mrsynth.solvers.base.InSet` leaves (sets that are
 So the caller passes the variables (``var``) and, optionally, the other leaves (``leaf``).
 
 >>> import z3
->>> from mrsynth.spec import ast
+>>> from mrsynth.logic import ast
 >>> ctx = z3.Context()
 >>> f = ast.Implies(ast.Var("a"), ast.Var("b", primed=True))
 >>> to_z3(f, lambda name, primed: z3.Bool(name + "'" * primed, ctx), ctx)
@@ -20,7 +20,7 @@ from typing import Any, Callable
 import z3
 
 from ..errors import SolverError
-from ..spec import ast
+from ..logic import ast
 
 
 def to_z3(f: Any, var: Callable[[str, bool], Any], ctx: z3.Context, *,
@@ -31,7 +31,7 @@ def to_z3(f: Any, var: Callable[[str, bool], Any], ctx: z3.Context, *,
     Parameters
     ----------
     f
-        A formula of :mod:`mrsynth.spec.ast` over Boolean variables (no integers, no robot
+        A formula of :mod:`mrsynth.logic.ast` over Boolean variables (no integers, no robot
         propositions), possibly with leaves that only ``leaf`` knows.
     var
         ``var(name, primed)``: the term of the variable ``name`` (in the next step if ``primed``).

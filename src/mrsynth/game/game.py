@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import Iterable, Literal
 
 from ..errors import SpecError, TemporalFormError, UnknownNameError
-from . import ast
+from ..logic import ast
 
 Owner = Literal["env", "sys"]
 

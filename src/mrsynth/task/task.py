@@ -1,8 +1,8 @@
 """A multi-robot task: workspace, robots and the user's GR(1) formulas over robot propositions.
 
-The formulas use :class:`~mrsynth.spec.ast.Prop` atoms (``robot1.in(r4)``, ``robot1.heading(r2)``,
+The formulas use :class:`~mrsynth.logic.ast.Prop` atoms (``robot1.in(r4)``, ``robot1.heading(r2)``,
 ``robot1.glass``); a motion encoding (:mod:`mrsynth.encodings`) turns a task into a
-:class:`~mrsynth.spec.game.Game`.  Task files are read by :func:`mrsynth.spec.taskfile.load_task`.
+:class:`~mrsynth.game.game.Game`.  Task files are read by :func:`mrsynth.task.taskfile.load_task`.
 
 A :class:`Task` checks itself when it is made (:meth:`Task.validate`): every name a formula uses
 exists, and every section mentions only what GR(1) lets it mention, as far as that can be said
@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 
 from ..errors import SpecError, TemporalFormError, UnknownNameError
 from ..workspace import Workspace
-from . import ast
-from .formula import KEYWORDS, REGION_PROPOSITIONS
+from ..logic import ast
+from ..logic.formula import KEYWORDS, REGION_PROPOSITIONS
 
 #: Words that cannot name a robot, sensor or action: the formula keywords, ``in`` and ``heading``.
 RESERVED = KEYWORDS | frozenset(REGION_PROPOSITIONS)

@@ -17,11 +17,11 @@ The syntax is close to slugs' structuredslugs (grammar in ``formula.lark``):
 
 Precedence, tightest first: ``'``/``next`` > ``!`` > ``&`` > ``|``/``^`` > ``->`` > ``<->``.
 Whether a robot, region, sensor or action exists is not checked here but by
-:meth:`mrsynth.spec.task.Task.validate`, which knows the task.
+:meth:`mrsynth.task.task.Task.validate`, which knows the task.
 
 Examples
 --------
->>> from mrsynth.spec import ast
+>>> from mrsynth.logic import ast
 >>> ast.to_text(parse_formula("robot1.glass' -> robot1.carrying_glass'"))
 "robot1.glass' -> robot1.carrying_glass'"
 >>> ast.to_text(parse_formula("!a.x | next(a.y & a.in(r1))"))
@@ -73,7 +73,7 @@ _OPERAND = {"NAME", "NOT", "LPAR", "NEXT", "TRUE", "FALSE"}
 @functools.lru_cache(maxsize=1)
 def _parser() -> lark.Lark:
     """The LALR parser of ``formula.lark`` (built once; lark parsers are not modified by use)."""
-    grammar = importlib.resources.files("mrsynth.spec").joinpath("formula.lark").read_text(
+    grammar = importlib.resources.files("mrsynth.logic").joinpath("formula.lark").read_text(
         encoding="utf-8")
     return lark.Lark(grammar, parser="lalr", start="start", propagate_positions=False)
 
@@ -89,7 +89,7 @@ def _default_locator(text: str) -> Locator:
 
 def parse_formula(text: str, *, file: str | None = None, locate: Locator | None = None
                   ) -> ast.Formula:
-    """Parse one formula of a task file into :mod:`mrsynth.spec.ast` nodes.
+    """Parse one formula of a task file into :mod:`mrsynth.logic.ast` nodes.
 
     Parameters
     ----------
@@ -99,7 +99,7 @@ def parse_formula(text: str, *, file: str | None = None, locate: Locator | None 
         The file name put into errors.
     locate
         Maps a 0-based index into ``text`` to the 1-based ``(line, column)`` reported in errors
-        and stored as ``pos`` of every :class:`~mrsynth.spec.ast.Prop`; by default the line and
+        and stored as ``pos`` of every :class:`~mrsynth.logic.ast.Prop`; by default the line and
         column inside ``text``.
 
     Raises
@@ -216,7 +216,7 @@ def _name_word(before: str) -> str:
 
 
 class _ToAst(lark.Transformer):
-    """Parse tree -> :mod:`mrsynth.spec.ast`, keeping the file position of every proposition."""
+    """Parse tree -> :mod:`mrsynth.logic.ast`, keeping the file position of every proposition."""
 
     def __init__(self, where: Locator) -> None:
         super().__init__(visit_tokens=False)

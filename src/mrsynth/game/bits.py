@@ -10,7 +10,7 @@ Two encodings of an integer or enumeration variable ``x`` in ``lo..hi``:
 ``onehot``
     One bit per value (``x@=label``) and an exactly-one constraint, placed like the range constraint.
 
-The result is a :class:`BitGame`: a :class:`~mrsynth.spec.game.Game` whose variables are all
+The result is a :class:`BitGame`: a :class:`~mrsynth.game.game.Game` whose variables are all
 Boolean, plus the layout to translate states back to finite-domain values.
 """
 
@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 from typing import Iterable, Literal, Mapping, Sequence
 
 from ..errors import SpecError
-from . import ast
+from ..logic import ast
 from .game import Domain, Game, Variable
 
 Encoding = Literal["binary", "onehot"]

@@ -23,7 +23,7 @@ A task file is a mapping with these keys (``workspace`` and ``robots`` are requi
     sys_safety: ["robot1.glass' -> robot1.carrying_glass'"]
     sys_liveness: [robot1.in(r2)]
 
-The formula syntax is described in :mod:`mrsynth.spec.formula`.  The file is read through
+The formula syntax is described in :mod:`mrsynth.logic.formula`.  The file is read through
 yaml's composed nodes, so that every error -- from a YAML syntax error to an unknown sensor in
 the middle of a formula -- names the file, line and column it is about.  A formula that starts
 with ``!`` must be quoted, because YAML reads a leading ``!`` as a tag.
@@ -42,8 +42,8 @@ from ..encodings import names as variable_names
 from ..errors import SpecError, UnknownNameError, WorkspaceError
 from ..workspace import Region, Workspace, check_polygon, find_overlap, grid_workspace
 from ..workspace.regions import RELATIVE_TOLERANCE
-from . import ast
-from .formula import Locator, parse_formula
+from ..logic import ast
+from ..logic.formula import Locator, parse_formula
 from .task import SECTIONS, Robot, Task, check_name
 
 log = logging.getLogger(__name__)
