@@ -2,18 +2,23 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from typing import Callable, Literal
 
 from ..errors import SpecError, TemporalFormError
 from ..logic import ast
 from ..game.bits import int_variable
 from ..game.game import Game, Variable
+from ..logic.formula import REGION_PROPOSITIONS
 from ..task.task import SECTIONS, Task
 from . import names
 
 Owner = Literal["env", "sys"]
 #: Maps a robot proposition to the game formula it stands for and the owner of its variable.
 Resolver = Callable[[ast.Prop], tuple[ast.Formula, Owner]]
+#: robot -> region proposition (``"in"``, ``"heading"``) -> the region variable it tests and the
+#: variable's owner: what a motion encoding makes of ``robot.in(r)`` and ``robot.heading(r)``.
+RegionPropositions = Mapping[str, Mapping[str, tuple[str, Owner]]]
 
 
 def region_variable(name: str, owner: Owner, task: Task) -> Variable:
@@ -60,6 +65,22 @@ def boolean_variables(task: Task) -> tuple[tuple[Variable, ...], tuple[Variable,
     return sensors, actions
 
 
+def game_variables(task: Task, *, env_regions: Iterable[str], sys_regions: Iterable[str]
+                   ) -> tuple[tuple[Variable, ...], tuple[Variable, ...]]:
+    """The game's inputs and outputs: each owner's region variables, then the robots' sensors
+    (inputs) and actions (outputs)."""
+    sensors, actions = boolean_variables(task)
+    inputs = tuple(region_variable(v, "env", task) for v in env_regions) + sensors
+    outputs = tuple(region_variable(v, "sys", task) for v in sys_regions) + actions
+    return inputs, outputs
+
+
+def at_start(task: Task, variables: Mapping[str, str]) -> list[ast.Formula]:
+    """``v_i = start_i`` for every robot i, ``v_i`` its variable in ``variables`` (robot -> name)."""
+    ws = task.workspace
+    return [is_region(variables[r.name], ws.index(r.start)) for r in task.robots]
+
+
 def boolean_resolver(task: Task) -> Resolver:
     """The resolver of sensor and action propositions (region propositions raise)."""
 
@@ -67,6 +88,21 @@ def boolean_resolver(task: Task) -> Resolver:
         robot = task.robot(prop.robot)
         owner: Owner = "env" if prop.name in robot.sensors else "sys"
         return ast.Var(names.proposition(prop.robot, prop.name), prop.primed, pos=prop.pos), owner
+
+    return resolve
+
+
+def proposition_resolver(task: Task, regions: RegionPropositions) -> Resolver:
+    """The resolver of every robot proposition: ``robot.in(r)`` and ``robot.heading(r)`` test
+    the region variable ``regions`` names (``variable = r``), sensors and actions are Booleans."""
+    ws = task.workspace
+    booleans = boolean_resolver(task)
+
+    def resolve(prop: ast.Prop) -> tuple[ast.Formula, Owner]:
+        if prop.name in REGION_PROPOSITIONS:
+            variable, owner = regions[prop.robot][prop.name]
+            return is_region(variable, ws.index(prop.arg), primed=prop.primed, pos=prop.pos), owner
+        return booleans(prop)
 
     return resolve
 
@@ -107,8 +143,19 @@ def user_sections(task: Task, resolve: Resolver, motion: str) -> dict[str, tuple
     return out
 
 
-def finish(task: Task, motion: str, options, inputs, outputs, generated, user, meta) -> Game:
-    """Append the user's sections to the generated ones, build the game and validate it."""
+def finish(task: Task, motion: str, options, inputs, outputs, generated,
+           regions: RegionPropositions) -> Game:
+    """Append the user's sections (their robot propositions resolved with ``regions``, see
+    :func:`proposition_resolver`) to the ``generated`` ones, build the game and validate it.
+
+    Raises
+    ------
+    SpecError
+        When the task's formulas do not fit the game (see :func:`user_sections`).
+    """
+    user = user_sections(task, proposition_resolver(task, regions), motion)
+    meta = {"region_variables": {robot: {name: variable for name, (variable, _) in tested.items()}
+                                 for robot, tested in regions.items()}}
     parts = {s: tuple(generated.get(s, ())) + user[s] for s in SECTIONS}
     game = Game(inputs=tuple(inputs), outputs=tuple(outputs), name=task.name,
                 meta={"motion": motion, "robots": task.robot_names,

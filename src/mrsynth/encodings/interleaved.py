@@ -47,16 +47,13 @@ def encode_interleaved(task: Task, options: EncodingOptions) -> Game:
     SpecError
         When the task's formulas do not fit the game (see :func:`common.user_sections`).
     """
-    ws = task.workspace
     robots = task.robot_names
     sensed = {r: names.sensed(r) for r in robots}
     active = {r: names.activation(r) for r in robots}
-    sensors, actions = common.boolean_variables(task)
-    inputs = tuple(common.region_variable(sensed[r], "env", task) for r in robots) + sensors
-    outputs = tuple(common.region_variable(active[r], "sys", task) for r in robots) + actions
-
-    env_init = [common.is_region(sensed[r.name], ws.index(r.start)) for r in task.robots]
-    sys_init = [common.is_region(active[r.name], ws.index(r.start)) for r in task.robots]
+    inputs, outputs = common.game_variables(task, env_regions=sensed.values(),
+                                            sys_regions=active.values())
+    env_init = common.at_start(task, sensed)
+    sys_init = common.at_start(task, active)
 
     completion = [ast.disj(common.same(sensed[r], sensed[r], primed_a=True, primed_b=False),
                            common.same(sensed[r], active[r], primed_a=True, primed_b=False))
@@ -88,21 +85,9 @@ def encode_interleaved(task: Task, options: EncodingOptions) -> Game:
     else:
         env_liveness = [ast.Implies(common.is_region(active[r], k),
                                     common.is_region(sensed[r], k, primed=True))
-                        for r in robots for k in range(len(ws.names))]
-
-    booleans = common.boolean_resolver(task)
-
-    def resolve(prop: ast.Prop):
-        if prop.name == "in":
-            return common.is_region(sensed[prop.robot], ws.index(prop.arg), primed=prop.primed,
-                                    pos=prop.pos), "env"
-        if prop.name == "heading":
-            return common.is_region(active[prop.robot], ws.index(prop.arg), primed=prop.primed,
-                                    pos=prop.pos), "sys"
-        return booleans(prop)
+                        for r in robots for k in range(len(task.workspace.names))]
 
     generated = {"env_init": env_init, "sys_init": sys_init, "env_safety": env_safety,
                  "sys_safety": sys_safety, "env_liveness": env_liveness}
-    meta = {"region_variables": {r: {"in": sensed[r], "heading": active[r]} for r in robots}}
-    return common.finish(task, MOTION, options, inputs, outputs, generated,
-                         common.user_sections(task, resolve, MOTION), meta)
+    regions = {r: {"in": (sensed[r], "env"), "heading": (active[r], "sys")} for r in robots}
+    return common.finish(task, MOTION, options, inputs, outputs, generated, regions)

@@ -40,14 +40,10 @@ def encode_one_at_a_time(task: Task, options: EncodingOptions) -> Game:
     SpecError
         When the task's formulas do not fit the game (see :func:`common.user_sections`).
     """
-    ws = task.workspace
     robots = task.robot_names
     loc = {r: names.location(r) for r in robots}
-    sensors, actions = common.boolean_variables(task)
-    inputs = sensors
-    outputs = tuple(common.region_variable(loc[r], "sys", task) for r in robots) + actions
-
-    sys_init = [common.is_region(loc[r.name], ws.index(r.start)) for r in task.robots]
+    inputs, outputs = common.game_variables(task, env_regions=(), sys_regions=loc.values())
+    sys_init = common.at_start(task, loc)
     sys_safety: list[ast.Formula] = []
     for r in robots:
         sys_safety += common.moves_within_neighbourhood(loc[r], loc[r], task, now_primed=False,
@@ -60,15 +56,6 @@ def encode_one_at_a_time(task: Task, options: EncodingOptions) -> Game:
             for rj in robots[i + 1:]:
                 sys_safety.append(common.differ(loc[ri], loc[rj], primed_a=True, primed_b=True))
 
-    booleans = common.boolean_resolver(task)
-
-    def resolve(prop: ast.Prop):
-        if prop.name in ("in", "heading"):
-            return common.is_region(loc[prop.robot], ws.index(prop.arg), primed=prop.primed,
-                                    pos=prop.pos), "sys"
-        return booleans(prop)
-
     generated = {"sys_init": sys_init, "sys_safety": sys_safety}
-    meta = {"region_variables": {r: {"in": loc[r], "heading": loc[r]} for r in robots}}
-    return common.finish(task, MOTION, options, inputs, outputs, generated,
-                         common.user_sections(task, resolve, MOTION), meta)
+    regions = {r: {"in": (loc[r], "sys"), "heading": (loc[r], "sys")} for r in robots}
+    return common.finish(task, MOTION, options, inputs, outputs, generated, regions)
