@@ -18,10 +18,15 @@ are read too (see :mod:`mrsynth.interop.strategy_json`).
 
 from __future__ import annotations
 
+from collections import deque
+from collections.abc import Callable, Hashable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Generic, Literal, TypeVar
+
+from .errors import SolverError
 
 Kind = Literal["strategy", "counterstrategy"]
+K = TypeVar("K", bound=Hashable)
 
 
 @dataclass(frozen=True)
@@ -75,3 +80,66 @@ class Strategy:
 
     def output_part(self, node: StrategyNode) -> tuple[int, ...]:
         return node.state[self.n_inputs:]
+
+
+class NodeNumbering(Generic[K]):
+    """Node ids for building an explicit strategy breadth first from its initial nodes.
+
+    A key is a node's state followed by its memory, for instance ``(state, goal)``.
+    :meth:`id` numbers a key the first time it is seen (0, 1, 2, ...) and queues it;
+    :meth:`unexpanded` yields each queued key once, in that order, while the walk adds more;
+    :meth:`nodes` builds the :class:`StrategyNode` s once every key is expanded.
+
+    Parameters
+    ----------
+    kind
+        What is built, for the error message.
+    max_nodes
+        The most nodes allowed.
+
+    Examples
+    --------
+    >>> numbering = NodeNumbering("strategy", max_nodes=10)
+    >>> numbering.id(((0, 1), 0)), numbering.id(((1, 1), 0)), numbering.id(((0, 1), 0))
+    (0, 1, 0)
+    >>> [nid for _, nid in numbering.unexpanded()]
+    [0, 1]
+    >>> numbering.nodes({0: [1, 1], 1: [0]}, memory=lambda key: key[1])[0]
+    StrategyNode(id=0, state=(0, 1), goal=0, successors=(1,))
+    """
+
+    def __init__(self, kind: Kind, max_nodes: int) -> None:
+        self.kind = kind
+        self.max_nodes = max_nodes
+        self.ids: dict[K, int] = {}
+        self._queue: deque[K] = deque()
+
+    def id(self, key: K) -> int:
+        """The id of the node ``key``, numbered and queued if it is new.
+
+        Raises
+        ------
+        SolverError
+            When a new node would make more than ``max_nodes``.
+        """
+        nid = self.ids.get(key)
+        if nid is None:
+            if len(self.ids) >= self.max_nodes:
+                raise SolverError(f"{self.kind} exceeds {self.max_nodes} nodes")
+            nid = self.ids[key] = len(self.ids)
+            self._queue.append(key)
+        return nid
+
+    def unexpanded(self) -> Iterator[tuple[K, int]]:
+        """Every key with its id, in the order they were numbered, including those added while
+        iterating."""
+        while self._queue:
+            key = self._queue.popleft()
+            yield key, self.ids[key]
+
+    def nodes(self, successors: Mapping[int, Sequence[int]], memory: Callable[[K], int]
+              ) -> dict[int, StrategyNode]:
+        """The nodes by id: the state ``key[0]``, the goal ``memory(key)`` and the successors
+        without repeats (first occurrence kept)."""
+        return {nid: StrategyNode(nid, key[0], memory(key), tuple(dict.fromkeys(successors[nid])))
+                for key, nid in self.ids.items()}

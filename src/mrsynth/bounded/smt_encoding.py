@@ -41,7 +41,6 @@ from __future__ import annotations
 
 import logging
 import time
-from collections import deque
 from typing import Any, Callable
 
 import z3
@@ -51,7 +50,7 @@ from ..solvers.base import Backend
 from ..solvers.z3_terms import to_z3
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
-from ..strategy import Strategy, StrategyNode
+from ..strategy import NodeNumbering, Strategy
 from .timeout import Timeout
 
 log = logging.getLogger(__name__)
@@ -196,18 +195,12 @@ class SmtEncoding:
         """The explicit strategy of the machine in ``model``: its run graph from the initial
         states, with the environment's moves enumerated by ``backend``."""
         game = self.game
-        ids: dict[tuple[tuple[int, ...], int], int] = {}
+        numbering: NodeNumbering[tuple[tuple[int, ...], int]] = NodeNumbering("strategy",
+                                                                             max_nodes)
         succ: dict[int, list[int]] = {}
-        queue: deque[tuple[tuple[int, ...], int]] = deque()
 
         def node(state, m) -> int:
-            key = (tuple(state), m)
-            if key not in ids:
-                if len(ids) >= max_nodes:
-                    raise SolverError(f"strategy exceeds {max_nodes} nodes")
-                ids[key] = len(ids)
-                queue.append(key)
-            return ids[key]
+            return numbering.id((tuple(state), m))
 
         if self.iout is None:
             init = backend.conj(backend.from_formula(game.theta_e),
@@ -220,9 +213,7 @@ class SmtEncoding:
                 xs = self._bools(x)
                 y = self._eval_bits(model, self.iout, xs)
                 initial.append(node(tuple(x) + y, self._eval_mem(model, self.imem, xs)))
-        while queue:
-            state, m = queue.popleft()
-            me = ids[(state, m)]
+        for (state, m), me in numbering.unexpanded():
             out = []
             for x in backend.env_moves(state):
                 args = self._bools(tuple(state) + tuple(x))
@@ -230,8 +221,7 @@ class SmtEncoding:
                 m2 = self._eval_mem(model, self.next[m] if self.next else None, args)
                 out.append(node(tuple(x) + y, m2))
             succ[me] = out
-        nodes = {nid: StrategyNode(nid, state, m, tuple(dict.fromkeys(succ[nid])))
-                 for (state, m), nid in ids.items()}
+        nodes = numbering.nodes(succ, memory=lambda key: key[1])
         return Strategy("strategy", self.bitgame.state_bits, len(self.inputs), nodes,
                         tuple(dict.fromkeys(initial)), {"memory_states": self.k})
 

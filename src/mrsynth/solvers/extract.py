@@ -17,13 +17,12 @@ read off the state.  See :func:`mrsynth.solvers.fixpoint.env_winning_region`.
 from __future__ import annotations
 
 import logging
-from collections import deque
 from typing import Any
 
 from ..errors import SolverError
 from ..logic import ast
 from ..game.game import InitSemantics
-from ..strategy import Strategy, StrategyNode
+from ..strategy import NodeNumbering, Strategy
 from .base import Backend, InSet, State
 from .fixpoint import EnvFixpoint, Fixpoint
 
@@ -57,18 +56,11 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
     game = backend.game
     sys_goals, env_goals = game.sys_goals, game.env_goals
     n_goals = len(sys_goals)
-    ids: dict[tuple[State, int], int] = {}
+    numbering: NodeNumbering[tuple[State, int]] = NodeNumbering("strategy", max_nodes)
     succ: dict[int, list[int]] = {}
-    queue: deque[tuple[State, int]] = deque()
 
     def node(state: State, j: int) -> int:
-        key = (state, j)
-        if key not in ids:
-            if len(ids) >= max_nodes:
-                raise SolverError(f"strategy exceeds {max_nodes} nodes")
-            ids[key] = len(ids)
-            queue.append(key)
-        return ids[key]
+        return numbering.id((state, j))
 
     option_lists: dict[tuple[int, int | None, int | None], list[tuple[ast.Formula, int]]] = {}
 
@@ -89,9 +81,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         return option_lists[key]
 
     initial = tuple(dict.fromkeys(node(s, 0) for s in _strategy_initial_states(backend, fp.z)))
-    while queue:
-        state, j = queue.popleft()
-        me = ids[(state, j)]
+    for (state, j), me in numbering.unexpanded():
         ranks = fp.goals[j]
         k = _first_index(backend, ranks.y, state)
         if k is None:
@@ -110,10 +100,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
             else:
                 raise SolverError(f"no winning reply in state {state} to input {x_next}")
         succ[me] = out
-    nodes = {
-        nid: StrategyNode(nid, state, j, tuple(dict.fromkeys(succ[nid])))
-        for (state, j), nid in ids.items()
-    }
+    nodes = numbering.nodes(succ, memory=lambda key: key[1])
     return Strategy("strategy", backend.bitgame.state_bits, backend.n_inputs, nodes, initial)
 
 
@@ -124,9 +111,9 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
     sys_goals, env_goals = game.sys_goals, game.env_goals
     n_env = len(env_goals)
     meta: dict[str, Any] = {"dead_end_moves": {}}
-    ids: dict[tuple[State, int, int, int], int] = {}
+    numbering: NodeNumbering[tuple[State, int, int, int]] = NodeNumbering("counterstrategy",
+                                                                          max_nodes)
     succ: dict[int, list[int]] = {}
-    queue: deque[tuple[State, int, int, int]] = deque()
 
     def locate(state: State) -> tuple[int, int]:
         for m, layer in enumerate(efp.layers):
@@ -138,13 +125,7 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
         raise SolverError(f"counterstrategy reached a state the system wins: {state}")
 
     def node(state: State, m: int, j: int, i: int) -> int:
-        key = (state, m, j, i)
-        if key not in ids:
-            if len(ids) >= max_nodes:
-                raise SolverError(f"counterstrategy exceeds {max_nodes} nodes")
-            ids[key] = len(ids)
-            queue.append(key)
-        return ids[key]
+        return numbering.id((state, m, j, i))
 
     def fresh(state: State) -> int:
         m, j = locate(state)
@@ -166,10 +147,7 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
         meta["initial_inputs"] = list(x0)
         starts = list(backend.states(backend.from_formula(game.theta_s), inputs=x0))
         initial = tuple(fresh(s) for s in starts)
-    while queue:
-        key = queue.popleft()
-        state, m, j, i = key
-        me = ids[key]
+    for (state, m, j, i), me in numbering.unexpanded():
         if m < 0:
             x_next = backend.env_choice(state, InSet(efp.zb_care))
             if x_next is None:
@@ -202,10 +180,7 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
         if not out:
             meta["dead_end_moves"][me] = list(x_next)
         succ[me] = out
-    nodes = {
-        nid: StrategyNode(nid, state, i, tuple(dict.fromkeys(succ[nid])))
-        for (state, m, j, i), nid in ids.items()
-    }
+    nodes = numbering.nodes(succ, memory=lambda key: key[3])
     return Strategy("counterstrategy", backend.bitgame.state_bits, backend.n_inputs, nodes,
                     tuple(dict.fromkeys(initial)), meta)
 
