@@ -1,13 +1,22 @@
-"""Helpers shared by the experiment scripts: where results go, what machine ran them."""
+"""Helpers shared by the experiment scripts: where results go, what machine ran them, the
+options every sweep takes, and the runner that skips the rest of a line after a failure."""
 
 from __future__ import annotations
 
+import argparse
 import datetime
 import os
 import platform
 import sys
+from collections.abc import Callable, Hashable
 from pathlib import Path
 from typing import Iterable
+
+from mrsynth.compare import Limits, disagreements, run_one
+from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row
+from mrsynth.compare.specs import Run
+from mrsynth.encodings import MOTIONS
+from mrsynth.game.bits import ENCODINGS
 
 #: the repository's root and its committed results
 ROOT = Path(__file__).resolve().parent.parent
@@ -88,3 +97,60 @@ def out_dir(path: str | os.PathLike | None) -> Path:
     d = Path(path) if path else RESULTS
     d.mkdir(parents=True, exist_ok=True)
     return d
+
+
+def sweep_parser(doc: str) -> argparse.ArgumentParser:
+    """The argument parser of a sweep script: its docstring's first paragraph as description."""
+    return argparse.ArgumentParser(description=doc.split("\n\n")[0],
+                                   formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
+def add_run_options(p: argparse.ArgumentParser, *, timeout: float) -> None:
+    """The options of every sweep: motion and region encodings, the time limit per run
+    (``timeout`` seconds by default), the memory limit, the output folder, the progress bar."""
+    p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
+    p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
+    p.add_argument("--timeout", type=float, default=timeout, metavar="S",
+                   help=f"seconds per run (default {timeout:g})")
+    p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
+    p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
+    p.add_argument("--no-progress", action="store_true")
+
+
+#: statuses after which a back end skips the rest of its line (the larger games of a sweep)
+BLOCKING = (TIMEOUT, TOO_LARGE, OUT_OF_MEMORY)
+
+
+class LineRunner:
+    """Runs cells one at a time with ``run_one``; once a run of a line ends in a
+    :data:`BLOCKING` status, the later runs of that line are skipped, not run.
+
+    A line is whatever the caller groups the cells by, for instance a back end on one family
+    of games of growing size.  ``run_one`` is :func:`mrsynth.compare.run_one` unless the
+    caller passes another (the tests pass a fake one).
+    """
+
+    def __init__(self, limits: Limits, run_one: Callable[[Run, Limits], Row] = run_one) -> None:
+        self.limits = limits
+        self.run_one = run_one
+        self.blocked: dict[Hashable, str] = {}
+
+    def run(self, run: Run, line: Hashable, where: str) -> Row:
+        """The row of ``run``, or a skipped row when ``line`` is blocked; ``where`` names this
+        cell in the message of the skipped rows after it (``"timeout on 3x3"``)."""
+        if line in self.blocked:
+            return Row(run.spec.label, run.motion, run.region_encoding, run.backend,
+                       status=SKIPPED, message=self.blocked[line])
+        row = self.run_one(run, self.limits)
+        if row.status in BLOCKING:
+            self.blocked[line] = f"{row.status} on {where}"
+        return row
+
+
+def disagreement_status(rows: Iterable[Row], status: int = 0) -> int:
+    """Exit status 3 when back ends or region encodings disagree on a game (each disagreement
+    printed on stderr), ``status`` otherwise."""
+    for d in disagreements(list(rows)):
+        print(str(d), file=sys.stderr)
+        status = 3
+    return status

@@ -55,11 +55,9 @@ import _common
 from mrsynth.compare import Limits, Spec, disagreements, run_one, to_csv, to_markdown
 from mrsynth.compare import backends as compare_backends
 from mrsynth.compare.families import patrol
-from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row
+from mrsynth.compare.rows import Row
 from mrsynth.compare.specs import Run
-from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
-from mrsynth.game.bits import ENCODINGS
 
 PEERS = ("omega", "slugs")
 #: named instances: the paper's examples and patrol games of growing size
@@ -73,7 +71,6 @@ INSTANCES = {
     "patrol-2r-4x4": ("patrol", (2, 4, 4)),
     "patrol-3r-4x4": ("patrol", (3, 4, 4)),
 }
-BLOCKING = (TIMEOUT, TOO_LARGE, OUT_OF_MEMORY)
 
 
 def _spec(name: str) -> Spec:
@@ -163,20 +160,13 @@ def summarize(rows: Sequence[Row], mine: Sequence[str], peers: Sequence[str]) ->
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = _common.sweep_parser(__doc__)
     p.add_argument("--instances", nargs="+", choices=list(INSTANCES),
                    default=[n for n in INSTANCES if n != "patrol-3r-4x4"],
                    help="games to solve (default: all but patrol-3r-4x4)")
     p.add_argument("--solvers", nargs="+", default=list(SOLVERS) + list(PEERS), metavar="SOLVER",
                    help=f"mrsynth back ends and peers (default: {' '.join(SOLVERS + PEERS)})")
-    p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
-    p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
-    p.add_argument("--timeout", type=float, default=60.0, metavar="S",
-                   help="seconds per run (default 60)")
-    p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
-    p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
-    p.add_argument("--no-progress", action="store_true")
+    _common.add_run_options(p, timeout=60.0)
     return p
 
 
@@ -199,22 +189,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     cells = [(n, m, reg, b) for n in args.instances for m in args.encodings
              for reg in args.region_encodings for b in solvers]
     rows: list[Row] = []
-    blocked: dict[tuple, str] = {}
+    runner = _common.LineRunner(limits, run_one)
     specs = {n: _spec(n) for n in args.instances}
     with tqdm(total=len(cells), desc="peers", unit="run", disable=args.no_progress,
               leave=False) as bar:
         for name, motion, regions, backend in cells:
             bar.set_postfix_str(f"{name} {motion} {regions} {backend}")
-            line = (_chain(name), motion, regions, backend)
-            spec = specs[name]
-            if line in blocked:
-                row = Row(spec.label, motion, regions, backend, status=SKIPPED,
-                          message=blocked[line])
-            else:
-                row = run_one(Run(spec, motion, regions, backend), limits)
-                if row.status in BLOCKING:
-                    blocked[line] = f"{row.status} on {name}"
-            rows.append(row)
+            rows.append(runner.run(Run(specs[name], motion, regions, backend),
+                                   (_chain(name), motion, regions, backend), name))
             bar.update(1)
     out = _common.out_dir(args.out)
     command = _common.command_line("peers.py", argv)
@@ -233,11 +215,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     (out / "peers.csv").write_text(to_csv(rows))
     print("\n".join(sentences))
     print(f"written: {out / 'peers.md'}, {out / 'peers.csv'}")
-    status = 0
-    for d in disagreements(rows):
-        print(str(d), file=sys.stderr)
-        status = 3
-    return status
+    return _common.disagreement_status(rows)
 
 
 def _peer_versions(peers: Sequence[str]) -> str:

@@ -27,7 +27,6 @@ from mrsynth.compare import Limits, Spec, disagreements, plan, run_all, to_csv, 
 from mrsynth.compare.rows import Row, verification_failures
 from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
-from mrsynth.game.bits import ENCODINGS
 
 #: the paper's strategy size for Example 1, interleaved, with slugs
 PAPER_EXAMPLE1_STATES = 204
@@ -98,18 +97,11 @@ def summarize(rows: Sequence[Row]) -> list[str]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = _common.sweep_parser(__doc__)
     p.add_argument("--examples", nargs="+", choices=list(EXAMPLES), default=list(EXAMPLES))
     p.add_argument("--solvers", nargs="+", default=list(SOLVERS), metavar="SOLVER",
                    help=f"back ends (default: {' '.join(SOLVERS)}; also z3-qe)")
-    p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
-    p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
-    p.add_argument("--timeout", type=float, default=300.0, metavar="S",
-                   help="seconds per run (default 300)")
-    p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
-    p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
-    p.add_argument("--no-progress", action="store_true")
+    _common.add_run_options(p, timeout=300.0)
     return p
 
 
@@ -138,10 +130,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"VERIFICATION FAILED: {r.spec} {r.encoding} {r.region_encoding} {r.backend}: "
               f"{r.message}", file=sys.stderr)
         status = 4
-    for d in disagreements(rows):
-        print(str(d), file=sys.stderr)
-        status = 3
-    return status
+    return _common.disagreement_status(rows, status)
 
 
 if __name__ == "__main__":

@@ -35,19 +35,15 @@ from typing import Sequence
 
 import _common
 
-from mrsynth.compare import Limits, Spec, disagreements, run_one, to_csv, to_markdown
+from mrsynth.compare import Limits, Spec, run_one, to_csv, to_markdown
 from mrsynth.compare.families import patrol
-from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row, from_csv
+from mrsynth.compare.rows import Row, from_csv
 from mrsynth.compare.specs import Run
-from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
-from mrsynth.game.bits import ENCODINGS
 
 #: the grids of the sweep, smallest first
 GRIDS: tuple[tuple[int, int], ...] = ((2, 2), (2, 3), (3, 3), (3, 4), (4, 4), (4, 5), (5, 5),
                                       (5, 6), (6, 6))
-#: statuses after which a back end skips the larger grids
-BLOCKING = (TIMEOUT, TOO_LARGE, OUT_OF_MEMORY)
 ONE, INTER = "one-at-a-time", "interleaved"
 
 
@@ -280,8 +276,7 @@ def plot(results: dict[tuple, Row], path, timeout: float) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = _common.sweep_parser(__doc__)
     p.add_argument("--min-robots", type=int, default=2, metavar="K")
     p.add_argument("--max-robots", type=int, default=4, metavar="K", help="default 4")
     p.add_argument("--max-grid", type=_grid, default=(6, 6), metavar="RxC",
@@ -291,18 +286,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="an alarm sensor and a beacon per robot (default no)")
     p.add_argument("--solvers", nargs="+", default=list(SOLVERS), metavar="SOLVER",
                    help=f"back ends (default: {' '.join(SOLVERS)}; also z3-qe, omega, slugs)")
-    p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
-    p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
-    p.add_argument("--timeout", type=float, default=60.0, metavar="S",
-                   help="seconds per run (default 60)")
+    _common.add_run_options(p, timeout=60.0)
     p.add_argument("--verify-timeout", type=float, default=30.0, metavar="S",
                    help="seconds to verify each controller (default 30; not part of the time)")
     p.add_argument("--no-verify", action="store_true")
     p.add_argument("--realizability-only", action="store_true",
                    help="time the winning region only, no controller")
-    p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
-    p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
-    p.add_argument("--no-progress", action="store_true")
     p.add_argument("--rerender", action="store_true",
                    help="run nothing: rebuild scaling.md and scaling.png from the scaling.csv "
                         "in the output folder (give the --timeout it ran with)")
@@ -321,21 +310,14 @@ def sweep(args: argparse.Namespace, solvers: Sequence[str]) -> dict[tuple, Row]:
     cells = [(i, m, reg, b) for i in todo for m in args.encodings for reg in args.region_encodings
              for b in solvers]
     results: dict[tuple, Row] = {}
-    blocked: dict[tuple, str] = {}
+    runner = _common.LineRunner(limits, run_one)
     with tqdm(total=len(cells), desc="scaling", unit="run", disable=args.no_progress,
               leave=False) as bar:
         for inst, motion, regions, backend in cells:
-            line = (inst.robots, inst.sensors, motion, regions, backend)
             bar.set_postfix_str(f"{inst.robots} robots {inst.grid} {motion} {regions} {backend}")
-            spec = inst.spec()
-            if line in blocked:
-                row = Row(spec.label, motion, regions, backend, status=SKIPPED,
-                          message=blocked[line])
-            else:
-                row = run_one(Run(spec, motion, regions, backend), limits)
-                if row.status in BLOCKING:
-                    blocked[line] = f"{row.status} on {inst.grid}"
-            results[(inst, motion, regions, backend)] = row
+            results[(inst, motion, regions, backend)] = runner.run(
+                Run(inst.spec(), motion, regions, backend),
+                (inst.robots, inst.sensors, motion, regions, backend), inst.grid)
             bar.update(1)
     return results
 
@@ -405,11 +387,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     sentences = write(results, out, args.timeout, head)
     print("\n".join(sentences))
     print(f"written: {out / 'scaling.md'}, {out / 'scaling.csv'}, {out / 'scaling.png'}")
-    status = 0
-    for d in disagreements(list(results.values())):
-        print(str(d), file=sys.stderr)
-        status = 3
-    return status
+    return _common.disagreement_status(list(results.values()))
 
 
 if __name__ == "__main__":
