@@ -57,16 +57,6 @@ Modules
     Checks 1, 3 and 4 of each kind: :func:`verify_strategy`, :func:`verify_counterstrategy`.
 :mod:`.report`
     The :class:`Report` and :func:`format_report`.
-
-Examples
---------
->>> from mrsynth.logic import ast
->>> f = ast.And((ast.Var("a"), ast.Var("b")))
->>> evaluate3(f, {("a", False): True})
->>> evaluate3(f, {("a", False): False})
-False
->>> sorted(d[("b", False)] for d in allowed_assignments(f, {("a", False): True}, [("b", False)]))
-[True]
 """
 
 from __future__ import annotations

@@ -14,7 +14,8 @@ from __future__ import annotations
 import logging
 import time
 from collections import defaultdict
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from itertools import islice
 
 import networkx as nx
 
@@ -206,6 +207,19 @@ class Checker:
             return None
         return tuple(bool(b) for b in bits)
 
+    # ------------------------------------------------------------------ (3) missing successors
+    def _named_gaps(self, check: str, gaps: Iterator, node: int, what: str) -> Iterator:
+        """The first :data:`MISSING_PER_NODE` of ``gaps`` (the moves, or replies, that have no
+        successor at ``node``); when there are more, one problem of ``check`` says so and the
+        enumeration of ``check`` is marked as stopped early."""
+        for k, gap in enumerate(islice(gaps, MISSING_PER_NODE + 1)):
+            if k == MISSING_PER_NODE:
+                self.problems.add(check, f"{self._node(node)} misses further {what} "
+                                  f"(only the first {MISSING_PER_NODE} are named)")
+                self.problems.stop(check)
+                return
+            yield gap
+
     # ------------------------------------------------------------------ (2) edges
     def _on_edges(self, formula: ast.Formula, edges: Iterable[tuple[int, int]]) -> dict:
         """``formula`` on each edge ``(s, t)``: unprimed variables from ``s``, primed from ``t``.
@@ -301,6 +315,22 @@ class Checker:
         live = [e for e in self.edges if safe[e]]
         return (live, self._goal_values(self.game.env_goals, live),
                 self._goal_values(self.game.sys_goals, live))
+
+    def _cycles_avoiding(self, goals: Sequence[ast.Formula], values: list[dict],
+                         live: list[tuple[int, int]]
+                         ) -> Iterator[tuple[int, ast.Formula, set, list[tuple[int, int]]]]:
+        """For each goal ``k``, the cyclic components of the ``live`` edges on which goal ``k``
+        does not hold (``values[k]``): ``(k, goal, nodes, internal edges)``."""
+        for k, goal in enumerate(goals):
+            avoiding = [e for e in live if not values[k][e]]
+            for nodes, internal in self._cyclic_components(avoiding):
+                yield k, goal, nodes, internal
+
+    @staticmethod
+    def _meeting(internal: list[tuple[int, int]], values: list[dict]
+                 ) -> list[tuple[int, int] | None]:
+        """For each goal, the first internal edge on which it holds (``None`` if there is none)."""
+        return [next((e for e in internal if v[e]), None) for v in values]
 
     # ------------------------------------------------------------------ (3), (4): by kind
     def _check_moves(self) -> None:

@@ -6,12 +6,11 @@ for the system, and every cycle meets every environment goal and misses some sys
 
 from __future__ import annotations
 
-from itertools import islice
 
 from ..game.bits import BitGame
 from ..logic import ast
 from ..strategy import Strategy
-from .checker import MISSING_PER_NODE, Checker
+from .checker import Checker
 from .report import DEFAULT_MAX_PER_CHECK, Report
 from .three_valued import allowed_assignments
 
@@ -114,12 +113,7 @@ class CounterstrategyChecker(Checker):
                 covered = {self.states[t][self.n_in:] for t in self.succ[s]}
                 replies += sum(1 for t in self.succ[s] if self.rho_s_ok[(s, t)])
                 gaps = allowed_assignments(rho_s, fixed, free_out, exclude=covered)
-                for k, reply in enumerate(islice(gaps, MISSING_PER_NODE + 1)):
-                    if k == MISSING_PER_NODE:
-                        self.problems.add("reply", f"{self._node(s)} misses further system "
-                                          f"replies (only the first {MISSING_PER_NODE} are named)")
-                        self.problems.stop("reply")
-                        break
+                for reply in self._named_gaps("reply", gaps, s, "system replies"):
                     replies += 1
                     self.problems.add("reply", f"{self._node(s)}: after the environment move "
                                       f"{self._move_text(move, 'env')} the system reply "
@@ -151,19 +145,17 @@ class CounterstrategyChecker(Checker):
 
     # ------------------------------------------------------------------ (4) liveness
     def _check_liveness(self) -> None:
-        env_goals, sys_goals = self.game.env_goals, self.game.sys_goals
+        env_goals = self.game.env_goals
         live, je, js = self._live_goal_values(self.rho_s_ok)
         components = 0
-        for i, goal in enumerate(env_goals):
-            avoiding = [e for e in live if not je[i][e]]
-            for nodes, internal in self._cyclic_components(avoiding):
-                components += 1
-                self.problems.add("liveness", "a cycle avoids "
-                                  f"{self._goal('environment', i, goal)}: nodes "
-                                  f"{self._ids(nodes)}; {self._witness(internal, [])}")
+        for i, goal, nodes, internal in self._cycles_avoiding(env_goals, je, live):
+            components += 1
+            self.problems.add("liveness", "a cycle avoids "
+                              f"{self._goal('environment', i, goal)}: nodes "
+                              f"{self._ids(nodes)}; {self._witness(internal, [])}")
         for nodes, internal in self._cyclic_components(live):
             components += 1
-            meeting = [next((e for e in internal if js[j][e]), None) for j in range(len(sys_goals))]
+            meeting = self._meeting(internal, js)
             if all(e is not None for e in meeting):
                 self.problems.add("liveness", "a cycle meets every system goal: nodes "
                                   f"{self._ids(nodes)}; {self._witness(internal, meeting)}")

@@ -5,12 +5,11 @@ meets all the environment's goals (checks 1, 3 and 4 of :mod:`mrsynth.verify`)."
 from __future__ import annotations
 
 from collections import defaultdict
-from itertools import islice
 
 from ..game.bits import BitGame
 from ..logic import ast
 from ..strategy import Strategy
-from .checker import MISSING_PER_NODE, Checker
+from .checker import Checker
 from .report import DEFAULT_MAX_PER_CHECK, Report
 from .three_valued import allowed_assignments
 
@@ -100,12 +99,7 @@ class StrategyChecker(Checker):
                                       f"{self._move_text(move, 'env')} (expected one)")
             moves += sum(1 for t in (ts[0] for ts in by_move.values()) if self.rho_e_ok[(s, t)])
             gaps = allowed_assignments(rho_e, self.now[s], free, exclude=by_move.keys())
-            for k, move in enumerate(islice(gaps, MISSING_PER_NODE + 1)):
-                if k == MISSING_PER_NODE:
-                    self.problems.add("env-move", f"{self._node(s)} misses further environment "
-                                      f"moves (only the first {MISSING_PER_NODE} are named)")
-                    self.problems.stop("env-move")
-                    break
+            for move in self._named_gaps("env-move", gaps, s, "environment moves"):
                 moves += 1
                 self.problems.add("env-move", f"{self._node(s)} has no successor for the "
                                   f"environment move {self._move_text(move, 'env')} "
@@ -114,18 +108,15 @@ class StrategyChecker(Checker):
 
     # ------------------------------------------------------------------ (4) liveness
     def _check_liveness(self) -> None:
-        env_goals, sys_goals = self.game.env_goals, self.game.sys_goals
+        sys_goals = self.game.sys_goals
         live, je, js = self._live_goal_values(self.rho_e_ok)
         components = 0
-        for j, goal in enumerate(sys_goals):
-            avoiding = [e for e in live if not js[j][e]]
-            for nodes, internal in self._cyclic_components(avoiding):
-                components += 1
-                meeting = [next((e for e in internal if je[i][e]), None)
-                           for i in range(len(env_goals))]
-                if all(e is not None for e in meeting):
-                    self.problems.add("liveness", f"a cycle avoids {self._goal('system', j, goal)} "
-                                      "while the environment meets all its goals: nodes "
-                                      f"{self._ids(nodes)}; {self._witness(internal, meeting)}")
+        for j, goal, nodes, internal in self._cycles_avoiding(sys_goals, js, live):
+            components += 1
+            meeting = self._meeting(internal, je)
+            if all(e is not None for e in meeting):
+                self.problems.add("liveness", f"a cycle avoids {self._goal('system', j, goal)} "
+                                  "while the environment meets all its goals: nodes "
+                                  f"{self._ids(nodes)}; {self._witness(internal, meeting)}")
         self.checked["cyclic_components"] = components
 

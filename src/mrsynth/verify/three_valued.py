@@ -63,22 +63,15 @@ def evaluate3(f: ast.Formula, env: Mapping[Key, bool]) -> bool | None:
     if isinstance(f, ast.Not):
         value = evaluate3(f.arg, env)
         return None if value is None else not value
-    if isinstance(f, ast.And):
+    if isinstance(f, (ast.And, ast.Or)):
+        absorbing = isinstance(f, ast.Or)      # false absorbs a conjunction, true a disjunction
         unknown = False
         for a in f.args:
             value = evaluate3(a, env)
-            if value is False:
-                return False
+            if value is absorbing:
+                return absorbing
             unknown |= value is None
-        return None if unknown else True
-    if isinstance(f, ast.Or):
-        unknown = False
-        for a in f.args:
-            value = evaluate3(a, env)
-            if value is True:
-                return True
-            unknown |= value is None
-        return None if unknown else False
+        return None if unknown else not absorbing
     if isinstance(f, ast.Implies):
         left = evaluate3(f.left, env)
         if left is False:
