@@ -42,10 +42,16 @@ MOTION = "interleaved"
 def encode_interleaved(task: Task, options: EncodingOptions) -> Game:
     """The finite-domain GR(1) game of ``task`` under interleaved motion.
 
+    Each robot has a completion variable ``c_i`` (an input) and an activation variable ``a_i``
+    (an output); the parts of the table above come first in each section, the task's own
+    formulas after them, with ``robot.in(r)`` read as ``c_i = r`` and ``robot.heading(r)`` as
+    ``a_i = r``.  ``options`` chooses the interleaving assumption and the fairness goals.
+
     Raises
     ------
     SpecError
-        When the task's formulas do not fit the game (see :func:`common.user_sections`).
+        When the task's formulas do not fit the game (see :func:`common.user_sections`), for
+        instance ``robot.heading(r)`` (a system variable here) in env_init.
     """
     robots = task.robot_names
     sensed = {r: names.sensed(r) for r in robots}

@@ -35,10 +35,18 @@ MOTION = "one-at-a-time"
 def encode_one_at_a_time(task: Task, options: EncodingOptions) -> Game:
     """The finite-domain GR(1) game of ``task`` with one robot moving at a time.
 
+    Each robot has one location variable ``loc_i``, an output; the parts of the table above
+    come first in each section, the task's own formulas after them, with both ``robot.in(r)``
+    and ``robot.heading(r)`` read as ``loc_i = r`` (so they may not be primed in env_safety).
+
     Raises
     ------
+    TemporalFormError
+        When a region proposition stands where the environment's formulas may not mention a
+        system variable: in env_init, or primed in env_safety.
     SpecError
-        When the task's formulas do not fit the game (see :func:`common.user_sections`).
+        When the task's formulas do not fit the game otherwise (see
+        :func:`common.user_sections`).
     """
     robots = task.robot_names
     loc = {r: names.location(r) for r in robots}
