@@ -23,6 +23,7 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Callable
 
 from .. import __version__
 from ..errors import FormulaSyntaxError, SpecError, UnsupportedError
@@ -42,6 +43,13 @@ SECTIONS: dict[str, str] = {
     "[ENV_LIVENESS]": "env_liveness",
     "[SYS_LIVENESS]": "sys_liveness",
 }
+
+#: The part of a game -> its section header (the inverse of :data:`SECTIONS`).
+HEADERS: dict[str, str] = {part: header for header, part in SECTIONS.items()}
+
+#: The formula parts of a game, in the order slugs' files list their sections.
+FORMULA_PARTS: tuple[str, ...] = tuple(part for part in SECTIONS.values()
+                                       if part not in ("inputs", "outputs"))
 
 #: Sections of slugs extensions that mrsynth names in its error message.
 EXTENSION_SECTIONS = ("[OBSERVABLE_INPUT]", "[UNOBSERVABLE_INPUT]", "[CONTROLLABLE_INPUT]")
@@ -198,6 +206,17 @@ def header_comments(game: Game, *, format_name: str) -> list[str]:
         lines.append("# mrsynth: semantics robotics")
         lines.append("#   (run slugs with --sysInitRoboticsSemantics for the same reading)")
     return lines
+
+
+def formula_sections(game: Game, write: Callable[[Any], str]) -> list[str]:
+    """The lines of the six formula sections of ``game`` (:data:`FORMULA_PARTS` order): each
+    header, then its formulas as ``write`` writes them, one a line, then a blank line."""
+    out: list[str] = []
+    for part in FORMULA_PARTS:
+        out.append(HEADERS[part])
+        out.extend(write(f) for f in getattr(game, part))
+        out.append("")
+    return out
 
 
 def build_game(doc: Document, inputs, outputs, parts: dict[str, list], *, format_name: str) -> Game:

@@ -30,7 +30,8 @@ from lark.exceptions import UnexpectedCharacters
 from ..errors import FormulaSyntaxError, SpecError, UnknownNameError
 from ..logic import ast
 from ..game.game import Game, Variable
-from .sections import Document, SourceLine, build_game, grammar, load_source, split_sections
+from .sections import (FORMULA_PARTS, Document, SourceLine, build_game, grammar, load_source,
+                       split_sections)
 
 #: The tokens that are operators of slugsin and can therefore not name a variable.
 OPERATOR_TOKENS = frozenset({"!", "&", "|", "^", "$", "?", "0", "1"})
@@ -226,8 +227,7 @@ def read_slugsin(path_or_text: str | os.PathLike, *, filename: str | None = None
         return ast.Var(base, primed, pos=(tok.line, tok.column))
 
     parts: dict[str, list[ast.Formula]] = {}
-    for part in ("env_init", "sys_init", "env_safety", "sys_safety", "env_liveness",
-                 "sys_liveness"):
+    for part in FORMULA_PARTS:
         parts[part] = [parse_prefix(tokenize(line, filename), resolve, filename=filename,
                                     line=line)
                        for line in doc.lines[part]]

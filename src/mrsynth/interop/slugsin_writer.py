@@ -15,7 +15,7 @@ from ..errors import SpecError
 from ..logic import ast
 from ..game.bits import BitGame
 from ..game.game import Game
-from .sections import SECTIONS, header_comments
+from .sections import HEADERS, formula_sections, header_comments
 from .slugsin import OPERATOR_TOKENS
 
 
@@ -213,16 +213,11 @@ def write_slugsin(bitgame: BitGame | Game) -> str:
             out.append(f"# {lay.variable.name} ({lay.variable.owner}, {dom.lo}...{dom.hi}, "
                        f"{lay.encoding}): " + " ".join(lay.bits))
     out.append("")
-    sections = {part: header for header, part in SECTIONS.items()}
     for part, group in (("inputs", game.inputs), ("outputs", game.outputs)):
-        out.append(sections[part])
+        out.append(HEADERS[part])
         for var in group:
             _check_name(var.name)
             out.append(var.name)
         out.append("")
-    for part in ("env_init", "sys_init", "env_safety", "sys_safety", "env_liveness",
-                 "sys_liveness"):
-        out.append(sections[part])
-        out.extend(to_slugsin(f) for f in getattr(game, part))
-        out.append("")
+    out.extend(formula_sections(game, to_slugsin))
     return "\n".join(out)

@@ -42,8 +42,8 @@ from lark.lexer import Lexer
 from ..errors import FormulaSyntaxError, SpecError, UnknownNameError, UnsupportedError
 from ..logic import ast
 from ..game.game import Domain, Game, Variable
-from .sections import (Document, SourceLine, build_game, grammar, labels_directives, load_source,
-                       split_sections)
+from .sections import (FORMULA_PARTS, Document, SourceLine, build_game, grammar,
+                       labels_directives, load_source, split_sections)
 from .slugsin import flatten, parse_prefix
 from .slugsin import tokenize as tokenize_prefix
 
@@ -402,6 +402,5 @@ def read_structuredslugs(path_or_text: str | os.PathLike, *, filename: str | Non
     reader = _Reader(doc)
     reader.declare()
     parts = {part: [reader.formula(line) for line in doc.lines[part]]
-             for part in ("env_init", "sys_init", "env_safety", "sys_safety", "env_liveness",
-                          "sys_liveness")}
+             for part in FORMULA_PARTS}
     return build_game(doc, reader.inputs, reader.outputs, parts, format_name="structuredslugs")

@@ -26,7 +26,7 @@ from ..errors import SpecError, UnsupportedError
 from ..logic import ast
 from ..game.bits import BitGame
 from ..game.game import Game
-from .sections import SECTIONS, header_comments
+from .sections import HEADERS, formula_sections, header_comments
 from .structuredslugs import KEYWORDS, NAME_RE
 
 
@@ -141,9 +141,8 @@ def write_structuredslugs(game: Game) -> str:
         if var.domain is not None and var.domain.labels is not None:
             out.append(f"# mrsynth: labels {var.name} {json.dumps(list(var.domain.labels))}")
     out.append("")
-    sections = {part: header for header, part in SECTIONS.items()}
     for part, group in (("inputs", game.inputs), ("outputs", game.outputs)):
-        out.append(sections[part])
+        out.append(HEADERS[part])
         for var in group:
             if var.domain is None:
                 out.append(var.name)
@@ -154,9 +153,5 @@ def write_structuredslugs(game: Game) -> str:
                     "translator only handles non-negative ranges", expected="lo >= 0")
             out.append(f"{var.name}: {var.domain.lo}...{var.domain.hi}")
         out.append("")
-    for part in ("env_init", "sys_init", "env_safety", "sys_safety", "env_liveness",
-                 "sys_liveness"):
-        out.append(sections[part])
-        out.extend(to_structuredslugs(f) for f in getattr(game, part))
-        out.append("")
+    out.extend(formula_sections(game, to_structuredslugs))
     return "\n".join(out)
