@@ -307,7 +307,7 @@ def test_show_workspace_of_every_example(capsys, tmp_path, example):
 
 def test_workspace_marks_goals_and_starts():
     from mrsynth.pictures.workspace import goal_places
-    from mrsynth.spec.taskfile import load_task
+    from mrsynth.task.taskfile import load_task
 
     task = load_task(EX1)
     assert goal_places(task) == [(1, "robot1", "r4"), (2, "robot1", "r2"), (3, "robot1", "r4"),

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any, Callable, Sequence, Union
 
 from .errors import MrsynthError, StrategyError
 from .solvers.registry import DEFAULT_SOLVER
-from .spec.bits import BitGame
+from .game.bits import BitGame
 from .strategy import Strategy
 
 if TYPE_CHECKING:

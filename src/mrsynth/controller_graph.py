@@ -37,7 +37,7 @@ from typing import Any
 import networkx as nx
 
 from .errors import StrategyError
-from .spec.bits import BitGame
+from .game.bits import BitGame
 from .strategy import Strategy, StrategyNode
 
 

@@ -30,9 +30,9 @@ ICRA 2014.
 
 from __future__ import annotations
 
-from ..spec import ast
-from ..spec.game import Game
-from ..spec.task import Task
+from ..logic import ast
+from ..game.game import Game
+from ..task.task import Task
 from . import common, names
 from .options import EncodingOptions
 
@@ -42,21 +42,24 @@ MOTION = "interleaved"
 def encode_interleaved(task: Task, options: EncodingOptions) -> Game:
     """The finite-domain GR(1) game of ``task`` under interleaved motion.
 
+    Each robot has a completion variable ``c_i`` (an input) and an activation variable ``a_i``
+    (an output); the parts of the table above come first in each section, the task's own
+    formulas after them, with ``robot.in(r)`` read as ``c_i = r`` and ``robot.heading(r)`` as
+    ``a_i = r``.  ``options`` chooses the interleaving assumption and the fairness goals.
+
     Raises
     ------
     SpecError
-        When the task's formulas do not fit the game (see :func:`common.user_sections`).
+        When the task's formulas do not fit the game (see :func:`common.user_sections`), for
+        instance ``robot.heading(r)`` (a system variable here) in env_init.
     """
-    ws = task.workspace
     robots = task.robot_names
     sensed = {r: names.sensed(r) for r in robots}
     active = {r: names.activation(r) for r in robots}
-    sensors, actions = common.boolean_variables(task)
-    inputs = tuple(common.region_variable(sensed[r], "env", task) for r in robots) + sensors
-    outputs = tuple(common.region_variable(active[r], "sys", task) for r in robots) + actions
-
-    env_init = [common.is_region(sensed[r.name], ws.index(r.start)) for r in task.robots]
-    sys_init = [common.is_region(active[r.name], ws.index(r.start)) for r in task.robots]
+    inputs, outputs = common.game_variables(task, env_regions=sensed.values(),
+                                            sys_regions=active.values())
+    env_init = common.at_start(task, sensed)
+    sys_init = common.at_start(task, active)
 
     completion = [ast.disj(common.same(sensed[r], sensed[r], primed_a=True, primed_b=False),
                            common.same(sensed[r], active[r], primed_a=True, primed_b=False))
@@ -88,21 +91,9 @@ def encode_interleaved(task: Task, options: EncodingOptions) -> Game:
     else:
         env_liveness = [ast.Implies(common.is_region(active[r], k),
                                     common.is_region(sensed[r], k, primed=True))
-                        for r in robots for k in range(len(ws.names))]
-
-    booleans = common.boolean_resolver(task)
-
-    def resolve(prop: ast.Prop):
-        if prop.name == "in":
-            return common.is_region(sensed[prop.robot], ws.index(prop.arg), primed=prop.primed,
-                                    pos=prop.pos), "env"
-        if prop.name == "heading":
-            return common.is_region(active[prop.robot], ws.index(prop.arg), primed=prop.primed,
-                                    pos=prop.pos), "sys"
-        return booleans(prop)
+                        for r in robots for k in range(len(task.workspace.names))]
 
     generated = {"env_init": env_init, "sys_init": sys_init, "env_safety": env_safety,
                  "sys_safety": sys_safety, "env_liveness": env_liveness}
-    meta = {"region_variables": {r: {"in": sensed[r], "heading": active[r]} for r in robots}}
-    return common.finish(task, MOTION, options, inputs, outputs, generated,
-                         common.user_sections(task, resolve, MOTION), meta)
+    regions = {r: {"in": (sensed[r], "env"), "heading": (active[r], "sys")} for r in robots}
+    return common.finish(task, MOTION, options, inputs, outputs, generated, regions)

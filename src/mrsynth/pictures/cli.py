@@ -48,7 +48,7 @@ def run_show(args: argparse.Namespace) -> int:
             raise MrsynthError("--dot writes a controller: give a STRATEGY file")
         from ..cli import load_options
         from ..loading import is_task_file
-        from ..spec.taskfile import load_task
+        from ..task.taskfile import load_task
         from .workspace import workspace_png
 
         if not is_task_file(args.spec):

@@ -23,7 +23,7 @@ from typing import Any
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..spec.bits import BitGame
+from ..game.bits import BitGame
 from ..strategy import Strategy
 
 #: goal-counter colours (colour-blind-safe, Okabe-Ito)
@@ -52,7 +52,7 @@ class Labeller:
         self.motion = None
         if bitgame is not None:
             meta = bitgame.source.meta
-            from ..spec.task import Task
+            from ..task.task import Task
 
             if isinstance(meta.get("task"), Task):
                 self.task, self.motion = meta["task"], meta.get("motion")

@@ -16,8 +16,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ..spec import ast
-from ..spec.task import Task
+from ..logic import ast
+from ..task.task import Task
 
 ADJACENCY = "#6f8fb5"
 

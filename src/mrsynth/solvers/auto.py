@@ -13,7 +13,7 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 
-from ..spec.bits import BitGame
+from ..game.bits import BitGame
 
 log = logging.getLogger(__name__)
 

@@ -44,8 +44,8 @@ import warnings
 from typing import Any, Iterator
 
 from ..errors import SolverError
-from ..spec import ast
-from ..spec.bits import BitGame
+from ..logic import ast
+from ..game.bits import BitGame
 from .base import Backend, InSet, State
 from .bdd_order import bit_order, split_conjuncts
 

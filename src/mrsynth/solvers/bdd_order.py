@@ -23,8 +23,8 @@ from __future__ import annotations
 from collections import defaultdict
 from typing import Iterable
 
-from ..spec import ast
-from ..spec.bits import BitGame
+from ..logic import ast
+from ..game.bits import BitGame
 
 
 def split_conjuncts(formulas: Iterable[ast.Formula]) -> list[ast.Formula]:

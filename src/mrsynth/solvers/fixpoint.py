@@ -34,7 +34,7 @@ import logging
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from ..spec import ast
+from ..logic import ast
 from .base import Backend, InSet
 from .progress import Monitor, unlimited
 
