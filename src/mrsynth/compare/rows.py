@@ -223,10 +223,21 @@ def to_csv(rows: Sequence[Row]) -> str:
     writer = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
     writer.writeheader()
     for r in rows:
-        d = r.to_dict()
-        d["stats"] = json.dumps(d["stats"], sort_keys=True, default=str)
-        writer.writerow({k: ("" if d[k] is None else d[k]) for k in COLUMNS})
+        writer.writerow(csv_record(r))
     return buf.getvalue()
+
+
+def csv_record(row: Row) -> dict[str, str]:
+    """The row as the cells of :data:`COLUMNS` (``stats`` as a JSON object, ``None`` empty)."""
+    d = row.to_dict()
+    d["stats"] = json.dumps(d["stats"], sort_keys=True, default=str)
+    return {k: ("" if d[k] is None else d[k]) for k in COLUMNS}
+
+
+def from_csv_record(record: dict[str, str]) -> Row:
+    """A row back from :func:`csv_record`'s cells (cells of other columns are ignored)."""
+    names = {f.name for f in fields(Row)}
+    return Row(**{k: _parse_cell(k, v) for k, v in record.items() if k in names})
 
 
 def _parse_cell(name: str, text: str):
@@ -247,9 +258,7 @@ def _parse_cell(name: str, text: str):
 
 def from_csv(text: str) -> list[Row]:
     """Rows back from :func:`to_csv`'s text."""
-    names = {f.name for f in fields(Row)}
-    return [Row(**{k: _parse_cell(k, v) for k, v in record.items() if k in names})
-            for record in csv.DictReader(io.StringIO(text))]
+    return [from_csv_record(record) for record in csv.DictReader(io.StringIO(text))]
 
 
 def to_json(rows: Sequence[Row]) -> str:

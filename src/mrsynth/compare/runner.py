@@ -1,7 +1,9 @@
 """Carry out runs, each in a child process of its own, under a time and a memory limit.
 
 A run's child (started with the ``spawn`` or ``forkserver`` context, so that it shares no state
-with the parent) sets ``RLIMIT_AS`` to the memory limit, builds the game, solves it, sends the
+with the parent; from a daemonic process such as a Dask worker, which :mod:`multiprocessing` does
+not let have children, as a plain subprocess, :mod:`mrsynth.compare.child`) dies with the
+process that started it (Linux), sets ``RLIMIT_AS`` to the memory limit, builds the game, solves it, sends the
 answer, then verifies the controller and sends that; optionally it runs bounded synthesis last.
 Each phase has its own time limit, enforced by the parent, which kills the child when a phase
 overruns: a slow check costs the row its ``verified`` column, not its answer, and a blow-up in one
@@ -20,6 +22,10 @@ from __future__ import annotations
 
 import logging
 import multiprocessing
+import os
+import pickle
+import subprocess
+import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -80,6 +86,25 @@ class Limits:
 # ---------------------------------------------------------------------------- the child
 
 
+def _die_with_parent(parent: int) -> None:
+    """Have the kernel kill this process when its parent goes (Linux ``PR_SET_PDEATHSIG``).
+
+    A run's parent that is killed itself (a Dask worker that dies) would otherwise leave the run
+    going on with no one to enforce its time limit.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+    import signal
+
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # 1 = PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # the parent went before the request took effect
+        os._exit(1)
+
+
 def _limit_memory(memory_mb: int) -> None:
     if memory_mb:
         import resource
@@ -131,9 +156,10 @@ def _bounded(run: Run, bitgame, limits: Limits) -> dict[str, Any]:
     return out
 
 
-def _child(conn, run: Run, limits: Limits) -> None:
+def _child(conn, run: Run, limits: Limits, parent: int) -> None:
     """Body of a run's process: messages ``game``, ``solved``, ``verified``, ``bounded``, ``done``."""
     try:
+        _die_with_parent(parent)
         _limit_memory(limits.memory_mb)
         bitgame = run.bitgame()
         conn.send({"phase": "game", "state_bits": len(bitgame.state_bits),
@@ -193,15 +219,66 @@ def _kill(process) -> None:
     process.join(5)
 
 
-def run_one(run: Run, limits: Limits = Limits()) -> Row:
-    """Carry out ``run`` in a child process and return its row (never raises for the run)."""
+class _Subprocess:
+    """A run's process started by :mod:`subprocess`, with the methods of ``Process`` used here."""
+
+    def __init__(self, popen: subprocess.Popen) -> None:
+        self._popen = popen
+
+    def is_alive(self) -> bool:
+        return self._popen.poll() is None
+
+    def kill(self) -> None:
+        self._popen.kill()
+
+    def join(self, timeout: float | None = None) -> None:
+        try:
+            self._popen.wait(timeout)
+        except subprocess.TimeoutExpired:
+            pass
+
+    @property
+    def exitcode(self) -> int | None:
+        return self._popen.poll()
+
+
+def _start_subprocess(run: Run, limits: Limits):
+    """Start :mod:`mrsynth.compare.child` on ``run``; the process and the receiving end."""
+    from multiprocessing.connection import Connection
+
+    read, write = os.pipe()
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([p for p in sys.path if p]
+                                        + [env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
+    popen = subprocess.Popen([sys.executable, "-m", "mrsynth.compare.child", str(write),
+                              str(os.getpid())], stdin=subprocess.PIPE, pass_fds=(write,),
+                             env=env)
+    os.close(write)
+    try:
+        popen.stdin.write(pickle.dumps((run, limits)))
+        popen.stdin.close()
+    except OSError:  # the child is gone already: its row says it died
+        pass
+    return _Subprocess(popen), Connection(read, writable=False)
+
+
+def _start(run: Run, limits: Limits):
+    """Start the run's process; the process and the receiving end of its messages."""
+    if multiprocessing.current_process().daemon:
+        return _start_subprocess(run, limits)
     ctx = multiprocessing.get_context(limits.context)
     receiver, sender = ctx.Pipe(duplex=False)
-    process = ctx.Process(target=_child, args=(sender, run, limits), daemon=True,
+    process = ctx.Process(target=_child, args=(sender, run, limits, os.getpid()), daemon=True,
                           name=f"mrsynth-compare-{run.backend}")
-    row = Row(run.spec.label, run.encoding_label, run.region_encoding, run.backend)
     process.start()
     sender.close()
+    return process, receiver
+
+
+def run_one(run: Run, limits: Limits = Limits()) -> Row:
+    """Carry out ``run`` in a child process and return its row (never raises for the run)."""
+    row = Row(run.spec.label, run.encoding_label, run.region_encoding, run.backend)
+    process, receiver = _start(run, limits)
     phase = "solving"
     deadline = time.monotonic() + limits.timeout
     verify_timeout = limits.verify_timeout or limits.timeout

@@ -101,6 +101,19 @@ class Spec:
 
             read_game_file(self.path)
 
+    def content_hash(self) -> str:
+        """SHA-256 (hex) of what the spec says: the file's bytes, or the in-memory task's text.
+
+        Raises
+        ------
+        OSError
+            For a file that cannot be read.
+        """
+        import hashlib
+
+        data = Path(self.path).read_bytes() if self.path is not None else repr(self.task).encode()
+        return hashlib.sha256(data).hexdigest()
+
     @property
     def motion_applies(self) -> bool:
         """Whether the spec is a task (so a motion encoding applies), not a slugs game."""
