@@ -202,7 +202,7 @@ def _example2_answers(rows):
 def test_cli_compare_example2_fast_backends(tmp_path, capsys):
     out = tmp_path / "rows.json"
     code = main(["compare", EXAMPLE2, "--solvers", "explicit", "pysat", "--format", "json",
-                 "-o", str(out), "--no-progress"])
+                 "-o", str(out), "--no-progress", "--workers", "0"])
     assert code == 0
     keys = _example2_answers(json.loads(out.read_text()))
     assert len(keys) == 2 * 2 * 2
@@ -212,7 +212,7 @@ def test_cli_compare_example2_fast_backends(tmp_path, capsys):
 @pytest.mark.slow
 def test_cli_compare_example2_every_backend(capsys):
     """The issue's acceptance check: ``mrsynth compare examples/example2.yaml``, defaults."""
-    code = main(["compare", EXAMPLE2, "--format", "json", "--timeout", "300"])
+    code = main(["compare", EXAMPLE2, "--format", "json", "--timeout", "300", "--workers", "0"])
     assert code == 0
     keys = _example2_answers(json.loads(capsys.readouterr().out))
     assert keys == {(m, r, b) for m in ("interleaved", "one-at-a-time")
@@ -221,7 +221,7 @@ def test_cli_compare_example2_every_backend(capsys):
 
 def test_cli_compare_markdown_to_stdout(capsys):
     code = main(["compare", EXAMPLE2, "--solvers", "explicit", "--encodings", "one-at-a-time",
-                 "--region-encodings", "binary", "--no-progress"])
+                 "--region-encodings", "binary", "--no-progress", "--workers", "0"])
     text = capsys.readouterr().out
     assert code == 0
     assert text.startswith("| spec | encoding | regions | back end | result |")
@@ -231,8 +231,9 @@ def test_cli_compare_markdown_to_stdout(capsys):
 def test_cli_compare_disagreement_exits_3(monkeypatch, capsys):
     rows = [Row(EXAMPLE2, "interleaved", "binary", "pysat", status="realizable", verified=True),
             Row(EXAMPLE2, "interleaved", "binary", "z3", status="unrealizable", verified=True)]
-    monkeypatch.setattr("mrsynth.compare.runner.run_all", lambda *a, **k: rows)
-    code = main(["compare", EXAMPLE2, "--solvers", "pysat", "z3", "--no-progress"])
+    monkeypatch.setattr("mrsynth.compare.sweep.run_sweep", lambda *a, **k: rows)
+    code = main(["compare", EXAMPLE2, "--solvers", "pysat", "z3", "--no-progress",
+                 "--workers", "0"])
     assert code == compare_cli.EXIT_DISAGREEMENT == 3
     assert "DISAGREEMENT on examples/example2.yaml" in capsys.readouterr().err
 
@@ -240,17 +241,17 @@ def test_cli_compare_disagreement_exits_3(monkeypatch, capsys):
 def test_cli_compare_failed_verification_exits_4(monkeypatch, capsys):
     rows = [Row(EXAMPLE2, "interleaved", "binary", "pysat", status="realizable", verified=False,
                 message="verification failed: edge")]
-    monkeypatch.setattr("mrsynth.compare.runner.run_all", lambda *a, **k: rows)
-    assert main(["compare", EXAMPLE2, "--solvers", "pysat", "--no-progress"]) == 4
+    monkeypatch.setattr("mrsynth.compare.sweep.run_sweep", lambda *a, **k: rows)
+    assert main(["compare", EXAMPLE2, "--solvers", "pysat", "--no-progress", "--workers", "0"]) == 4
     assert "VERIFICATION FAILED" in capsys.readouterr().err
 
 
 def test_cli_compare_bad_spec_exits_2(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text("robots: [\n")
-    assert main(["compare", str(bad), "--no-progress"]) == 2
+    assert main(["compare", str(bad), "--no-progress", "--workers", "0"]) == 2
     assert "bad.yaml" in capsys.readouterr().err
-    assert main(["compare", str(tmp_path / "missing.yaml"), "--no-progress"]) == 2
+    assert main(["compare", str(tmp_path / "missing.yaml"), "--no-progress", "--workers", "0"]) == 2
 
 
 # ---------------------------------------------------------------------------- bounded column

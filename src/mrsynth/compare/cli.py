@@ -18,7 +18,10 @@ DESCRIPTION = """\
 Solve every SPEC under every motion encoding, region encoding and solver, each run in a
 process of its own under a time and memory limit, verify every strategy and counterstrategy,
 and print one table. A disagreement between solvers on the same game is printed on stderr and
-makes the exit status 3; a controller that fails verification makes it 4.
+makes the exit status 3; a controller that fails verification makes it 4. The runs are Dask
+tasks on an embedded cluster of --workers processes (default: the cores; 0 runs them one at a
+time here, no cluster) or on a running cluster (--scheduler); with --results every row is
+appended to a CSV file as it arrives, and --resume skips the rows already there.
 
 SPEC is a task file (.yaml), a slugs file (.structuredslugs, .slugsin; the motion encoding does
 not apply: its encoding column says -) or a task family, patrol:K:RxC[:sensors]."""
@@ -27,7 +30,9 @@ EPILOG = """\
 examples:
   mrsynth compare examples/example2.yaml
   mrsynth compare examples/example1.yaml --solvers pysat z3 --timeout 120 --format csv -o ex1.csv
-  mrsynth compare patrol:2:3x3 --encodings interleaved --region-encodings binary"""
+  mrsynth compare patrol:2:3x3 --encodings interleaved --region-encodings binary
+  mrsynth compare examples/*.yaml --workers 2 --results runs.csv   (then --resume after a stop)
+  mrsynth compare examples/*.yaml --scheduler tcp://127.0.0.1:8786"""
 
 
 def add_parser(sub) -> None:
@@ -62,8 +67,6 @@ def add_parser(sub) -> None:
                         "with each of pysat, z3, explicit's own encoding (peers and z3-qe, "
                         "whose option concerns the fixpoint only, get none); the bounded "
                         "search has its own --timeout")
-    p.add_argument("--jobs", type=int, default=1, metavar="N",
-                   help="runs at once (default 1; more skews the timings)")
     p.add_argument("--allow-simultaneous-completion", action="store_true",
                    help="interleaved: drop the assumption that at most one robot completes a "
                         "motion per step")
@@ -73,8 +76,27 @@ def add_parser(sub) -> None:
                    help="every state satisfying both initial conditions must be winning")
     p.add_argument("--format", choices=FORMATS, default="markdown", help="output format")
     p.add_argument("-o", "--output", metavar="FILE", help="write the table to FILE")
+    p.add_argument("--results", metavar="FILE",
+                   help="append every row to the CSV file FILE as it arrives (for --resume)")
+    add_sweep_arguments(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.set_defaults(run=run)
+
+
+def add_sweep_arguments(p: argparse.ArgumentParser) -> None:
+    """Add ``--workers``, ``--scheduler`` and ``--resume`` (shared with the experiment scripts)."""
+    from .cluster import default_workers
+
+    n = default_workers()
+    p.add_argument("--workers", type=int, default=n, metavar="N",
+                   help=f"worker processes of an embedded Dask cluster on 127.0.0.1 (default "
+                        f"{n}, the cores; 0: one run at a time, no cluster); more than one at "
+                        f"a time skews the timings")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on the running Dask cluster whose scheduler is at ADDRESS "
+                        "(e.g. tcp://127.0.0.1:8786) instead")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the rows already in the results file and run only the others")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -82,8 +104,10 @@ def run(args: argparse.Namespace) -> int:
     from ..loading import LoadOptions
     from . import backends
     from .rows import disagreements, render, verification_failures
-    from .runner import Limits, run_all
+    from .cluster import connect, describe, quiet_dask
+    from .runner import Limits
     from .specs import Spec, plan
+    from .sweep import Job, run_sweep
 
     for name in args.solvers:
         reason = backends.unavailable_reason(name)
@@ -98,7 +122,14 @@ def run(args: argparse.Namespace) -> int:
                     memory_mb=args.memory_mb, verify=not args.no_verify, bounded=args.bounded)
     runs = plan(specs, motions=args.encodings, region_encodings=args.region_encodings,
                 backends=args.solvers, load_options=load)
-    rows = run_all(runs, limits, jobs=args.jobs, progress=not args.no_progress)
+    if args.resume and not args.results:
+        raise MrsynthError("--resume needs --results FILE, the file to resume from")
+    quiet_dask()
+    with connect(workers=args.workers, scheduler=args.scheduler) as client:
+        if client is not None:
+            print(describe(client), file=sys.stderr)
+        rows = run_sweep([Job(r) for r in runs], limits, client=client, results=args.results,
+                         resume=args.resume, progress=not args.no_progress, desc="compare")
     kwargs = {"bounded": args.bounded} if args.format == "markdown" else {}
     text = render(rows, args.format, **kwargs)
     if args.output:

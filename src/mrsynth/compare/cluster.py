@@ -54,8 +54,7 @@ def local_cluster(workers: int):
         raise MrsynthError("a local cluster needs at least one worker")
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            host=LOCALHOST, memory_limit=0,
-                            dashboard_address=":0" if has_dashboard() else None)
+                            host=LOCALHOST, memory_limit=0, dashboard_address=":0")
 
 
 @contextlib.contextmanager
@@ -92,6 +91,15 @@ def connect(*, workers: int, scheduler: str | None = None) -> Iterator:
         return
     with local_cluster(workers) as cluster, Client(cluster) as client:
         yield client
+
+
+def quiet_dask() -> None:
+    """Show Dask's own messages from warnings up only, unless logging is at ``INFO`` or below
+    (for command lines: Dask logs every worker's start and stop at ``INFO``)."""
+    import distributed  # noqa: F401 - sets its loggers' levels when first imported
+
+    if not logging.getLogger().isEnabledFor(logging.INFO):
+        logging.getLogger("distributed").setLevel(logging.WARNING)
 
 
 def describe(client) -> str:
