@@ -88,3 +88,37 @@ def out_dir(path: str | os.PathLike | None) -> Path:
     d = Path(path) if path else RESULTS
     d.mkdir(parents=True, exist_ok=True)
     return d
+
+
+# ---------------------------------------------------------------------------- sweeps
+
+
+def add_sweep_arguments(parser) -> None:
+    """``--workers``, ``--scheduler`` and ``--resume``, as ``mrsynth compare`` has them."""
+    from mrsynth.compare.cli import add_sweep_arguments as add
+
+    add(parser)
+
+
+def sweep(args, jobs, limits, results: Path, desc: str):
+    """Carry out ``jobs`` where ``args`` says (``--workers``, ``--scheduler``), rows appended
+    to ``results`` as they arrive (``--resume`` keeps those there); the rows in job order."""
+    from mrsynth.compare.cluster import connect, describe, quiet_dask
+    from mrsynth.compare.sweep import run_sweep
+
+    quiet_dask()
+    with connect(workers=args.workers, scheduler=args.scheduler) as client:
+        if client is not None:
+            print(describe(client), file=sys.stderr)
+        return run_sweep(jobs, limits, client=client, results=results, resume=args.resume,
+                         progress=not args.no_progress, desc=desc)
+
+
+def sweep_words(args) -> str:
+    """How the runs were spread, for a result file's header."""
+    if args.scheduler:
+        return f"runs spread over the Dask cluster at {args.scheduler} (timings share machines)"
+    if args.workers == 0:
+        return "runs one at a time"
+    return (f"runs {args.workers} at a time on a local Dask cluster of {args.workers} worker "
+            f"processes (timings share the machine's {os.cpu_count()} cores)")

@@ -35,8 +35,16 @@ omega no transducer); each run is a process of its own, one at a time, under a t
 seconds are each solver's own time (for omega: translation to BDDs, fixpoint and initial check;
 for slugs: its whole process).  Ratios are mrsynth's time over the peer's, per instance.
 
+Instances: the named ones below, or any ``patrol-<K>r-<R>x<C>`` (K robots on an R x C grid);
+solvers: any of :data:`mrsynth.compare.backends.BACKENDS` (mrsynth's back ends from the registry
+:data:`mrsynth.solvers.SOLVERS`, their variants, the peers).  The runs are a sweep
+(:mod:`mrsynth.compare.sweep`): on a local Dask cluster (``--workers``), a running one
+(``--scheduler``) or one at a time (``--workers 0``, the fair way to time); every row is appended
+to ``peers.csv`` as it arrives, and ``--resume`` carries on an interrupted sweep.
+
 Outputs: ``experiments/results/peers.md`` (table, ratios and sentences computed from them) and
-``peers.csv``.  Exit status 3 when any two solvers disagree on a game.
+``peers.csv`` (``peers_per-region.*`` with ``--fairness per-region``).  Exit status 3 when any
+two solvers disagree on a game.
 
 Run ``python experiments/peers.py``; quick: ``python experiments/peers.py --instances example2
 --solvers pysat omega``.
@@ -45,6 +53,7 @@ Run ``python experiments/peers.py``; quick: ``python experiments/peers.py --inst
 from __future__ import annotations
 
 import argparse
+import re
 import statistics
 import sys
 from collections import defaultdict
@@ -52,12 +61,14 @@ from typing import Sequence
 
 import _common
 
-from mrsynth.compare import Limits, Spec, disagreements, run_one, to_csv, to_markdown
+from mrsynth.compare import Limits, Spec, disagreements, to_markdown
 from mrsynth.compare import backends as compare_backends
 from mrsynth.compare.families import patrol
-from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row
+from mrsynth.compare.rows import OUT_OF_MEMORY, TIMEOUT, TOO_LARGE, Row
 from mrsynth.compare.specs import Run
-from mrsynth.encodings import MOTIONS
+from mrsynth.compare.sweep import Job, give_up_after
+from mrsynth.encodings import FAIRNESS, MOTIONS
+from mrsynth.loading import LoadOptions
 from mrsynth.solvers import SOLVERS
 from mrsynth.spec.bits import ENCODINGS
 
@@ -74,10 +85,28 @@ INSTANCES = {
     "patrol-3r-4x4": ("patrol", (3, 4, 4)),
 }
 BLOCKING = (TIMEOUT, TOO_LARGE, OUT_OF_MEMORY)
+_PATROL = re.compile(r"^patrol-(\d+)r-(\d+)x(\d+)$")
+
+
+def _instance(name: str) -> tuple[str, object]:
+    """A named instance, or ``patrol-<K>r-<R>x<C>`` for any K, R, C."""
+    if name in INSTANCES:
+        return INSTANCES[name]
+    m = _PATROL.match(name)
+    if not m:
+        raise argparse.ArgumentTypeError(
+            f"unknown instance {name!r} (choose from {', '.join(INSTANCES)}, or "
+            f"patrol-<K>r-<R>x<C> such as patrol-4r-6x6)")
+    return ("patrol", tuple(int(g) for g in m.groups()))
+
+
+def _instance_name(text: str) -> str:
+    _instance(text)
+    return text
 
 
 def _spec(name: str) -> Spec:
-    kind, arg = INSTANCES[name]
+    kind, arg = _instance(name)
     if kind == "examples":
         return Spec(label=f"examples/{arg}.yaml", path=str(_common.EXAMPLES / f"{arg}.yaml"))
     return Spec.from_task(patrol(*arg))
@@ -85,7 +114,7 @@ def _spec(name: str) -> Spec:
 
 def _chain(name: str) -> str:
     """Instances of one chain grow in size: a solver that failed on one skips the later ones."""
-    kind, arg = INSTANCES[name]
+    kind, arg = _instance(name)
     return f"patrol-{arg[0]}r" if kind == "patrol" else name
 
 
@@ -165,11 +194,17 @@ def summarize(rows: Sequence[Row], mine: Sequence[str], peers: Sequence[str]) ->
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--instances", nargs="+", choices=list(INSTANCES),
+    p.add_argument("--instances", nargs="+", type=_instance_name, metavar="NAME",
                    default=[n for n in INSTANCES if n != "patrol-3r-4x4"],
-                   help="games to solve (default: all but patrol-3r-4x4)")
+                   help=f"games to solve, in order (default: all of {', '.join(INSTANCES)} but "
+                        f"patrol-3r-4x4; also any patrol-<K>r-<R>x<C>)")
     p.add_argument("--solvers", nargs="+", default=list(SOLVERS) + list(PEERS), metavar="SOLVER",
-                   help=f"mrsynth back ends and peers (default: {' '.join(SOLVERS + PEERS)})")
+                   choices=list(compare_backends.BACKENDS),
+                   help=f"mrsynth back ends and peers (default: {' '.join(SOLVERS + PEERS)}; "
+                        f"any of {', '.join(compare_backends.BACKENDS)})")
+    p.add_argument("--fairness", choices=FAIRNESS, default="per-robot",
+                   help="interleaved: the form of the completion-fairness assumption (default "
+                        "per-robot; another form writes peers_FORM.*)")
     p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
     p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
     p.add_argument("--timeout", type=float, default=60.0, metavar="S",
@@ -177,13 +212,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
     p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
     p.add_argument("--no-progress", action="store_true")
+    _common.add_sweep_arguments(p)
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    from tqdm import tqdm
-
     solvers, skipped = [], []
     for name in args.solvers:
         reason = compare_backends.unavailable_reason(name)
@@ -196,43 +230,38 @@ def main(argv: Sequence[str] | None = None) -> int:
     mine = [s for s in solvers if not compare_backends.get(s).is_peer]
     peers = [s for s in solvers if compare_backends.get(s).is_peer]
     limits = Limits(timeout=args.timeout, memory_mb=args.memory_mb, verify=False, strategy=False)
+    load = LoadOptions(fairness=args.fairness)
     cells = [(n, m, reg, b) for n in args.instances for m in args.encodings
              for reg in args.region_encodings for b in solvers]
-    rows: list[Row] = []
-    blocked: dict[tuple, str] = {}
+    jobs: list[Job] = []
+    last: dict[tuple, tuple[int, str]] = {}  # a chain -> its latest job and instance
     specs = {n: _spec(n) for n in args.instances}
-    with tqdm(total=len(cells), desc="peers", unit="run", disable=args.no_progress,
-              leave=False) as bar:
-        for name, motion, regions, backend in cells:
-            bar.set_postfix_str(f"{name} {motion} {regions} {backend}")
-            line = (_chain(name), motion, regions, backend)
-            spec = specs[name]
-            if line in blocked:
-                row = Row(spec.label, motion, regions, backend, status=SKIPPED,
-                          message=blocked[line])
-            else:
-                row = run_one(Run(spec, motion, regions, backend), limits)
-                if row.status in BLOCKING:
-                    blocked[line] = f"{row.status} on {name}"
-            rows.append(row)
-            bar.update(1)
+    for name, motion, regions, backend in cells:
+        line = (_chain(name), motion, regions, backend)
+        before = last.get(line)
+        jobs.append(Job(Run(specs[name], motion, regions, backend, load),
+                        after=before[0] if before else None,
+                        skip_if=give_up_after(BLOCKING, before[1]) if before else None))
+        last[line] = (len(jobs) - 1, name)
     out = _common.out_dir(args.out)
+    stem = "peers" + (f"_{args.fairness}" if args.fairness != "per-robot" else "")
+    rows = _common.sweep(args, jobs, limits, out / f"{stem}.csv", "peers")
     command = _common.command_line("peers.py", argv)
     sentences = summarize(rows, mine, peers)
     versions = _peer_versions(peers)
     text = _common.header(
         "mrsynth against peer GR(1) tools", command,
         [f"Solvers: {', '.join(solvers)}{versions}.  " + " ".join(skipped), "",
-         f"Realizability only (no strategy, no transducer); each run in a process of its own, "
-         f"one at a time, time limit {args.timeout:g} s, memory limit {args.memory_mb} MiB; "
+         f"Realizability only (no strategy, no transducer); {args.fairness} completion "
+         f"fairness; each run in a process of its own, {_common.sweep_words(args)}, time limit "
+         f"{args.timeout:g} s, memory limit {args.memory_mb} MiB; "
          f"after a time-out a solver skips the larger patrol games of the same number of "
          f"robots, motion and region encoding.  Ratios: mrsynth's time over the peer's.", ""])
     text += ratio_table(rows, mine, peers) + "\n" + "\n".join(f"- {s}" for s in sentences)
     text += "\n\n## Every run\n\n" + to_markdown(rows)
-    (out / "peers.md").write_text(text)
-    (out / "peers.csv").write_text(to_csv(rows))
+    (out / f"{stem}.md").write_text(text)
     print("\n".join(sentences))
-    print(f"written: {out / 'peers.md'}, {out / 'peers.csv'}")
+    print(f"written: {out / (stem + '.md')}, {out / (stem + '.csv')}")
     status = 0
     for d in disagreements(rows):
         print(str(d), file=sys.stderr)

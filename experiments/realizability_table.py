@@ -8,7 +8,9 @@ both motion encodings, both region encodings and every back end (each run in a p
 own, with a time limit), verifies every strategy and counterstrategy, and writes
 
 * ``experiments/results/realizability.md``: the table, and sentences computed from its rows;
-* ``experiments/results/realizability.csv``: every row with all its figures.
+* ``experiments/results/realizability.csv``: every row with all its figures and its provenance,
+  appended as the runs finish (a sweep, :mod:`mrsynth.compare.sweep`: ``--workers``,
+  ``--scheduler``, ``--resume``).
 
 Run ``python experiments/realizability_table.py`` (``--help`` for the options).  Exit status 3
 when back ends or region encodings disagree, 4 when a controller fails verification.
@@ -23,8 +25,10 @@ from typing import Sequence
 
 import _common
 
-from mrsynth.compare import Limits, Spec, disagreements, plan, run_all, to_csv, to_markdown
+from mrsynth.compare import Limits, Spec, disagreements, plan, to_markdown
+from mrsynth.compare.backends import BACKENDS
 from mrsynth.compare.rows import Row, verification_failures
+from mrsynth.compare.sweep import Job
 from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
 from mrsynth.spec.bits import ENCODINGS
@@ -102,7 +106,8 @@ def build_parser() -> argparse.ArgumentParser:
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--examples", nargs="+", choices=list(EXAMPLES), default=list(EXAMPLES))
     p.add_argument("--solvers", nargs="+", default=list(SOLVERS), metavar="SOLVER",
-                   help=f"back ends (default: {' '.join(SOLVERS)}; also z3-qe)")
+                   choices=list(BACKENDS),
+                   help=f"back ends (default: {' '.join(SOLVERS)}; any of {', '.join(BACKENDS)})")
     p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
     p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
     p.add_argument("--timeout", type=float, default=300.0, metavar="S",
@@ -110,6 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
     p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
     p.add_argument("--no-progress", action="store_true")
+    _common.add_sweep_arguments(p)
     return p
 
 
@@ -119,18 +125,19 @@ def main(argv: Sequence[str] | None = None) -> int:
              for name in args.examples]
     runs = plan(specs, motions=args.encodings, region_encodings=args.region_encodings,
                 backends=args.solvers)
-    rows = run_all(runs, Limits(timeout=args.timeout, memory_mb=args.memory_mb),
-                   progress=not args.no_progress)
     out = _common.out_dir(args.out)
+    rows = _common.sweep(args, [Job(r) for r in runs],
+                         Limits(timeout=args.timeout, memory_mb=args.memory_mb),
+                         out / "realizability.csv", "realizability")
     command = _common.command_line("realizability_table.py", argv)
     text = _common.header(
         "Realizability of the paper's examples", command,
-        [f"Every run in a process of its own, time limit {args.timeout:g} s, memory limit "
+        [f"Every run in a process of its own ({_common.sweep_words(args)}), time limit "
+         f"{args.timeout:g} s, memory limit "
          f"{args.memory_mb} MiB; seconds are the solver's own time (fixpoint and controller).  "
          "`(counter)` marks a counterstrategy.", ""])
     text += to_markdown(rows) + "\n" + "\n\n".join(summarize(rows)) + "\n"
     (out / "realizability.md").write_text(text)
-    (out / "realizability.csv").write_text(to_csv(rows))
     print(text)
     print(f"written: {out / 'realizability.md'}, {out / 'realizability.csv'}")
     status = 0

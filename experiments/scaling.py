@@ -4,19 +4,25 @@ The paper's Section IV-B asks what the interleaved abstraction (activation and c
 separate events, twice the region variables) costs over motion one robot at a time.  This script
 answers with numbers on the patrol family (:func:`mrsynth.compare.families.patrol`: robot i
 patrols two opposite corners, no two robots in one cell; optionally an alarm sensor and a beacon
-per robot): k = 2..4 robots on grids from 2x2 up to 6x6, both motion encodings, both region
-encodings, every back end, each run in a process of its own under a time limit (default 60 s).
-Once a back end times out (or is too large, or runs out of memory) on an instance, the larger
-grids for the same number of robots, motion and region encoding are skipped for that back end.
+per robot): k = 2..4 robots (any number with ``--max-robots``) on grids from 2x2 up to 6x6
+(up to 8x8 with ``--max-grid``), both motion encodings, both region encodings, every back end
+of the registry, each run in a process of its own under a time limit (default 60 s).  Once a back
+end times out (or is too large, or runs out of memory) on an instance, the larger grids for the
+same number of robots, motion and region encoding are skipped for that back end.  The runs are a
+sweep (:mod:`mrsynth.compare.sweep`): on a local Dask cluster (``--workers``), a running one
+(``--scheduler``) or one at a time (``--workers 0``); every row is appended to ``scaling.csv``
+as it arrives, and ``--resume`` carries on an interrupted sweep.
 
 Outputs, in ``experiments/results/`` (or ``--out``):
 
-* ``scaling.csv``: every run (skipped ones with status ``skipped``);
+* ``scaling.csv``: every run (skipped ones with status ``skipped``), with its provenance;
 * ``scaling.md``: the cost table (per instance, region encoding and back end: state bits and
   seconds one robot at a time and interleaved, and their ratios), sentences computed from it, and
   every row;
 * ``scaling.png``: solve time against state bits, one panel per number of robots, one line per
   back end and encoding.
+
+With ``--fairness per-region`` the files are ``scaling_per-region.*``.
 
 Run ``python experiments/scaling.py``; for a quick run, e.g.
 ``python experiments/scaling.py --max-robots 2 --max-grid 2x3 --timeout 10 --solvers pysat``.
@@ -35,17 +41,20 @@ from typing import Sequence
 
 import _common
 
-from mrsynth.compare import Limits, Spec, disagreements, run_one, to_csv, to_markdown
+from mrsynth.compare import Limits, Spec, disagreements, to_markdown
+from mrsynth.compare.backends import BACKENDS
 from mrsynth.compare.families import patrol
-from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row, from_csv
+from mrsynth.compare.rows import OUT_OF_MEMORY, TIMEOUT, TOO_LARGE, Row, from_csv
 from mrsynth.compare.specs import Run
-from mrsynth.encodings import MOTIONS
+from mrsynth.compare.sweep import Job, give_up_after
+from mrsynth.encodings import FAIRNESS, MOTIONS
+from mrsynth.loading import LoadOptions
 from mrsynth.solvers import SOLVERS
 from mrsynth.spec.bits import ENCODINGS
 
 #: the grids of the sweep, smallest first
 GRIDS: tuple[tuple[int, int], ...] = ((2, 2), (2, 3), (3, 3), (3, 4), (4, 4), (4, 5), (5, 5),
-                                      (5, 6), (6, 6))
+                                      (5, 6), (6, 6), (6, 7), (7, 7), (7, 8), (8, 8))
 #: statuses after which a back end skips the larger grids
 BLOCKING = (TIMEOUT, TOO_LARGE, OUT_OF_MEMORY)
 ONE, INTER = "one-at-a-time", "interleaved"
@@ -287,10 +296,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-grid", type=_grid, default=(6, 6), metavar="RxC",
                    help="largest grid (default 6x6); the grids are " +
                         ", ".join(f"{r}x{c}" for r, c in GRIDS))
+    p.add_argument("--fairness", choices=FAIRNESS, default="per-robot",
+                   help="interleaved: the form of the completion-fairness assumption (default "
+                        "per-robot; another form writes scaling_FORM.*)")
     p.add_argument("--sensors", choices=("no", "yes", "both"), default="no",
                    help="an alarm sensor and a beacon per robot (default no)")
     p.add_argument("--solvers", nargs="+", default=list(SOLVERS), metavar="SOLVER",
-                   help=f"back ends (default: {' '.join(SOLVERS)}; also z3-qe, omega, slugs)")
+                   choices=list(BACKENDS),
+                   help=f"back ends (default: {' '.join(SOLVERS)}; any of "
+                        f"{', '.join(BACKENDS)})")
     p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
     p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
     p.add_argument("--timeout", type=float, default=60.0, metavar="S",
@@ -303,41 +317,35 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
     p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
     p.add_argument("--no-progress", action="store_true")
+    _common.add_sweep_arguments(p)
     p.add_argument("--rerender", action="store_true",
                    help="run nothing: rebuild scaling.md and scaling.png from the scaling.csv "
                         "in the output folder (give the --timeout it ran with)")
     return p
 
 
-def sweep(args: argparse.Namespace, solvers: Sequence[str]) -> dict[tuple, Row]:
+def sweep(args: argparse.Namespace, solvers: Sequence[str], results: Path) -> dict[tuple, Row]:
     """Run every cell of the sweep (skipping after failures); rows by (instance, motion, ...)."""
-    from tqdm import tqdm
-
     sensors = {"no": [False], "yes": [True], "both": [False, True]}[args.sensors]
     todo = instances(args.min_robots, args.max_robots, *args.max_grid, sensors)
     limits = Limits(timeout=args.timeout, verify_timeout=args.verify_timeout,
                     memory_mb=args.memory_mb, verify=not args.no_verify,
                     strategy=not args.realizability_only)
+    load = LoadOptions(fairness=args.fairness)
     cells = [(i, m, reg, b) for i in todo for m in args.encodings for reg in args.region_encodings
              for b in solvers]
-    results: dict[tuple, Row] = {}
-    blocked: dict[tuple, str] = {}
-    with tqdm(total=len(cells), desc="scaling", unit="run", disable=args.no_progress,
-              leave=False) as bar:
-        for inst, motion, regions, backend in cells:
-            line = (inst.robots, inst.sensors, motion, regions, backend)
-            bar.set_postfix_str(f"{inst.robots} robots {inst.grid} {motion} {regions} {backend}")
-            spec = inst.spec()
-            if line in blocked:
-                row = Row(spec.label, motion, regions, backend, status=SKIPPED,
-                          message=blocked[line])
-            else:
-                row = run_one(Run(spec, motion, regions, backend), limits)
-                if row.status in BLOCKING:
-                    blocked[line] = f"{row.status} on {inst.grid}"
-            results[(inst, motion, regions, backend)] = row
-            bar.update(1)
-    return results
+    jobs: list[Job] = []
+    last: dict[tuple, tuple[int, str]] = {}  # a line of the sweep -> its latest job, grid
+    specs = {i: i.spec() for i in todo}
+    for inst, motion, regions, backend in cells:
+        line = (inst.robots, inst.sensors, motion, regions, backend)
+        before = last.get(line)
+        jobs.append(Job(Run(specs[inst], motion, regions, backend, load),
+                        after=before[0] if before else None,
+                        skip_if=give_up_after(BLOCKING, before[1]) if before else None))
+        last[line] = (len(jobs) - 1, inst.grid)
+    rows = _common.sweep(args, jobs, limits, results, "scaling")
+    return dict(zip(cells, rows))
 
 
 _LABEL = re.compile(r"^patrol-(\d+)r-(\d+)x(\d+)(-sensors)?$")
@@ -355,8 +363,9 @@ def results_from_csv(path) -> dict[tuple, Row]:
     return out
 
 
-def write(results: dict[tuple, Row], out: Path, timeout: float, head: str) -> list[str]:
-    """scaling.md, .csv and .png from the rows; returns the sentences."""
+def write(results: dict[tuple, Row], out: Path, timeout: float, head: str,
+          name: str = "scaling") -> list[str]:
+    """NAME.md and .png from the rows (NAME.csv is the sweep's); returns the sentences."""
     rows = list(results.values())
     ps = pairs(results)
     sentences = summarize(ps, results, timeout)
@@ -364,9 +373,9 @@ def write(results: dict[tuple, Row], out: Path, timeout: float, head: str) -> li
     text += "\n".join(f"- {s}" for s in sentences) + "\n\n"
     text += "![solve time against state bits](scaling.png)\n\n## Every run\n\n"
     text += to_markdown(rows)
-    (out / "scaling.md").write_text(text)
-    (out / "scaling.csv").write_text(to_csv(rows))
-    plot(results, out / "scaling.png", timeout)
+    text = text.replace("](scaling.png)", f"]({name}.png)")
+    (out / f"{name}.md").write_text(text)
+    plot(results, out / f"{name}.png", timeout)
     return sentences
 
 
@@ -375,36 +384,38 @@ def main(argv: Sequence[str] | None = None) -> int:
     from mrsynth.compare import backends
 
     out = _common.out_dir(args.out)
+    name = "scaling" + (f"_{args.fairness}" if args.fairness != "per-robot" else "")
     if args.rerender:
-        results = results_from_csv(out / "scaling.csv")
-        old = (out / "scaling.md").read_text() if (out / "scaling.md").exists() else ""
+        results = results_from_csv(out / f"{name}.csv")
+        old = (out / f"{name}.md").read_text() if (out / f"{name}.md").exists() else ""
         head = old.split("## Cost of interleaving")[0] if old else ""
-        note = (f"Tables, sentences and plot re-rendered from scaling.csv by "
+        note = (f"Tables, sentences and plot re-rendered from {name}.csv by "
                 f"`python experiments/scaling.py --rerender` on {_common.machine()['date']}; "
                 f"the runs are those above.\n\n")
         head = head.split("Tables, sentences and plot re-rendered")[0] + note
     else:
         solvers = []
-        for name in args.solvers:
-            reason = backends.unavailable_reason(name)
+        for solver in args.solvers:
+            reason = backends.unavailable_reason(solver)
             if reason:
-                print(f"{name}: {reason}, skipped")
+                print(f"{solver}: {reason}, skipped")
             else:
-                solvers.append(name)
-        results = sweep(args, solvers)
+                solvers.append(solver)
+        results = sweep(args, solvers, out / f"{name}.csv")
         command = _common.command_line("scaling.py", argv)
         head = _common.header(
             "What interleaved motion costs: patrol scaling (Section IV-B)", command,
             [f"Patrol family, {args.min_robots}..{args.max_robots} robots, grids up to "
-             f"{args.max_grid[0]}x{args.max_grid[1]}, sensors: {args.sensors}; back ends "
+             f"{args.max_grid[0]}x{args.max_grid[1]}, sensors: {args.sensors}, {args.fairness} "
+             f"completion fairness; back ends "
              f"{', '.join(solvers)}; time limit {args.timeout:g} s per run (a back end skips "
              f"the larger grids once it ran out of time, memory or size), memory limit "
              f"{args.memory_mb} MiB; seconds are the solver's own time"
              + (" for the winning region only" if args.realizability_only else
-                " (winning region and controller)") + "; runs one at a time.", ""])
-    sentences = write(results, out, args.timeout, head)
+                " (winning region and controller)") + f"; {_common.sweep_words(args)}.", ""])
+    sentences = write(results, out, args.timeout, head, name)
     print("\n".join(sentences))
-    print(f"written: {out / 'scaling.md'}, {out / 'scaling.csv'}, {out / 'scaling.png'}")
+    print(f"written: {out / (name + '.md')}, {out / (name + '.csv')}, {out / (name + '.png')}")
     status = 0
     for d in disagreements(list(results.values())):
         print(str(d), file=sys.stderr)

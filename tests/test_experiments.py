@@ -39,7 +39,7 @@ def test_realizability_table_smallest(tmp_path, capsys):
     mod = _script("realizability_table")
     code = mod.main(["--examples", "example2", "--solvers", "explicit", "--encodings",
                      "one-at-a-time", "--region-encodings", "binary", "--timeout", "60",
-                     "--out", str(tmp_path), "--no-progress"])
+                     "--out", str(tmp_path), "--no-progress", "--workers", "0"])
     assert code == 0
     text = (tmp_path / "realizability.md").read_text()
     assert "| examples/example2.yaml | one-at-a-time | binary | explicit | UNREALIZABLE |" in text
@@ -65,7 +65,7 @@ def test_scaling_smallest(tmp_path):
     mod = _script("scaling")
     code = mod.main(["--max-robots", "2", "--max-grid", "2x2", "--solvers", "explicit",
                      "--region-encodings", "binary", "--timeout", "60", "--out", str(tmp_path),
-                     "--no-progress"])
+                     "--no-progress", "--workers", "0"])
     assert code == 0
     text = (tmp_path / "scaling.md").read_text()
     assert "| 2 | 2x2 | no | binary | explicit | 4 | 8 | 2 |" in text
@@ -85,10 +85,10 @@ def test_scaling_skips_after_timeout(tmp_path, monkeypatch):
         return Row(run.spec.label, run.motion, run.region_encoding, run.backend,
                    status="timeout")
 
-    monkeypatch.setattr(mod, "run_one", fake_run_one)
+    monkeypatch.setattr("mrsynth.compare.sweep.run_one", fake_run_one)
     mod.main(["--max-robots", "2", "--max-grid", "3x3", "--solvers", "pysat", "--encodings",
               "interleaved", "--region-encodings", "binary", "--out", str(tmp_path),
-              "--no-progress"])
+              "--no-progress", "--workers", "0"])
     assert calls == ["patrol-2r-2x2"]
     statuses = [r["status"] for r in _csv(tmp_path / "scaling.csv")]
     assert statuses == ["timeout", "skipped", "skipped"]
@@ -98,7 +98,7 @@ def test_peers_smallest(tmp_path, capsys):
     mod = _script("peers")
     code = mod.main(["--instances", "example2", "--solvers", "explicit", "omega", "slugs",
                      "--encodings", "one-at-a-time", "--region-encodings", "binary",
-                     "--timeout", "60", "--out", str(tmp_path), "--no-progress"])
+                     "--timeout", "60", "--out", str(tmp_path), "--no-progress", "--workers", "0"])
     assert code == 0
     out = capsys.readouterr().out
     from mrsynth.compare.slugs_peer import slugs_binary
@@ -123,11 +123,11 @@ def test_peers_disagreement_is_loud(tmp_path, monkeypatch, capsys):
         return Row(run.spec.label, run.motion, run.region_encoding, run.backend, status=status,
                    seconds=0.1, state_bits=7)
 
-    monkeypatch.setattr(mod, "run_one", fake_run_one)
+    monkeypatch.setattr("mrsynth.compare.sweep.run_one", fake_run_one)
     monkeypatch.setattr(mod.compare_backends, "unavailable_reason", lambda name: None)
     code = mod.main(["--instances", "example2", "--solvers", "explicit", "omega",
                      "--encodings", "one-at-a-time", "--region-encodings", "binary",
-                     "--out", str(tmp_path), "--no-progress"])
+                     "--out", str(tmp_path), "--no-progress", "--workers", "0"])
     assert code == 3
     assert "DISAGREEMENT" in capsys.readouterr().err
 
@@ -145,7 +145,7 @@ def test_scaling_rerender_from_csv(tmp_path):
     mod = _script("scaling")
     assert mod.main(["--max-robots", "2", "--max-grid", "2x2", "--solvers", "explicit",
                      "--region-encodings", "binary", "--encodings", "one-at-a-time",
-                     "--out", str(tmp_path), "--no-progress"]) == 0
+                     "--out", str(tmp_path), "--no-progress", "--workers", "0"]) == 0
     before = (tmp_path / "scaling.md").read_text()
     assert mod.main(["--rerender", "--out", str(tmp_path)]) == 0
     after = (tmp_path / "scaling.md").read_text()
