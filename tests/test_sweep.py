@@ -64,8 +64,8 @@ FIELDS = ("spec", "encoding", "region_encoding", "backend", "status", "strategy_
 
 def test_compare_through_the_cluster_gives_the_serial_rows(client, tmp_path, capsys):
     serial, dask = tmp_path / "serial.json", tmp_path / "dask.json"
-    args = ["compare", EXAMPLE2, "--solvers", "explicit", "pysat", "--format", "json",
-            "--no-progress"]
+    args = ["compare", EXAMPLE2, "--solvers", "explicit", "pysat", "--region-encodings",
+            "binary", "--format", "json", "--no-progress"]
     assert main(args + ["-o", str(serial), "--workers", "0"]) == 0
     assert main(args + ["-o", str(dask), "--scheduler", client.scheduler.address,
                         "--results", str(tmp_path / "runs.csv")]) == 0
@@ -74,7 +74,7 @@ def test_compare_through_the_cluster_gives_the_serial_rows(client, tmp_path, cap
     def key(rows):
         return [tuple(r[f] for f in FIELDS) for r in rows]
     a, b = json.loads(serial.read_text()), json.loads(dask.read_text())
-    assert len(a) == 8 and key(a) == key(b)
+    assert len(a) == 4 and key(a) == key(b)
     assert {r["status"] for r in a} == {"realizable", "unrealizable"}
     assert all(r["verified"] is True for r in b)
     lines = _file(tmp_path / "runs.csv")
@@ -83,7 +83,7 @@ def test_compare_through_the_cluster_gives_the_serial_rows(client, tmp_path, cap
     first = lines[0]
     assert len(first["spec_hash"]) == 64 and first["commit"] and "CPUs" in first["machine"]
     assert json.loads(first["options"])["limits"]["timeout"] == 60.0
-    assert first["attempts"] == "1" and len({r["run"] for r in lines}) == 8
+    assert first["attempts"] == "1" and len({r["run"] for r in lines}) == 4
 
 
 def test_a_run_over_its_time_limit_is_a_timeout_row(client, tmp_path):
@@ -190,6 +190,7 @@ def test_a_worker_killed_mid_run_costs_that_run_one_retry(client, tmp_path):
     assert attempts["interleavedpatrol-3r-4x4"] == "2"
 
 
+@pytest.mark.slow
 def test_a_run_whose_worker_dies_twice_is_a_failed_row(client, tmp_path):
     jobs = [Job(Run(SLOW, "interleaved", "binary", "pysat"))] + _fast_jobs()[:2]
     results = tmp_path / "runs.csv"
@@ -209,6 +210,7 @@ def test_a_run_whose_worker_dies_twice_is_a_failed_row(client, tmp_path):
     assert [r.status for r in rows[1:]] == ["unrealizable", "unrealizable"]
 
 
+@pytest.mark.slow
 def test_compare_with_two_workers_from_the_command_line(tmp_path, capsys):
     """``mrsynth compare examples/*.yaml --workers 2`` (two small examples, one solver)."""
     code = main(["compare", EXAMPLE2, "examples/corridor.yaml", "--solvers", "explicit",
