@@ -230,3 +230,12 @@ def test_bad_sweep_options_are_errors(capsys):
     assert "--workers" in capsys.readouterr().err
     with connect(workers=0) as nothing:
         assert nothing is None and "one at a time" in describe(nothing)
+
+
+def test_an_interrupted_compare_says_where_the_rows_are(tmp_path, monkeypatch, capsys):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr("mrsynth.compare.sweep.run_sweep", interrupted)
+    results = tmp_path / "runs.csv"
+    assert main(["compare", EXAMPLE2, "--workers", "0", "--results", str(results)]) == 130
+    assert f"in {results} (--resume goes on from there)" in capsys.readouterr().err

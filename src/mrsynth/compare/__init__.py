@@ -4,7 +4,10 @@
 such as :func:`~mrsynth.compare.families.patrol`), motion encodings, region encodings and solvers;
 :func:`~mrsynth.compare.runner.run_all` carries each out in a child process of its own, under a
 time and a memory limit, and verifies every controller; :mod:`~mrsynth.compare.rows` renders the
-rows as Markdown, CSV or JSON and finds disagreements between solvers.  The solvers are mrsynth's
+rows as Markdown, CSV or JSON and finds disagreements between solvers.
+:func:`~mrsynth.compare.sweep.run_sweep` carries out many runs on a Dask cluster
+(:func:`~mrsynth.compare.cluster.connect`) or one at a time, appending every row to a results
+file (:mod:`~mrsynth.compare.results_file`) as it arrives, so that a sweep can be resumed.  The solvers are mrsynth's
 back ends and, where installed, the peers omega (:mod:`~mrsynth.compare.omega_peer`) and slugs
 (:mod:`~mrsynth.compare.slugs_peer`).
 
@@ -21,7 +24,8 @@ from .rows import (Disagreement, Row, disagreements, render, to_csv, to_json, to
                    verification_failures)
 from .runner import Limits, run_all, run_one
 from .specs import NO_MOTION, Run, Spec, plan
+from .sweep import Job, run_sweep
 
-__all__ = ["BACKENDS", "DEFAULT_BACKENDS", "Disagreement", "Limits", "NO_MOTION", "PEERS", "Row",
-           "Run", "Spec", "disagreements", "plan", "render", "run_all", "run_one", "to_csv",
-           "to_json", "to_markdown", "verification_failures"]
+__all__ = ["BACKENDS", "DEFAULT_BACKENDS", "Disagreement", "Job", "Limits", "NO_MOTION", "PEERS",
+           "Row", "Run", "Spec", "disagreements", "plan", "render", "run_all", "run_one",
+           "run_sweep", "to_csv", "to_json", "to_markdown", "verification_failures"]

@@ -1,7 +1,8 @@
 """``mrsynth compare``: every spec x motion encoding x region encoding x solver, one table.
 
 Exit status: 0 when every answer agrees and every controller checks out, 3 when solvers (or
-region encodings) disagree on a game, 4 when the verifier rejects a controller, 2 on bad input.
+region encodings) disagree on a game, 4 when the verifier rejects a controller, 2 on bad input,
+130 when interrupted (the rows finished so far stay in the ``--results`` file).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from pathlib import Path
 
 from ..errors import MrsynthError
 
-EXIT_OK, EXIT_DISAGREEMENT, EXIT_UNVERIFIED = 0, 3, 4
+EXIT_OK, EXIT_DISAGREEMENT, EXIT_UNVERIFIED, EXIT_INTERRUPTED = 0, 3, 4, 130
 
 DESCRIPTION = """\
 Solve every SPEC under every motion encoding, region encoding and solver, each run in a
@@ -125,11 +126,18 @@ def run(args: argparse.Namespace) -> int:
     if args.resume and not args.results:
         raise MrsynthError("--resume needs --results FILE, the file to resume from")
     quiet_dask()
-    with connect(workers=args.workers, scheduler=args.scheduler) as client:
-        if client is not None:
-            print(describe(client), file=sys.stderr)
-        rows = run_sweep([Job(r) for r in runs], limits, client=client, results=args.results,
-                         resume=args.resume, progress=not args.no_progress, desc="compare")
+    try:
+        with connect(workers=args.workers, scheduler=args.scheduler) as client:
+            if client is not None:
+                print(describe(client), file=sys.stderr)
+            rows = run_sweep([Job(r) for r in runs], limits, client=client,
+                             results=args.results, resume=args.resume,
+                             progress=not args.no_progress, desc="compare")
+    except KeyboardInterrupt:
+        kept = (f"the rows finished so far are in {args.results} (--resume goes on from there)"
+                if args.results else "no --results file, so the finished rows are lost")
+        print(f"mrsynth compare: interrupted; {kept}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     kwargs = {"bounded": args.bounded} if args.format == "markdown" else {}
     text = render(rows, args.format, **kwargs)
     if args.output:

@@ -6,8 +6,10 @@ scheduler address it joins that cluster; with ``workers`` > 0 it starts a
 :class:`distributed.LocalCluster` of that many worker processes with one thread each, listening
 on 127.0.0.1 only.  The embedded cluster's scheduler gives up on a run at the first death of the
 worker running it (``allowed-failures`` 0), so that :func:`mrsynth.compare.sweep.run_sweep`,
-which starts such a run once more, decides alone how often a run is retried; the workers have no
-memory limit of their own, since each run's process has its own (``RLIMIT_AS``).
+which starts such a run once more, decides alone how often a run is retried (a running cluster's
+scheduler keeps its own ``allowed-failures``, 3 by Dask's default, before the sweep's one more
+start); the workers have no memory limit of their own, since each run's process has its own
+(``RLIMIT_AS``).
 
 Examples
 --------

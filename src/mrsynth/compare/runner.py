@@ -3,8 +3,9 @@
 A run's child (started with the ``spawn`` or ``forkserver`` context, so that it shares no state
 with the parent; from a daemonic process such as a Dask worker, which :mod:`multiprocessing` does
 not let have children, as a plain subprocess, :mod:`mrsynth.compare.child`) dies with the
-process that started it (Linux), sets ``RLIMIT_AS`` to the memory limit, builds the game, solves it, sends the
-answer, then verifies the controller and sends that; optionally it runs bounded synthesis last.
+process that started it (Linux), sets ``RLIMIT_AS`` to the memory limit, builds the game, solves
+it, sends the answer, then verifies the controller and sends that; optionally it runs bounded
+synthesis last.
 Each phase has its own time limit, enforced by the parent, which kills the child when a phase
 overruns: a slow check costs the row its ``verified`` column, not its answer, and a blow-up in one
 run never takes the comparison down.
@@ -61,7 +62,8 @@ class Limits:
     bounded_max_states
         The largest controller bounded synthesis tries.
     context
-        ``"spawn"`` (default) or ``"forkserver"``.
+        ``"spawn"`` (default) or ``"forkserver"``; a daemonic process (a Dask worker) starts
+        its runs as plain subprocesses instead (:mod:`mrsynth.compare.child`).
     """
 
     timeout: float = 60.0
