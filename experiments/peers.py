@@ -31,7 +31,8 @@ omega's answers with mrsynth's on the hand-solved games and on random games with
 goals.
 
 Fairness of the timing: every solver decides realizability only (mrsynth builds no strategy here,
-omega no transducer); each run is a process of its own, one at a time, under a time limit; the
+omega no transducer); each run is a process of its own under a time limit, one at a time with
+``--workers 0`` (with more workers, runs share the cores and the ratios are noisier); the
 seconds are each solver's own time (for omega: translation to BDDs, fixpoint and initial check;
 for slugs: its whole process).  Ratios are mrsynth's time over the peer's, per instance.
 
