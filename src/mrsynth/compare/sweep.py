@@ -135,8 +135,8 @@ def run_sweep(jobs: Sequence[Job], limits: Limits = Limits(), *, client=None,
         raise MrsynthError("--resume needs a results file to resume from")
     state = _Sweep(jobs, limits, ResultsFile(results) if results is not None else None,
                    on_row, progress, desc)
-    state.begin(resume)
     try:
+        state.begin(resume)
         if client is None:
             state.serial()
         else:
