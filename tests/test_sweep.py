@@ -239,3 +239,22 @@ def test_an_interrupted_compare_says_where_the_rows_are(tmp_path, monkeypatch, c
     results = tmp_path / "runs.csv"
     assert main(["compare", EXAMPLE2, "--workers", "0", "--results", str(results)]) == 130
     assert f"in {results} (--resume goes on from there)" in capsys.readouterr().err
+
+
+def test_resume_refuses_a_file_that_is_not_a_sweeps(tmp_path):
+    old = tmp_path / "old.csv"
+    old.write_text("spec,encoding,region_encoding,backend,status\nx,-,binary,pysat,timeout\n")
+    with pytest.raises(MrsynthError, match="not a sweep's results file"):
+        run_sweep(_fast_jobs()[:1], Limits(timeout=60), results=old, resume=True,
+                  progress=False)
+    assert ResultsFile(old).path.read_text().startswith("spec,encoding")  # left as it was
+
+
+def test_the_spec_hash_follows_the_content(tmp_path):
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    text = (ROOT / EXAMPLE2).read_text()
+    a.write_text(text)
+    b.write_text(text + "\n# a comment\n")
+    assert Spec.from_path(a).content_hash() == Spec.parse(EXAMPLE2).content_hash()
+    assert Spec.from_path(b).content_hash() != Spec.from_path(a).content_hash()
+    assert Spec.parse("patrol:2:2x2").content_hash() != Spec.parse("patrol:2:2x3").content_hash()
