@@ -8,7 +8,7 @@ Peers:
     order (``moore = False``), the controllable step ``rho_e -> (rho_s & target')``
     (``plus_one = False``) and slugs' forall-exists initial condition (``qinit = '\\A \\E'``).
 ``slugs``
-    The ``slugs`` binary, when one is on PATH (or named by ``$MRSYNTH_SLUGS``), given the
+    The ``slugs`` binary, when one is on PATH (or named by ``$MRSYNTH_SLUGS`` or ``$SLUGS``), given the
     game as ``.slugsin`` (:func:`mrsynth.interop.write_slugsin`) with ``--onlyRealizability``.
 
 Transition-based liveness for omega.  mrsynth's goals may read the next step, omega's are state

@@ -186,6 +186,10 @@ def test_slugs_peer_with_stand_in_binary(tmp_path, monkeypatch):
     assert slugs_peer.solve(bg).realizable is True
     monkeypatch.setenv(slugs_peer.SLUGS_ENV, str(tmp_path / "absent"))
     assert "not found" in slugs_peer.unavailable_reason()
+    # $SLUGS (as slugs' build notes export it) names the binary too
+    monkeypatch.delenv(slugs_peer.SLUGS_ENV)
+    monkeypatch.setenv("SLUGS", str(fake))
+    assert slugs_peer.slugs_binary() == str(fake)
 
 
 # ---------------------------------------------------------------------------- the CLI

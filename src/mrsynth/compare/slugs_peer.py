@@ -24,16 +24,20 @@ from ..game.bits import BitGame
 from ..game.game import InitSemantics
 from ..solvers.synthesis import SynthesisResult
 
-#: the environment variable that names the slugs binary (default: ``slugs`` on PATH)
-SLUGS_ENV = "MRSYNTH_SLUGS"
+#: the environment variables that name the slugs binary, first found wins (default: ``slugs``
+#: on PATH); ``SLUGS`` is what ``shared/tools/build-slugs``-style build notes export
+SLUGS_ENVS = ("MRSYNTH_SLUGS", "SLUGS")
+SLUGS_ENV = SLUGS_ENVS[0]
 
 REALIZABLE_LINE = "RESULT: Specification is realizable."
 UNREALIZABLE_LINE = "RESULT: Specification is unrealizable."
 
 
 def slugs_binary() -> str | None:
-    """The path of the slugs binary: ``$MRSYNTH_SLUGS`` or ``slugs`` on PATH, else ``None``."""
-    return shutil.which(os.environ.get(SLUGS_ENV, "slugs"))
+    """The path of the slugs binary: ``$MRSYNTH_SLUGS``, ``$SLUGS`` or ``slugs`` on PATH, else
+    ``None``."""
+    named = next((os.environ[v] for v in SLUGS_ENVS if os.environ.get(v)), "slugs")
+    return shutil.which(named)
 
 
 def unavailable_reason() -> str | None:
