@@ -1,8 +1,9 @@
 """Peer: decide realizability with the ``slugs`` binary, when one is on ``PATH``.
 
 The bit-level game is written with :func:`mrsynth.interop.write_slugsin` (slugs' own bit
-names, so both tools read the same bits) and given to ``slugs --onlyRealizability``; with the
-robotics initial semantics also ``--sysInitRoboticsSemantics``.  slugs writes its verdict on
+names, so both tools read the same bits) and given to ``slugs --fixedPointRecycling``: with no
+strategy option slugs checks realizability only, and fixed-point recycling is its fastest way to
+do so; with the robotics initial semantics also ``--sysInitRoboticsSemantics``.  slugs writes its verdict on
 stderr as ``RESULT: Specification is realizable.`` or ``... unrealizable.``.  The time is the
 wall time of the slugs process (including its start and parsing), measured here.
 
@@ -65,7 +66,9 @@ def solve(bitgame: BitGame, *, strategy: bool = False) -> SynthesisResult:
         path = os.path.join(tmp, "game.slugsin")
         with open(path, "w") as fh:
             fh.write(text)
-        cmd = [binary, "--onlyRealizability"]
+        # without a strategy option slugs checks realizability only; fixed-point recycling is
+        # its fastest way to do so (the same recycling mrsynth's fixpoint does)
+        cmd = [binary, "--fixedPointRecycling"]
         if bitgame.game.init_semantics is InitSemantics.ROBOTICS:
             cmd.append("--sysInitRoboticsSemantics")
         cmd.append(path)
