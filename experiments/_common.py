@@ -93,6 +93,23 @@ def out_dir(path: str | os.PathLike | None) -> Path:
 # ---------------------------------------------------------------------------- sweeps
 
 
+def add_run_options(p, *, timeout: float) -> None:
+    """The options every sweep script shares: motion and region encodings, the time limit per
+    run (``timeout`` seconds by default), the memory limit, the output folder, the progress bar,
+    and where the runs go (:func:`add_sweep_arguments`)."""
+    from mrsynth.encodings import MOTIONS
+    from mrsynth.game.bits import ENCODINGS
+
+    p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
+    p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
+    p.add_argument("--timeout", type=float, default=timeout, metavar="S",
+                   help=f"seconds per run (default {timeout:g})")
+    p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
+    p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
+    p.add_argument("--no-progress", action="store_true")
+    add_sweep_arguments(p)
+
+
 def add_sweep_arguments(parser) -> None:
     """``--workers``, ``--scheduler`` and ``--resume``, as ``mrsynth compare`` has them."""
     from mrsynth.compare.cli import add_sweep_arguments as add

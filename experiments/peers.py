@@ -68,10 +68,9 @@ from mrsynth.compare.families import patrol
 from mrsynth.compare.rows import OUT_OF_MEMORY, TIMEOUT, TOO_LARGE, Row
 from mrsynth.compare.specs import Run
 from mrsynth.compare.sweep import Job, give_up_after
-from mrsynth.encodings import FAIRNESS, MOTIONS
+from mrsynth.encodings import FAIRNESS
 from mrsynth.loading import LoadOptions
 from mrsynth.solvers import SOLVERS
-from mrsynth.game.bits import ENCODINGS
 
 PEERS = ("omega", "slugs")
 #: named instances: the paper's examples and patrol games of growing size
@@ -206,14 +205,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fairness", choices=FAIRNESS, default="per-robot",
                    help="interleaved: the form of the completion-fairness assumption (default "
                         "per-robot; another form writes peers_FORM.*)")
-    p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
-    p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
-    p.add_argument("--timeout", type=float, default=60.0, metavar="S",
-                   help="seconds per run (default 60)")
-    p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
-    p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
-    p.add_argument("--no-progress", action="store_true")
-    _common.add_sweep_arguments(p)
+    _common.add_run_options(p, timeout=60.0)
     return p
 
 

@@ -31,7 +31,6 @@ from mrsynth.compare.rows import Row, verification_failures
 from mrsynth.compare.sweep import Job
 from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
-from mrsynth.game.bits import ENCODINGS
 
 #: the paper's strategy size for Example 1, interleaved, with slugs
 PAPER_EXAMPLE1_STATES = 204
@@ -108,14 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--solvers", nargs="+", default=list(SOLVERS), metavar="SOLVER",
                    choices=list(BACKENDS),
                    help=f"back ends (default: {' '.join(SOLVERS)}; any of {', '.join(BACKENDS)})")
-    p.add_argument("--encodings", nargs="+", choices=MOTIONS, default=list(MOTIONS))
-    p.add_argument("--region-encodings", nargs="+", choices=ENCODINGS, default=list(ENCODINGS))
-    p.add_argument("--timeout", type=float, default=300.0, metavar="S",
-                   help="seconds per run (default 300)")
-    p.add_argument("--memory-mb", type=int, default=4096, metavar="M")
-    p.add_argument("--out", metavar="DIR", help="output folder (default experiments/results)")
-    p.add_argument("--no-progress", action="store_true")
-    _common.add_sweep_arguments(p)
+    _common.add_run_options(p, timeout=300.0)
     return p
 
 

@@ -59,11 +59,11 @@ def test_strategy_replays_against_game():
     assert len(states) > len(set(states)) or len(strategy.nodes) >= 2
 
 
-def _agree(game, encoding="binary"):
+def _agree(game, encoding="binary", configs=CONFIGS[1:]):
     bitgame = bit_blast(game, encoding)
     reference = synthesize(bitgame, "explicit")
     _check(bitgame, reference)
-    for name, options in CONFIGS[1:]:
+    for name, options in configs:
         result = synthesize(bitgame, name, options=options)
         assert result.realizable == reference.realizable, (name, options)
         _check(bitgame, result)
@@ -82,10 +82,17 @@ def test_random_games_agree_onehot(game):
 
 
 @pytest.mark.slow
-@settings(max_examples=5000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(gamegen.games(max_bools=3))
-def test_random_games_agree_many(game):
-    _agree(game)
+@pytest.mark.parametrize("config", CONFIGS[1:], ids=CONFIG_IDS[1:])
+def test_random_games_agree_many(config):
+    """5,000 random games per back end against the explicit reference (one back end a test, so
+    that ``-k "many and bdd"`` runs one of them)."""
+
+    @settings(max_examples=5000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @given(gamegen.games(max_bools=3))
+    def agree(game):
+        _agree(game, configs=[config])
+
+    agree()
 
 
 PAPER = [("example2.yaml", "one-at-a-time", False), ("example2.yaml", "interleaved", True),
@@ -112,7 +119,7 @@ def test_paper_examples(spec, motion, expected, region_encoding, config):
     name, options = config
     path = Path(__file__).resolve().parent.parent / "examples" / spec
     bitgame = load_bitgame(path, LoadOptions(motion=motion, region_encoding=region_encoding))
-    small = spec == "example2.yaml"
+    small = spec == "example2.yaml" or name == "bdd"  # Example 1's strategies: bdd is fast
     result = synthesize(bitgame, name, options=options, strategy=small, counterstrategy=small)
     assert result.realizable is expected
     if small:

@@ -60,6 +60,12 @@ def _registry() -> dict[str, CompareBackend]:
     out["z3-qe"] = CompareBackend("z3-qe", solver="z3", options={"cpre_method": "qe"},
                                   description="mrsynth's z3 back end, cpre by quantifier "
                                               "elimination")
+    out["bdd-partitioned"] = CompareBackend(
+        "bdd-partitioned", solver="bdd", options={"relation": "partitioned"},
+        description="mrsynth's bdd back end, cpre on clustered conjuncts with early quantification")
+    out["bdd-reorder"] = CompareBackend(
+        "bdd-reorder", solver="bdd", options={"reorder": True},
+        description="mrsynth's bdd back end with CUDD's dynamic reordering (group sifting)")
     out["omega"] = CompareBackend("omega", peer="mrsynth.compare.omega_peer:solve",
                                   description="TuLiP's omega (BDDs on dd), peer")
     out["slugs"] = CompareBackend("slugs", peer="mrsynth.compare.slugs_peer:solve",
