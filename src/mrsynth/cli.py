@@ -269,6 +269,7 @@ COMMANDS: list[str] = [
     "mrsynth.interop.cli:add_parser",
     "mrsynth.compare.cli:add_parser",
     "mrsynth.sim.cli:add_parser",
+    "mrsynth.explain.cli:add_parser",
 ]
 
 
