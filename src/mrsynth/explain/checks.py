@@ -139,9 +139,10 @@ def warnings(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
     """Every warning for ``bitgame`` (meant for a realizable one)."""
     env = candidates(bitgame, "env")
     out = assumption_warnings(bitgame, env)
-    if not out:
-        sep = separation_warning(bitgame, env, solver=solver, options=options)
-        if sep is not None:
-            out.append(sep)
-    out += vacuity_warnings(bitgame, candidates(bitgame, "sys"), solver=solver, options=options)
-    return out
+    if out:  # every goal is vacuous then; the assumptions are what to fix
+        return out
+    sep = separation_warning(bitgame, env, solver=solver, options=options)
+    if sep is not None:
+        out.append(sep)
+    return out + vacuity_warnings(bitgame, candidates(bitgame, "sys"), solver=solver,
+                                  options=options)
