@@ -1,0 +1,35 @@
+"""Property: on random games the core is unrealizable and 1-minimal, checked with the explicit
+reference whichever back end found it; realizable games are said to be realizable."""
+
+from __future__ import annotations
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from gamegen import games
+from mrsynth.explain.core import decide
+from mrsynth.explain.candidates import restrict
+from mrsynth.explain.report import explain
+from mrsynth.spec.bits import bit_blast
+
+SOLVERS = ["explicit", "pysat"]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(games(), st.sampled_from(SOLVERS))
+def test_core_is_unrealizable_and_minimal(game, solver):
+    bitgame = bit_blast(game)
+    realizable = decide(bitgame, "explicit")
+    e = explain(bitgame, solver=solver, simulate=False)
+    assert e.realizable == realizable
+    if realizable:
+        assert e.core == [] and e.kind is None
+        return
+    cands = list(e.candidates)
+    core = [cands.index(c) for c in e.core]
+    out = [c for k, c in enumerate(cands) if k not in core]
+    assert not decide(restrict(bitgame, out), "explicit")
+    for k in core:
+        assert decide(restrict(bitgame, out + [cands[k]]), "explicit")
+    assert e.kind == ("livelock" if any(c.is_liveness for c in e.core) else "deadlock")
+    assert e.verified
