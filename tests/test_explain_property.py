@@ -33,3 +33,19 @@ def test_core_is_unrealizable_and_minimal(game, solver):
         assert decide(restrict(bitgame, out + [cands[k]]), "explicit")
     assert e.kind == ("livelock" if any(c.is_liveness for c in e.core) else "deadlock")
     assert e.verified
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 30).flatmap(lambda n: st.tuples(
+    st.just(n), st.lists(st.frozensets(st.integers(0, n - 1), max_size=4), min_size=1,
+                         max_size=4))))
+def test_minimisers_give_a_1_minimal_set(case):
+    """ddmin and deletion on a monotone property "contains one of these sets"."""
+    from mrsynth.explain.core import MonotoneOracle, ddmin, deletion
+
+    n, targets = case
+    for minimise in (ddmin, deletion):
+        oracle = MonotoneOracle(lambda keep: any(t <= keep for t in targets))
+        found = frozenset(minimise(range(n), oracle))
+        assert any(t <= found for t in targets)
+        assert all(not any(t <= found - {e} for t in targets) for e in found)

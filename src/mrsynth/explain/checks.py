@@ -7,7 +7,7 @@
   well-separated, Maoz & Ringert 2015): the game whose only system goal is ``false`` is
   realizable, so a controller may win by making the environment violate its assumptions rather
   than by meeting its goals.  The lines are a minimal set of assumptions the system can still
-  force a violation of (delta debugging, :func:`mrsynth.explain.core.ddmin`).
+  force a violation of (deletion or delta debugging, :func:`mrsynth.explain.core.minimise`).
 * Vacuous goals: a system goal that every step allowed by the safety lines meets, or a goal
   ``a -> b`` that the system can meet by keeping ``a`` false (the game with the goal replaced by
   ``!a`` is realizable).
@@ -27,7 +27,7 @@ from ..solvers.registry import DEFAULT_SOLVER
 from ..spec import ast
 from ..spec.bits import BitGame
 from .candidates import Candidate, candidates, restrict
-from .core import MonotoneOracle, ddmin, decide
+from .core import MonotoneOracle, decide, minimise
 from .sat import LineConflict
 
 
@@ -99,7 +99,7 @@ def separation_warning(bitgame: BitGame, env: Sequence[Candidate], *, solver: st
     oracle = MonotoneOracle(forces)
     if not oracle(frozenset(range(len(env)))):
         return None
-    lines = [env[k] for k in sorted(ddmin(range(len(env)), oracle))]
+    lines = [env[k] for k in sorted(minimise(range(len(env)), oracle))]
     return SpecWarning(
         "not-well-separated", "the system can force the environment to break its assumptions, "
         "so a controller may win by doing so instead of meeting its goals", lines)

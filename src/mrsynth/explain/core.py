@@ -12,8 +12,13 @@ twice:
   initial lines, a deadlock, is found without one goal), then one goal at a time (most
   livelocks need a single goal);
 
-and then runs delta debugging (ddmin, Zeller & Hildebrandt 2002) on what is left, which ends
-with every set of the core minus one candidate checked realizable: the core is 1-minimal.
+and then minimises what is left: by deletion (drop one candidate at a time, keep it out when
+the rest is still unrealizable) when at most :data:`DELETION_UP_TO` candidates are left, else
+by delta debugging (ddmin, Zeller & Hildebrandt 2002).  Deletion asks about games that keep
+nearly every constraint, which the explicit back end solves fastest (a game without a robot's
+topology or the collision rule has many more reachable states); ddmin needs fewer questions
+when the core is much smaller than the set.  Both end with every set of the core minus one
+candidate checked realizable: the core is 1-minimal.
 
 References
 ----------
@@ -91,6 +96,24 @@ class MonotoneOracle:
         return answer
 
 
+#: Minimise by deletion up to this many candidates, by ddmin above.
+DELETION_UP_TO = 12
+
+
+def deletion(items: Sequence[int], holds: Callable[[frozenset[int]], bool]) -> list[int]:
+    """A 1-minimal subset of ``items`` on which the monotone ``holds`` is true, by deletion.
+
+    ``holds(set(items))`` must be true; each element is left out in turn and stays out when
+    ``holds`` still holds without it.
+    """
+    c = list(items)
+    for e in list(c):
+        rest = [x for x in c if x != e]
+        if holds(frozenset(rest)):
+            c = rest
+    return c
+
+
 def ddmin(items: Sequence[int], holds: Callable[[frozenset[int]], bool]) -> list[int]:
     """A 1-minimal subset of ``items`` on which the monotone ``holds`` is true.
 
@@ -120,6 +143,12 @@ def ddmin(items: Sequence[int], holds: Callable[[frozenset[int]], bool]) -> list
                     break
                 n = min(len(c), 2 * n)
     return c
+
+
+def minimise(items: Sequence[int], holds: Callable[[frozenset[int]], bool]) -> list[int]:
+    """A 1-minimal subset: :func:`deletion` up to :data:`DELETION_UP_TO` items, else
+    :func:`ddmin`."""
+    return (deletion if len(items) <= DELETION_UP_TO else ddmin)(items, holds)
 
 
 @dataclass
@@ -159,5 +188,5 @@ def unrealizable_core(bitgame: BitGame, cands: Sequence[Candidate], *,
                 if oracle(frozenset(safety + [j])):
                     core = safety + [j]
                     break
-    core = sorted(ddmin(core, oracle))
+    core = sorted(minimise(core, oracle))
     return CoreResult(core, oracle.calls, oracle.reused, oracle.seconds)

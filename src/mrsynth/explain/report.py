@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..errors import SolverError
+from ..errors import GameTooLargeError, SolverError
 from ..solvers.registry import DEFAULT_SOLVER
 from ..solvers.synthesis import synthesize
 from ..spec.bits import BitGame
@@ -25,6 +25,27 @@ from .kinds import Diagnosis, diagnose
 from .story import inputs_text, physics_story, play_lines, state_text
 
 log = logging.getLogger(__name__)
+
+#: Size limits under which counterstrategies come from the explicit back end (see
+#: :func:`counterstrategy`).
+EXPLICIT_LIMITS = {"max_states": 50_000, "max_transitions": 1_000_000}
+
+
+def counterstrategy(bitgame: BitGame, solver: str, options: dict[str, Any] | None = None):
+    """The environment's counterstrategy of an unrealizable game, and the back end it came from.
+
+    The explicit back end extracts it when the game is small enough for it
+    (:data:`EXPLICIT_LIMITS`): on the robot games extraction is where the symbolic back ends
+    are slowest (minutes for pysat on a two-robot patrol whose fixpoint takes a second).  Larger
+    games go to ``solver``.
+    """
+    if solver != "explicit":
+        try:
+            return synthesize(bitgame, "explicit", strategy=False,
+                              options=EXPLICIT_LIMITS).counterstrategy, "explicit"
+        except GameTooLargeError as err:
+            log.info("counterstrategy from %s: %s", solver, err)
+    return synthesize(bitgame, solver, strategy=False, options=options).counterstrategy, solver
 
 
 @dataclass
@@ -119,7 +140,7 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
     cands = candidates(bitgame, "sys")
     result = unrealizable_core(bitgame, cands, solver=solver, options=options)
     core_game = restrict(bitgame, [c for k, c in enumerate(cands) if k not in result.core])
-    counter = synthesize(core_game, solver, strategy=False).counterstrategy
+    counter, counter_solver = counterstrategy(core_game, solver, options)
     if counter is None:
         raise SolverError("the core game gave no counterstrategy")
     report = verify(core_game, counter)
@@ -129,7 +150,7 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
     diagnosis = diagnose(core_game, cands, result.core, counter)
     story = play_lines(core_game, counter)
     if simulate:
-        whole = synthesize(bitgame, solver, strategy=False).counterstrategy
+        whole, _ = counterstrategy(bitgame, solver, options)
         sentence = physics_story(bitgame, whole, seed=seed) if whole is not None else None
         if sentence:
             story.append(f"in the simulator: {sentence}")
@@ -137,7 +158,7 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
     move = inputs_text(core_game, diagnosis.move) if diagnosis.move is not None else None
     stats = {"candidates": len(cands), "oracle_calls": result.calls,
              "reused_answers": result.reused, "oracle_seconds": round(result.seconds, 6),
-             "counterstrategy_states": len(counter),
+             "counterstrategy_states": len(counter), "counterstrategy_solver": counter_solver,
              "seconds": round(time.perf_counter() - start, 6)}
     return Explanation(False, solver, cands, [cands[k] for k in result.core], diagnosis,
                        stuck, move, story, verified=True, stats=stats)
