@@ -8,6 +8,8 @@ twice:
 
 * answers are reused for contained sets: a set inside a known realizable one is realizable, a
   set containing a known unrealizable one is unrealizable (Firman, Maoz, Ringert 2020, Sec. 4);
+* every fixpoint ends as soon as its shrinking iterate no longer covers the initial condition
+  (early unrealizability detection, :func:`early_loss`);
 * it starts with the cheap GR(1)-specific cuts: all liveness lines away (a core of safety and
   initial lines, a deadlock, is found without one goal), then one goal at a time (most
   livelocks need a single goal);
@@ -41,17 +43,46 @@ from ..solvers.fixpoint import winning_region
 from ..solvers.registry import DEFAULT_SOLVER, get_backend
 from ..solvers.synthesis import is_realizable
 from ..spec.bits import BitGame
+from ..spec.game import InitSemantics
 from .candidates import Candidate, restrict
 
 log = logging.getLogger(__name__)
 
 
+def early_loss(backend) -> Callable[[Any, Any], bool]:
+    """A ``stop`` test for :func:`~mrsynth.solvers.fixpoint.winning_region`: the game is lost
+    already when the shrinking iterate Z no longer covers the initial condition.
+
+    Every iterate contains the final winning region, so an initial condition it does not cover
+    is not covered at the end either.  Initial states outside the care set can still be won
+    through a ``cpre`` that is only computed at the end, so the test never stops a game that has
+    such states.
+    """
+    game = backend.game
+    theta_s = backend.from_formula(game.theta_s)
+    init = backend.conj(backend.from_formula(game.theta_e), theta_s)
+    checked: list[bool] = []
+
+    def stop(z, care) -> bool:
+        if not checked:
+            checked.append(backend.is_empty(backend.conj(init, backend.neg(care))))
+        if not checked[0]:
+            return False
+        if game.init_semantics is InitSemantics.ROBOTICS:
+            return not backend.subset(init, z)
+        return backend.uncovered_initial_input(backend.conj(theta_s, z)) is not None
+
+    return stop
+
+
 def decide(bitgame: BitGame, solver: str = DEFAULT_SOLVER,
-           options: dict[str, Any] | None = None) -> bool:
-    """Realizability of ``bitgame`` with back end ``solver``: the fixpoint only, no strategy."""
+           options: dict[str, Any] | None = None, *, early: bool = True) -> bool:
+    """Realizability of ``bitgame`` with back end ``solver``: the fixpoint only, no strategy,
+    ended as soon as the game is lost (:func:`early_loss`) when ``early``."""
     backend = get_backend(solver)(bitgame, **(options or {}))
     try:
-        return is_realizable(backend, winning_region(backend))
+        fp = winning_region(backend, stop=early_loss(backend) if early else None)
+        return not fp.stopped and is_realizable(backend, fp)
     finally:
         close = getattr(backend, "close", None)
         if close is not None:

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 from ..spec import ast
 from .base import Backend, InSet
@@ -56,7 +56,8 @@ class Fixpoint:
     """The system's winning region with the ranks strategy extraction needs.
 
     ``z`` is the whole winning region, ``z_care`` its part inside the care set (where the ranks
-    live), ``care`` the care set.
+    live), ``care`` the care set.  ``stopped``: the iteration was ended early by a ``stop`` test
+    (``z`` is then an over-approximation and the ranks are incomplete).
     """
 
     z: Any
@@ -64,6 +65,7 @@ class Fixpoint:
     iterations: dict[str, int]
     z_care: Any = None
     care: Any = None
+    stopped: bool = False
 
 
 def _unprime(f: ast.Formula) -> ast.Formula:
@@ -88,8 +90,14 @@ def care_formula(game) -> ast.Formula:
     return ast.conj(*parts)
 
 
-def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
-    """Compute the system's winning region Z of ``backend``'s game."""
+def winning_region(backend: Backend, *, recycle: bool = True,
+                   stop: Callable[[Any, Any], bool] | None = None) -> Fixpoint:
+    """Compute the system's winning region Z of ``backend``'s game.
+
+    ``stop(z, care)``, if given, is asked whenever the iterate Z (inside the care set) shrinks;
+    when it says yes the iteration ends there with ``stopped=True`` and ``z`` that iterate, an
+    over-approximation of the winning region (for early unrealizability detection).
+    """
     game = backend.game
     sys_goals = game.sys_goals
     env_goals = game.env_goals
@@ -129,6 +137,9 @@ def winning_region(backend: Backend, *, recycle: bool = True) -> Fixpoint:
             if not backend.subset(z, y):
                 z = backend.conj(z, y)
                 changed = True
+                if stop is not None and stop(z, care):
+                    return Fixpoint(z=z, goals=goals, iterations=counts, z_care=z, care=care,
+                                    stopped=True)
         log.debug("Z iteration %d done (changed=%s)", counts["z"], changed)
         if not changed:
             outside = backend.cpre(InSet(z), within=backend.neg(care))
