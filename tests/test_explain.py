@@ -32,9 +32,9 @@ def _check_core(bitgame, e):
     cands = e.candidates
     core = [cands.index(c) for c in e.core]
     out = [c for k, c in enumerate(cands) if k not in core]
-    assert not decide(restrict(bitgame, out), "explicit")
+    assert not decide(restrict(bitgame, out), "explicit", early=False)
     for k in core:
-        assert decide(restrict(bitgame, out + [cands[k]]), "explicit"), cands[k]
+        assert decide(restrict(bitgame, out + [cands[k]]), "explicit", early=False), cands[k]
 
 
 @pytest.mark.parametrize("solver", available())

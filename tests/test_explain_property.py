@@ -19,7 +19,7 @@ SOLVERS = ["explicit", "pysat"]
 @given(games(), st.sampled_from(SOLVERS))
 def test_core_is_unrealizable_and_minimal(game, solver):
     bitgame = bit_blast(game)
-    realizable = decide(bitgame, "explicit")
+    realizable = decide(bitgame, "explicit", early=False)
     e = explain(bitgame, solver=solver, simulate=False)
     assert e.realizable == realizable
     if realizable:
@@ -28,11 +28,18 @@ def test_core_is_unrealizable_and_minimal(game, solver):
     cands = list(e.candidates)
     core = [cands.index(c) for c in e.core]
     out = [c for k, c in enumerate(cands) if k not in core]
-    assert not decide(restrict(bitgame, out), "explicit")
+    assert not decide(restrict(bitgame, out), "explicit", early=False)
     for k in core:
-        assert decide(restrict(bitgame, out + [cands[k]]), "explicit")
+        assert decide(restrict(bitgame, out + [cands[k]]), "explicit", early=False)
     assert e.kind == ("livelock" if any(c.is_liveness for c in e.core) else "deadlock")
     assert e.verified
+
+
+@settings(max_examples=60, deadline=None)
+@given(games(), st.sampled_from(SOLVERS))
+def test_early_loss_gives_the_same_answer(game, solver):
+    bitgame = bit_blast(game)
+    assert decide(bitgame, solver) == decide(bitgame, solver, early=False)
 
 
 @settings(max_examples=200, deadline=None)
