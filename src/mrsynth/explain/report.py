@@ -1,10 +1,13 @@
 """An explanation of one game: realizability, then the core, its kind and story, or warnings.
 
->>> from mrsynth.loading import LoadOptions, load_bitgame     # doctest: +SKIP
->>> game = load_bitgame("examples/example2.yaml", LoadOptions(motion="one-at-a-time"))
->>> e = explain(game)                                          # doctest: +SKIP
->>> e.realizable, e.kind, [c.group or c.formula for c in e.core]  # doctest: +SKIP
-(False, 'livelock', ['one robot at a time', "robot1.glass' -> ...", ..., 'robot2.in(r4)'])
+With the paper's Example 2, one robot at a time::
+
+    game = load_bitgame("examples/example2.yaml", LoadOptions(motion="one-at-a-time"))
+    e = explain(game)
+    e.realizable, e.kind   # (False, 'livelock')
+    [c.group or c.formula for c in e.core]
+    # ['one robot at a time', "robot1.glass' -> robot1.heading(r2)'",
+    #  "!robot1.glass' -> robot1.heading(r1)'", 'robot2.in(r4)']
 """
 
 from __future__ import annotations
@@ -151,7 +154,11 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
     story = play_lines(core_game, counter)
     if simulate:
         whole, _ = counterstrategy(bitgame, solver, options)
-        sentence = physics_story(bitgame, whole, seed=seed) if whole is not None else None
+        sentence = None
+        if whole is not None and verify(bitgame, whole).ok:
+            sentence = physics_story(bitgame, whole, seed=seed)
+        elif whole is not None:
+            log.warning("the counterstrategy of the whole game fails the verifier: no story")
         if sentence:
             story.append(f"in the simulator: {sentence}")
     stuck = state_text(core_game, diagnosis.state) if diagnosis.state is not None else None
