@@ -4,7 +4,7 @@
   state) or one of its liveness goals together with its safety.  Any guarantee is then
   realizable, vacuously.  The lines are a minimal SAT core (:mod:`mrsynth.explain.sat`).
 * Assumptions the system can force the environment to break (the specification is not
-  well-separated, Maoz & Ringert 2015): the game whose only system goal is ``false`` is
+  well-separated, Maoz & Ringert 2016): the game whose only system goal is ``false`` is
   realizable, so a controller may win by making the environment violate its assumptions rather
   than by meeting its goals.  The lines are a minimal set of assumptions the system can still
   force a violation of (deletion or delta debugging, :func:`mrsynth.explain.core.minimise`).
@@ -14,8 +14,7 @@
 
 References
 ----------
-S. Maoz, J. O. Ringert. GR(1)*: GR(1) specifications extended with existential guarantees /
-On well-separation of GR(1) specifications. FSE 2016.
+S. Maoz, J. O. Ringert. On well-separation of GR(1) specifications. FSE 2016.
 """
 
 from __future__ import annotations
