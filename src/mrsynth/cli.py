@@ -288,6 +288,7 @@ COMMANDS: list[str] = [
     "mrsynth.compare.cli:add_parser",
     "mrsynth.sim.cli:add_parser",
     "mrsynth.pictures.cli:add_parser",
+    "mrsynth.explain.cli:add_parser",
 ]
 
 

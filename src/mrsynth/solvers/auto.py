@@ -53,3 +53,11 @@ def choose_backend(bitgame: BitGame) -> Choice:
                                  f"(> {EXPLICIT_BITS}) are too many to list")
     log.info("auto: %s (%s)", choice.solver, choice.reason)
     return choice
+
+
+def resolve(bitgame: BitGame, solver: str) -> tuple[str, Choice | None]:
+    """``solver`` itself, or the back end ``auto`` picks for ``bitgame`` and its :class:`Choice`."""
+    if solver != AUTO:
+        return solver, None
+    choice = choose_backend(bitgame)
+    return choice.solver, choice

@@ -57,7 +57,8 @@ class Fixpoint:
     """The system's winning region with the ranks strategy extraction needs.
 
     ``z`` is the whole winning region, ``z_care`` its part inside the care set (where the ranks
-    live), ``care`` the care set.
+    live), ``care`` the care set.  ``complete`` is false when the iteration was ended early
+    because an initial state was lost (``z`` is then an over-approximation, the ranks incomplete).
     """
 
     z: Any

@@ -12,7 +12,7 @@ from ..game.game import InitSemantics
 from ..strategy import Strategy
 from .extract import extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
-from .auto import AUTO, choose_backend
+from .auto import resolve
 from .progress import Monitor
 from .registry import DEFAULT_SOLVER, get_backend
 
@@ -75,10 +75,7 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         :class:`~mrsynth.errors.SynthesisTimeout` (default: no deadline).
     """
     start = time.perf_counter()
-    chosen = None
-    if solver == AUTO:
-        chosen = choose_backend(bitgame)
-        solver = chosen.solver
+    solver, chosen = resolve(bitgame, solver)
     backend = get_backend(solver)(bitgame, **(options or {}))
     fp = solve_fixpoint(backend, monitor=monitor)
     realizable = is_realizable(backend, fp)
