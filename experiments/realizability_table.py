@@ -79,12 +79,14 @@ def summarize(rows: Sequence[Row]) -> list[str]:
     if ex1:
         sizes = sorted(r.strategy_states for r in ex1)
         smallest = min(ex1, key=lambda r: r.strategy_states)
+        before = sorted(r.stats.get("strategy_states_unminimized", r.strategy_states) for r in ex1)
         out.append(f"Example 1's interleaved strategies have {sizes[0]} to {sizes[-1]} states "
-                   f"(smallest: {smallest.backend}, {smallest.region_encoding} regions), against "
+                   f"after minimisation ({before[0]} to {before[-1]} as extracted; smallest: "
+                   f"{smallest.backend}, {smallest.region_encoding} regions), against "
                    f"{PAPER_EXAMPLE1_STATES} in the paper's slugs automaton: "
                    f"{sizes[0] / PAPER_EXAMPLE1_STATES:.1f} to "
-                   f"{sizes[-1] / PAPER_EXAMPLE1_STATES:.1f} times as many (no strategy here is minimised; "
-                   "a size depends on the back end's winning region and its choice of replies).")
+                   f"{sizes[-1] / PAPER_EXAMPLE1_STATES:.1f} times as many (a size depends on "
+                   "the back end's winning region and its choice of replies).")
     one = [r for r in rows if "example1" in r.spec and r.encoding == "one-at-a-time"
            and r.strategy_kind == "strategy"]
     if one:

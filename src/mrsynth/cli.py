@@ -118,9 +118,16 @@ bounded synthesis (--bounded):
     p.add_argument("--timeout", type=float, default=None, metavar="SECONDS",
                    help="with --bounded: stop the search for the smallest controller this many "
                         "seconds after the start (the answer is computed regardless; see below)")
+    p.add_argument("--reply", choices=("canonical", "progress"), default=None,
+                   help="reply rule of the strategy: the first reply of the preferred class "
+                        "(canonical) or one that also advances the other goals (progress); "
+                        "default progress for the interleaved encoding, canonical otherwise")
+    p.add_argument("--no-minimize", action="store_true",
+                   help="keep the strategy as extracted (default: minimised, see "
+                        "mrsynth.minimize)")
     p.add_argument("--json", action="store_true",
                    help="print exactly one JSON object (realizable, encoding, solver, seconds, "
-                        "game, strategy_states, stats, verified)")
+                        "game, strategy_states, strategy_states_unminimized, stats, verified)")
     p.add_argument("-o", "--output", metavar="FILE",
                    help="write the strategy or counterstrategy as slugs-style JSON")
     p.add_argument("--no-verify", action="store_true",
@@ -164,10 +171,17 @@ def _run_synth(args: argparse.Namespace) -> int:
     if args.bounded:
         from .bounded import bounded_synthesize
 
+        if args.reply is not None:
+            raise MrsynthError("--reply does not apply to --bounded")
         result = bounded_synthesize(bitgame, solver=args.solver, max_states=args.max_states,
                                     timeout=args.timeout)
+        if not args.no_minimize:
+            from .minimize import minimize_result
+
+            minimize_result(bitgame, result)
     else:
-        result = synthesize(bitgame, args.solver, options=options)
+        result = synthesize(bitgame, args.solver, options=options, reply=args.reply,
+                            minimize=not args.no_minimize)
     controller = result.strategy if result.realizable else result.counterstrategy
     verified = None
     if controller is not None:
@@ -197,6 +211,8 @@ def _run_synth(args: argparse.Namespace) -> int:
     }
     if controller is not None:
         record["strategy_states"] = len(controller)
+        record["strategy_states_unminimized"] = result.stats.get("strategy_states_unminimized",
+                                                                 len(controller))
         record["strategy_kind"] = controller.kind
     if args.bounded:
         record["memory_states"] = result.stats.get("memory_states")
@@ -211,7 +227,10 @@ def _run_synth(args: argparse.Namespace) -> int:
         print(f"solver: {result.solver}, {result.seconds:.3f} s")
         if controller is not None:
             check = {True: "verified", False: "VERIFICATION FAILED", None: "not verified"}[verified]
-            print(f"{controller.kind}: {len(controller)} states, {check}")
+            before = record["strategy_states_unminimized"]
+            size = f"{len(controller)} states" + (f" ({before} before minimisation)"
+                                                  if before != len(controller) else "")
+            print(f"{controller.kind}: {size}, {check}")
         if args.bounded and result.realizable:
             if result.stats.get("memory_states") is not None and controller is not None:
                 print(f"smallest controller: {result.stats['memory_states']} memory states "

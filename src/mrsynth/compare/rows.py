@@ -46,7 +46,9 @@ class Row:
         The solver's own time (building its data, the fixpoint, the strategy), measured in the
         child process; ``None`` unless it finished.
     strategy_states, strategy_kind
-        Size and kind (``strategy`` or ``counterstrategy``) of the controller, when built.
+        Size and kind (``strategy`` or ``counterstrategy``) of the controller, when built; a
+        strategy's size is after minimisation (:mod:`mrsynth.minimize`), the size as extracted
+        is ``stats['strategy_states_unminimized']``.
     state_bits, input_bits, output_bits
         The bit-level game's size.
     stats

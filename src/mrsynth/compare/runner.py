@@ -118,6 +118,9 @@ def _bounded(run: Run, bitgame, limits: Limits) -> dict[str, Any]:
     kwargs: dict[str, Any] = {"solver": backend.solver, "max_states": limits.bounded_max_states,
                               "timeout": 0.95 * limits.timeout}  # stop before the parent kills us
     result = bounded_synthesize(bitgame, **kwargs)
+    from ..minimize import minimize_result
+
+    minimize_result(bitgame, result)
     found = result.strategy
     if found is None:
         return {"bounded_states": TIMEOUT if result.stats.get("timed_out") else "none"}

@@ -9,6 +9,24 @@ system answers an environment move ``x'`` with, in this order of preference,
 2. a move into ``Y_j^{k-1}`` (progress in rank),
 3. a move satisfying ``!J^e_i`` into ``X_{j,k,i}`` (waiting for the environment to meet ``J^e_i``).
 
+The first of these classes that has a reply is the class used; which reply of it is chosen is the
+*reply rule* (:data:`REPLY_RULES`):
+
+``canonical``
+    the back end's first reply of the class (:meth:`~mrsynth.solvers.base.Backend.sys_reply`
+    prefers outputs at 0): every part of the system not needed for goal ``j`` keeps still.
+``progress``
+    among the replies of the class, one that also advances the other system goals: the other goals
+    are visited in the order they will be pursued (``j + 1, j + 2, ...``), first those whose
+    variables are disjoint from the goals already taken (in a robot game: one goal per robot),
+    then the rest; for each, the first of *its own* classes (1-3 above, at its own rank and env
+    goal; for the rest only 1-2, strict progress) that is still compatible with everything taken
+    so far is conjoined to the target.  The stronger target is asked first and the plain class
+    target is the fallback, so the construction's guarantee is untouched: the class, the rank of
+    goal ``j`` and the memory are those of the canonical rule; only the choice inside the class
+    differs.  It uses :meth:`~mrsynth.solvers.base.Backend.sys_reply` alone, so it works on every
+    back end.
+
 Counterstrategy: the environment's dual.  Its memory is the system goal ``j`` it denies and the
 environment goal ``i`` it pursues next; the layer (rank of the outer mu) and the ``Xb`` rank are
 read off the state.  See :func:`mrsynth.solvers.fixpoint.env_winning_region`.
@@ -52,8 +70,26 @@ def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
     return out
 
 
-def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000) -> Strategy:
-    """The system's explicit strategy over the part reachable from the initial states."""
+#: the reply rules of :func:`extract_strategy`
+REPLY_RULES = ("canonical", "progress")
+
+
+def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000,
+                     reply: str = "canonical") -> Strategy:
+    """The system's explicit strategy over the part reachable from the initial states.
+
+    Parameters
+    ----------
+    backend, fp
+        The back end and its winning region with ranks.
+    max_nodes
+        Stop with :class:`~mrsynth.errors.SolverError` past this many nodes.
+    reply
+        The reply rule within the preferred class, one of :data:`REPLY_RULES` (see the module
+        docstring).
+    """
+    if reply not in REPLY_RULES:
+        raise SolverError(f"unknown reply rule {reply!r}: use one of {', '.join(REPLY_RULES)}")
     game = backend.game
     sys_goals, env_goals = game.sys_goals, game.env_goals
     n_goals = len(sys_goals)
@@ -88,22 +124,64 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
             option_lists[key] = options
         return option_lists[key]
 
+    def rank_of(j: int, state: State) -> tuple[int | None, int | None]:
+        ranks = fp.goals[j]
+        k = _first_index(backend, ranks.y, state)
+        return k, (None if k is None else _first_index(backend, ranks.x[k], state))
+
+    helpers = _progress_order(sys_goals) if reply == "progress" else None
+    strengthened: dict[tuple, ast.Formula] = {}
+
+    def progress_reply(state: State, x_next: tuple[int, ...], target: ast.Formula,
+                       extras: list[tuple[tuple, list[ast.Formula]]]) -> tuple[int, ...] | None:
+        """The reply of ``target`` that also meets the first compatible option of each extra."""
+        y_next = backend.sys_reply(state, x_next, target)
+        if y_next is None:
+            return None
+        key: tuple = (id(target),)
+        for label, wanted in extras:
+            for n, extra in enumerate(wanted):
+                new_key = key + ((label, n),)
+                stronger = strengthened.get(new_key)
+                if stronger is None:  # one formula object per combination: back ends cache
+                    stronger = strengthened[new_key] = ast.conj(strengthened.get(key, target),
+                                                                extra)
+                y = backend.sys_reply(state, x_next, stronger)
+                if y is not None:
+                    y_next, key = y, new_key
+                    break
+        return y_next
+
     initial = tuple(dict.fromkeys(node(s, 0) for s in _strategy_initial_states(backend, fp.z)))
     while queue:
         state, j = queue.popleft()
         me = ids[(state, j)]
-        ranks = fp.goals[j]
-        k = _first_index(backend, ranks.y, state)
+        k, i = rank_of(j, state)
         if k is None:
             if not backend.contains(fp.z, state):
                 raise SolverError(f"strategy reached a state outside the winning region: {state}")
             options = replies_wanted(j, None, None)
         else:
-            options = replies_wanted(j, k, _first_index(backend, ranks.x[k], state))
+            options = replies_wanted(j, k, i)
+        extras: list[tuple[tuple, list[ast.Formula]]] = []
+        if helpers is not None and k is not None:
+            for other, strict in helpers[j]:
+                k2, i2 = rank_of(other, state)
+                if k2 is None:
+                    continue
+                wanted = [t for t, _ in replies_wanted(other, k2, i2)]
+                if strict and k2 > 0:
+                    wanted = wanted[:2]
+                elif strict:
+                    wanted = wanted[:1]
+                extras.append(((other, k2, i2, strict), wanted))
         out: list[int] = []
         for x_next in backend.env_moves(state):
             for target, j_next in options:
-                y_next = backend.sys_reply(state, x_next, target)
+                if extras:
+                    y_next = progress_reply(state, x_next, target, extras)
+                else:
+                    y_next = backend.sys_reply(state, x_next, target)
                 if y_next is not None:
                     out.append(node(tuple(x_next) + tuple(y_next), j_next))
                     break
@@ -208,6 +286,30 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
     }
     return Strategy("counterstrategy", backend.bitgame.state_bits, backend.n_inputs, nodes,
                     tuple(dict.fromkeys(initial)), meta)
+
+
+def _progress_order(goals: tuple[ast.Formula, ...]) -> list[list[tuple[int, bool]]]:
+    """Per pursued goal ``j``: the other goals to advance, as ``(goal, strict)`` in order.
+
+    Visited in the order they will be pursued (``j + 1, j + 2, ...``); a goal whose variables are
+    disjoint from those of the goals taken so far (``j`` first) is taken with all its classes
+    (``strict=False``), the others afterwards with strict progress only (``strict=True``).
+    """
+    names = [{name for name, _ in ast.variables(g)} for g in goals]
+    n = len(goals)
+    order = []
+    for j in range(n):
+        claimed = set(names[j])
+        free, rest = [], []
+        for step in range(1, n):
+            other = (j + step) % n
+            if names[other] and not (names[other] & claimed):
+                claimed |= names[other]
+                free.append((other, False))
+            else:
+                rest.append((other, True))
+        order.append(free + rest)
+    return order
 
 
 def _holds(formula: ast.Formula, names: tuple[str, ...], state: State, nxt: State) -> bool:

@@ -9,6 +9,7 @@ from typing import Any
 
 from ..spec.bits import BitGame
 from ..spec.game import InitSemantics
+from ..minimize import minimize_result
 from ..strategy import Strategy
 from .extract import extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
@@ -39,9 +40,15 @@ def is_realizable(backend, fp) -> bool:
     return backend.uncovered_initial_input(good) is None
 
 
+def default_reply(bitgame: BitGame) -> str:
+    """The reply rule used when none is given: ``progress`` for the interleaved encoding of a
+    task (robots may move together), ``canonical`` otherwise (slugs files, one at a time)."""
+    return "progress" if bitgame.meta.get("motion") == "interleaved" else "canonical"
+
+
 def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
-               counterstrategy: bool = True, options: dict[str, Any] | None = None
-               ) -> SynthesisResult:
+               counterstrategy: bool = True, options: dict[str, Any] | None = None,
+               reply: str | None = None, minimize: bool = True) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
 
     Parameters
@@ -54,6 +61,12 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         Whether to build the explicit strategy (realizable) or counterstrategy (unrealizable).
     options
         Keyword options of the back end.
+    reply
+        The strategy's reply rule (:data:`mrsynth.solvers.extract.REPLY_RULES`); default
+        :func:`default_reply`.
+    minimize
+        Minimise the strategy (:func:`mrsynth.minimize.minimize_result`); the size before is
+        kept in ``stats['strategy_states_unminimized']``.
     """
     start = time.perf_counter()
     backend = get_backend(solver)(bitgame, **(options or {}))
@@ -62,12 +75,17 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     result = SynthesisResult(realizable=realizable, solver=solver, seconds=0.0)
     result.stats["fixpoint_iterations"] = dict(fp.iterations)
     if realizable and strategy:
-        result.strategy = extract_strategy(backend, fp)
+        rule = default_reply(bitgame) if reply is None else reply
+        result.strategy = extract_strategy(backend, fp, reply=rule)
+        result.strategy.meta["reply"] = rule
+        result.stats["reply"] = rule
     elif not realizable and counterstrategy:
         efp = env_winning_region(backend)
         result.stats["env_fixpoint_iterations"] = dict(efp.iterations)
         result.counterstrategy = extract_counterstrategy(backend, fp, efp)
     result.stats.update(backend.stats())
+    if minimize:
+        minimize_result(bitgame, result)
     result.seconds = time.perf_counter() - start
     for s in (result.strategy, result.counterstrategy):
         if s is not None:

@@ -1,0 +1,374 @@
+"""Smaller explicit controllers: minimising a strategy's Mealy machine.
+
+A :class:`~mrsynth.strategy.Strategy` node is a full state of the game (inputs and outputs) with a
+memory value; its successors give, for every environment move, the state the system answers
+with.  Two steps make the machine smaller without changing what the verifier
+(:func:`mrsynth.verify.verify`) accepts:
+
+1. **Partition refinement** (Moore's algorithm): nodes are first split by their state, then by
+   the classes of their successors, until no class splits.  Nodes of one class have the same
+   future play by play (a bisimulation), so the quotient has exactly the plays of the original,
+   read through the classes: the same edges between states, the same cycles up to renaming.
+2. **Removing nodes by choosing other replies** (the don't-cares of a strategy): a node's
+   successor for an environment move may be any node with those inputs whose state ``rho_s``
+   allows after the node's state, not only the one extraction chose.  Nodes are taken in turn,
+   the last found first; every edge into a node ``a`` is sent to another node ``b`` with ``a``'s
+   inputs (nodes of ``a``'s own state first: then the two are merged) when ``rho_s`` holds on the
+   new edge and the machine still meets the liveness check of the verifier: no cycle that
+   avoids a system goal meets every environment goal.  Only cycles through the new edge are new,
+   so only the strongly connected component of its source, in the graph of each goal's avoiding
+   edges, is examined (the other components are parts of components of the machine before).
+   When every edge into ``a`` found a new target, ``a`` (and what only it reached) is removed;
+   otherwise its edges are put back.  Initial coverage and the one-successor-per-move rule hold
+   throughout (every node keeps its state and its moves), ``rho_e`` holds on a new edge as on the
+   old one (same source, same inputs), and ``rho_s`` is checked.  The merged machine's plays are
+   new plays, not those of the original; the liveness check is what makes them winning.
+
+Goals and ``rho_s`` are read on edges with the reference semantics
+:func:`mrsynth.spec.ast.evaluate`; every edge is counted in the liveness check, so it is
+conservative (the verifier leaves out edges violating rho_e).  The second step stops when it has
+visited ``merge_budget`` edges (deterministically: the result depends on the strategy only).  Only
+the part reachable from the initial nodes is kept; the initial nodes stay.  Counterstrategies are
+returned as they are.
+
+References
+----------
+E. F. Moore. Gedanken-experiments on sequential machines. Automata Studies, 1956.
+J. E. Hopcroft. An n log n algorithm for minimizing states in a finite automaton. 1971.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections import deque
+from typing import Any
+
+from .spec import ast
+from .spec.bits import BitGame
+from .strategy import Strategy, StrategyNode
+
+log = logging.getLogger(__name__)
+
+#: edges the second step may visit before it stops trying (the result stays valid); Example 1
+#: interleaved needs about 120 million
+DEFAULT_MERGE_BUDGET = 200_000_000
+
+
+def reachable(strategy: Strategy) -> list[int]:
+    """The node ids reachable from the initial nodes, in breadth-first order."""
+    seen = dict.fromkeys(n for n in strategy.initial if n in strategy.nodes)
+    queue = deque(seen)
+    while queue:
+        for t in strategy.nodes[queue.popleft()].successors:
+            if t not in seen and t in strategy.nodes:
+                seen[t] = None
+                queue.append(t)
+    return list(seen)
+
+
+def refine(states: dict[int, tuple[int, ...]], succ: dict[int, list[int]]) -> dict[int, int]:
+    """The coarsest partition of the nodes into classes of equal state and equal successor
+    classes (Moore's partition refinement); node -> class number, numbered by first node."""
+    block: dict[int, int] = _number(states)
+    while True:
+        signature = {n: (block[n], tuple(sorted({block[t] for t in succ[n]}))) for n in states}
+        new = _number(signature)
+        if len(set(new.values())) == len(set(block.values())):
+            return new
+        block = new
+
+
+def _number(keys: dict[int, Any]) -> dict[int, int]:
+    ids: dict[Any, int] = {}
+    return {n: ids.setdefault(k, len(ids)) for n, k in keys.items()}
+
+
+class _EdgeGoals:
+    """The system and environment goals on an edge, by the states at its ends (memoised)."""
+
+    def __init__(self, bitgame: BitGame) -> None:
+        self.names = bitgame.state_bits
+        self.sys_goals = bitgame.game.sys_goals
+        self.env_goals = bitgame.game.env_goals
+        self.memo: dict[tuple, tuple[tuple[bool, ...], bool]] = {}
+
+    def __call__(self, source: tuple[int, ...], target: tuple[int, ...]
+                 ) -> tuple[tuple[bool, ...], tuple[bool, ...]]:
+        key = (source, target)
+        out = self.memo.get(key)
+        if out is None:
+            env = {(n, False): bool(v) for n, v in zip(self.names, source)}
+            env.update({(n, True): bool(v) for n, v in zip(self.names, target)})
+            out = self.memo[key] = (
+                tuple(bool(ast.evaluate(g, env)) for g in self.sys_goals),
+                tuple(bool(ast.evaluate(g, env)) for g in self.env_goals))
+        return out
+
+
+class _Rewirer:
+    """Removing nodes by sending the edges into them elsewhere, one checked edge at a time.
+
+    The graph is the machine's: ``succ[u]`` maps an environment move (a successor's input part)
+    to the successor.  An edge ``u -> a`` may be sent to another node ``b`` with the same inputs
+    when ``rho_s`` holds from ``u`` to ``b`` and no cycle through the new edge avoids a system
+    goal while meeting every environment goal.  A node left without predecessors (and not
+    initial) is removed.
+    """
+
+    def __init__(self, bitgame: BitGame, states: dict[int, tuple[int, ...]],
+                 succ: dict[int, list[int]], initial: list[int], budget: int) -> None:
+        self.states = states
+        self.n_in = len(bitgame.input_bits)
+        self.goals = _EdgeGoals(bitgame)
+        self.rho_s = bitgame.game.rho_s
+        self.names = bitgame.state_bits
+        self.safe: dict[tuple, bool] = {}
+        self.masks: dict[tuple[int, int], tuple[int, int]] = {}
+        self.n_sys = len(bitgame.game.sys_goals)
+        self.n_env = len(bitgame.game.env_goals)
+        self.succ: dict[int, dict[tuple[int, ...], int]] = {
+            n: {states[t][: self.n_in]: t for t in ts} for n, ts in succ.items()}
+        self.pred: dict[int, set[int]] = {n: set() for n in states}
+        for n, moves in self.succ.items():
+            for t in moves.values():
+                self.pred[t].add(n)
+        self.avoid_succ: list[dict[int, set[int]]] = [{n: set() for n in states}
+                                                      for _ in range(self.n_sys)]
+        self.avoid_pred: list[dict[int, set[int]]] = [{n: set() for n in states}
+                                                      for _ in range(self.n_sys)]
+        for n, moves in self.succ.items():
+            for t in moves.values():
+                self._link(n, t, True)
+        self.initial = set(initial)
+        self.by_input: dict[tuple[int, ...], list[int]] = {}
+        for n in states:
+            self.by_input.setdefault(states[n][: self.n_in], []).append(n)
+        self.budget = budget
+        self.tried = self.removed = 0
+
+    def _allowed(self, u: int, b: int) -> bool:
+        """``rho_s`` on the step from ``u``'s state to ``b``'s (memoised by the two states)."""
+        key = (self.states[u], self.states[b])
+        ok = self.safe.get(key)
+        if ok is None:
+            env = {(n, False): bool(v) for n, v in zip(self.names, key[0])}
+            env.update({(n, True): bool(v) for n, v in zip(self.names, key[1])})
+            ok = self.safe[key] = bool(ast.evaluate(self.rho_s, env))
+        return ok
+
+    def _masks(self, u: int, t: int) -> tuple[int, int]:
+        """The system and environment goals met on the edge ``u -> t``, as bit masks."""
+        key = (u, t)
+        out = self.masks.get(key)
+        if out is None:
+            js, je = self.goals(self.states[u], self.states[t])
+            out = self.masks[key] = (sum(1 << k for k, v in enumerate(js) if v),
+                                     sum(1 << k for k, v in enumerate(je) if v))
+        return out
+
+    def _reach(self, start: int, j: int, *, forward: bool) -> set[int] | None:
+        """Nodes reachable from (``forward``) or reaching ``start`` along edges that miss goal
+        ``j``; None when the budget is spent."""
+        nbrs = (self.avoid_succ if forward else self.avoid_pred)[j]
+        seen = {start}
+        stack = [start]
+        while stack:
+            near = nbrs[stack.pop()]
+            self.budget -= len(near)
+            if self.budget < 0:
+                return None
+            step = near - seen
+            seen |= step
+            stack.extend(step)
+        return seen
+
+    def _live_through(self, u: int, b: int) -> bool:
+        """No cycle through the edge ``u -> b`` avoids a system goal while meeting every
+        environment goal (the edge is in the graph)."""
+        js_new, _ = self._masks(u, b)
+        every = (1 << self.n_env) - 1
+        for j in range(self.n_sys):
+            if js_new >> j & 1:
+                continue
+            backward = self._reach(u, j, forward=False)
+            if backward is None:
+                return False
+            if b not in backward:
+                continue  # the new edge closes no cycle that avoids goal j
+            forward = self._reach(u, j, forward=True)
+            if forward is None:
+                return False
+            scc = forward & backward
+            met = 0
+            avoid, masks = self.avoid_succ[j], self.masks  # every edge's masks are known
+            for x in scc:
+                for t in avoid[x] & scc:
+                    met |= masks[(x, t)][1]
+                if met == every:
+                    return False
+        return True
+
+    def _link(self, u: int, t: int, add: bool) -> None:
+        """Add or drop the edge ``u -> t`` in the per-goal graphs of avoiding edges."""
+        js, _ = self._masks(u, t)
+        for j in range(self.n_sys):
+            if not js >> j & 1:
+                if add:
+                    self.avoid_succ[j][u].add(t)
+                    self.avoid_pred[j][t].add(u)
+                else:
+                    self.avoid_succ[j][u].discard(t)
+                    self.avoid_pred[j][t].discard(u)
+
+    def _redirect(self, u: int, a: int, b: int) -> None:
+        self.succ[u][self.states[a][: self.n_in]] = b
+        self.pred[a].discard(u)
+        self.pred[b].add(u)
+        self._link(u, a, False)
+        self._link(u, b, True)
+
+    def _remove(self, a: int) -> None:
+        """Drop ``a`` and, in turn, every node left without predecessors."""
+        stack = [a]
+        while stack:
+            n = stack.pop()
+            if n not in self.succ:
+                continue
+            self.removed += 1
+            for t in self.succ.pop(n).values():
+                self.pred[t].discard(n)
+                self._link(n, t, False)
+                if t != n and not self.pred[t] and t not in self.initial and t in self.succ:
+                    stack.append(t)
+            del self.pred[n]
+            self.by_input[self.states[n][: self.n_in]].remove(n)
+
+    def _candidates(self, a: int) -> list[int]:
+        """The nodes an edge into ``a`` may go to instead: ``a``'s state first, in id order."""
+        same = self.states[a]
+        pool = [b for b in self.by_input[same[: self.n_in]] if b != a]
+        return [b for b in pool if self.states[b] == same] + \
+            [b for b in pool if self.states[b] != same]
+
+    def run(self, order: list[int]) -> None:
+        """Try to remove the nodes, the last of ``order`` first."""
+        for a in reversed(order):
+            if a not in self.succ or a in self.initial:
+                continue
+            done: list[tuple[int, int]] = []
+            for u in sorted(self.pred[a]):
+                if u == a:
+                    continue
+                for b in self._candidates(a):
+                    if not self._allowed(u, b):
+                        continue
+                    self.tried += 1
+                    self._redirect(u, a, b)
+                    if self._live_through(u, b):
+                        done.append((u, b))
+                        break
+                    self._redirect(u, b, a)
+                    if self.budget < 0:
+                        break
+                else:
+                    break
+                if self.budget < 0:
+                    break
+            if self.pred[a] - {a}:
+                for u, b in reversed(done):  # a stays: keep its edges as they were
+                    self._redirect(u, b, a)
+            else:
+                self._remove(a)
+            if self.budget < 0:
+                log.debug("rewiring stopped: budget spent")
+                return
+
+    def graph(self) -> tuple[dict[int, tuple[int, ...]], dict[int, list[int]]]:
+        """The states and successor lists of the nodes left."""
+        kept = [n for n in self.states if n in self.succ]
+        return {n: self.states[n] for n in kept}, {n: list(self.succ[n].values()) for n in kept}
+
+
+def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
+             merge_budget: int = DEFAULT_MERGE_BUDGET) -> Strategy:
+    """A strategy the verifier accepts whenever it accepts ``strategy``, with at most as many
+    nodes.
+
+    Parameters
+    ----------
+    bitgame
+        The game of the strategy (its goals are read on the edges by the merging step).
+    strategy
+        A strategy of the system; a counterstrategy is returned unchanged.
+    merge
+        Also remove nodes by choosing other replies where ``rho_s`` and the liveness check allow
+        (step 2 of the module docstring); otherwise only the partition refinement.
+    merge_budget
+        Edges step 2 may visit in all; when spent it stops (the result stays valid).
+
+    Returns
+    -------
+    Strategy
+        Nodes numbered ``0..m-1`` in breadth-first order from the initial nodes, each with the
+        memory value of one of the nodes it stands for; ``meta`` is copied, with
+        ``strategy_states_unminimized`` added.
+    """
+    if strategy.kind != "strategy":
+        return strategy
+    order = reachable(strategy)
+    states = {n: tuple(strategy.nodes[n].state) for n in order}
+    succ = {n: [t for t in strategy.nodes[n].successors if t in strategy.nodes] for n in order}
+    initial = [n for n in dict.fromkeys(strategy.initial) if n in strategy.nodes]
+    block = refine(states, succ)
+    states, succ, initial, order = _quotient(block, states, succ, initial, order)
+    if merge:
+        rewirer = _Rewirer(bitgame, states, succ, initial, merge_budget)
+        rewirer.run(order)
+        log.debug("rewiring: %d nodes removed in %d tries; budget left %d", rewirer.removed,
+                  rewirer.tried, rewirer.budget)
+        if rewirer.removed:
+            states, succ = rewirer.graph()
+            order = [n for n in order if n in states]
+            block = refine(states, succ)
+            states, succ, initial, order = _quotient(block, states, succ, initial, order)
+    goal = {n: strategy.nodes[n].goal for n in states}
+    # number breadth-first from the initial nodes (drops what the merges left unreachable)
+    new: dict[int, int] = {n: k for k, n in enumerate(dict.fromkeys(initial))}
+    queue = deque(new)
+    while queue:
+        for t in succ[queue.popleft()]:
+            if t not in new:
+                new[t] = len(new)
+                queue.append(t)
+    nodes = {new[n]: StrategyNode(new[n], states[n], goal[n],
+                                  tuple(dict.fromkeys(new[t] for t in succ[n])))
+             for n in new}
+    meta = dict(strategy.meta)
+    meta["strategy_states_unminimized"] = len(strategy)
+    return Strategy(strategy.kind, strategy.variables, strategy.n_inputs,
+                    dict(sorted(nodes.items())), tuple(new[n] for n in dict.fromkeys(initial)),
+                    meta)
+
+
+def _quotient(block, states, succ, initial, order):
+    """The quotient by ``block``: each class stands as its first node in ``order``."""
+    rep: dict[int, int] = {}
+    for n in order:
+        rep.setdefault(block[n], n)
+    find = {n: rep[block[n]] for n in order}
+    kept = [n for n in order if find[n] == n]
+    return ({n: states[n] for n in kept},
+            {n: list(dict.fromkeys(find[t] for t in succ[n])) for n in kept},
+            list(dict.fromkeys(find[n] for n in initial)), kept)
+
+
+def minimize_result(bitgame: BitGame, result: Any, **options: Any) -> None:
+    """Minimise ``result.strategy`` in place (a :class:`~mrsynth.solvers.SynthesisResult` or the
+    like); ``result.stats`` gets ``strategy_states_unminimized`` and ``strategy_states_minimized``."""
+    strategy = getattr(result, "strategy", None)
+    if strategy is None or strategy.kind != "strategy":
+        return
+    small = minimize(bitgame, strategy, **options)
+    result.strategy = small
+    result.stats["strategy_states_unminimized"] = len(strategy)
+    result.stats["strategy_states_minimized"] = len(small)
