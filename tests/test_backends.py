@@ -2,17 +2,21 @@
 
 Known answers (the hand-solved games of :mod:`hand_solved`, in both integer encodings), agreement
 of every back end with the explicit reference on random games, and every strategy and
-counterstrategy checked by the independent verifier.
+counterstrategy checked by the independent verifier.  Strategies are minimised (the default of
+``synthesize``) and built with both reply rules (canonical, the default for these games, and
+progress).
 """
 
 from __future__ import annotations
 
 import pytest
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import gamegen
 import hand_solved
 from mrsynth.solvers import SOLVERS, synthesize
+from mrsynth.solvers.extract import REPLY_RULES
 from mrsynth.spec import ast
 from mrsynth.spec.bits import bit_blast
 from mrsynth.verify import verify
@@ -40,6 +44,20 @@ def test_hand_solved(make, encoding, config):
     _check(bitgame, result)
 
 
+@pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
+@pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
+def test_hand_solved_progress_replies(make, config):
+    """The progress reply rule (binary integers; canonical is the default above)."""
+    name, options = config
+    bitgame = bit_blast(make())
+    result = synthesize(bitgame, name, options=options, reply="progress")
+    assert result.realizable is hand_solved.EXPECTED[make]
+    _check(bitgame, result)
+    if result.strategy is not None:
+        assert result.strategy.meta["reply"] == "progress"
+        assert len(result.strategy) <= result.stats["strategy_states_unminimized"]
+
+
 def test_strategy_replays_against_game():
     """Every transition of the explicit solver's strategy is allowed by the game (by evaluation)."""
     bitgame = bit_blast(hand_solved.two_goals_need_memory())
@@ -57,20 +75,20 @@ def test_strategy_replays_against_game():
     assert len(states) > len(set(states)) or len(strategy.nodes) >= 2
 
 
-def _agree(game, encoding="binary"):
+def _agree(game, encoding="binary", reply="canonical"):
     bitgame = bit_blast(game, encoding)
-    reference = synthesize(bitgame, "explicit")
+    reference = synthesize(bitgame, "explicit", reply=reply)
     _check(bitgame, reference)
     for name, options in CONFIGS[1:]:
-        result = synthesize(bitgame, name, options=options)
+        result = synthesize(bitgame, name, options=options, reply=reply)
         assert result.realizable == reference.realizable, (name, options)
         _check(bitgame, result)
 
 
 @settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(gamegen.games())
-def test_random_games_agree(game):
-    _agree(game)
+@given(gamegen.games(), st.sampled_from(REPLY_RULES))
+def test_random_games_agree(game, reply):
+    _agree(game, reply=reply)
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -81,9 +99,9 @@ def test_random_games_agree_onehot(game):
 
 @pytest.mark.slow
 @settings(max_examples=5000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(gamegen.games(max_bools=3))
-def test_random_games_agree_many(game):
-    _agree(game)
+@given(gamegen.games(max_bools=3), st.sampled_from(REPLY_RULES))
+def test_random_games_agree_many(game, reply):
+    _agree(game, reply=reply)
 
 
 PAPER = [("example2.yaml", "one-at-a-time", False), ("example2.yaml", "interleaved", True),
@@ -115,6 +133,23 @@ def test_paper_examples(spec, motion, expected, region_encoding, config):
     assert result.realizable is expected
     if small:
         _check(bitgame, result)
+
+
+@pytest.mark.parametrize("reply", REPLY_RULES)
+@pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
+def test_example2_interleaved_both_replies(config, reply):
+    """Example 2 interleaved under both reply rules, minimised, on every back end."""
+    from pathlib import Path
+
+    from mrsynth.loading import LoadOptions, load_bitgame
+
+    name, options = config
+    path = Path(__file__).resolve().parent.parent / "examples" / "example2.yaml"
+    bitgame = load_bitgame(path, LoadOptions(motion="interleaved"))
+    result = synthesize(bitgame, name, options=options, reply=reply)
+    assert result.realizable
+    assert result.stats["reply"] == reply
+    _check(bitgame, result)
 
 
 def _wide_game(n_noise: int, assumption: bool):

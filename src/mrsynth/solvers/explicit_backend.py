@@ -103,6 +103,10 @@ class ExplicitBackend(Backend):
         self.names = bitgame.state_bits
         self.bit_index = {n: k for k, n in enumerate(self.names)}
         self._guard_cache: dict[ast.Formula, np.ndarray] = {}
+        # by identity, each entry pinning its formula: has-an-InSet flags, and guards asked more
+        # than once on a few transitions (strategy extraction asks the same goals again and again)
+        self._has_inset_by_id: dict[int, tuple[ast.Formula, bool]] = {}
+        self._guard_by_id: dict[int, tuple[ast.Formula, np.ndarray | None]] = {}
         self._stable: tuple[ast.Formula, np.ndarray] | None = None
         self._explore()
 
@@ -248,8 +252,14 @@ class ExplicitBackend(Backend):
                 return v.set[dst] if v.primed else v.set[src]
             return self._bits(self.S[dst] if v.primed else self.S[src], v.name)
 
+        def has_inset(node) -> bool:
+            seen = self._has_inset_by_id.get(id(node))
+            if seen is None:
+                seen = self._has_inset_by_id[id(node)] = (node, _has_inset(node))
+            return seen[1]
+
         def ev(node) -> np.ndarray:
-            if isinstance(node, (ast.And, ast.Or, ast.Not)) and _has_inset(node):
+            if isinstance(node, (ast.And, ast.Or, ast.Not)) and has_inset(node):
                 if isinstance(node, ast.Not):
                     return ~ev(node.arg)
                 op = np.logical_and if isinstance(node, ast.And) else np.logical_or
@@ -259,7 +269,13 @@ class ExplicitBackend(Backend):
             if idx is None or len(self.triple_pair) < 4 * size:
                 full = self._guard(node)
                 return full if idx is None else full[idx]
-            return evaluate_array(node, leaf, size)
+            asked = self._guard_by_id.get(id(node))
+            if asked is None:  # first time: evaluate on these transitions only
+                self._guard_by_id[id(node)] = (node, None)
+                return evaluate_array(node, leaf, size)
+            if asked[1] is None:
+                asked = self._guard_by_id[id(node)] = (node, self._guard(node))
+            return asked[1][idx]
 
         return ev(target)
 

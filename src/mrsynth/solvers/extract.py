@@ -142,6 +142,9 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         for label, wanted in extras:
             for n, extra in enumerate(wanted):
                 new_key = key + ((label, n),)
+                if _target_holds(backend, extra, state, tuple(x_next) + tuple(y_next)):
+                    key = new_key  # the reply at hand meets it already: no solver call
+                    break
                 stronger = strengthened.get(new_key)
                 if stronger is None:  # one formula object per combination: back ends cache
                     stronger = strengthened[new_key] = ast.conj(strengthened.get(key, target),
@@ -310,6 +313,19 @@ def _progress_order(goals: tuple[ast.Formula, ...]) -> list[list[tuple[int, bool
                 rest.append((other, True))
         order.append(free + rest)
     return order
+
+
+def _target_holds(backend: Backend, target: ast.Formula, state: State, nxt: State) -> bool:
+    """Evaluate a target (whose leaves may be :class:`InSet`) on the step ``state -> nxt``."""
+    if isinstance(target, InSet):
+        return backend.contains(target.set, nxt if target.primed else state)
+    if isinstance(target, ast.Not):
+        return not _target_holds(backend, target.arg, state, nxt)
+    if isinstance(target, ast.And):
+        return all(_target_holds(backend, a, state, nxt) for a in target.args)
+    if isinstance(target, ast.Or):
+        return any(_target_holds(backend, a, state, nxt) for a in target.args)
+    return _holds(target, backend.bitgame.state_bits, state, nxt)
 
 
 def _holds(formula: ast.Formula, names: tuple[str, ...], state: State, nxt: State) -> bool:
