@@ -1,0 +1,120 @@
+"""Minimising explicit strategies: never larger, never rejected where the original was accepted."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import gamegen
+import hand_solved
+from mrsynth import minimize as minimize_module
+from mrsynth.minimize import minimize, refine
+from mrsynth.solvers import synthesize
+from mrsynth.solvers.extract import REPLY_RULES
+from mrsynth.spec.bits import bit_blast
+from mrsynth.strategy import Strategy, StrategyNode
+from mrsynth.verify import verify
+
+
+def _doubled(strategy: Strategy) -> Strategy:
+    """The same strategy with every node twice: the copy of node n answers as n does, but leads
+    into the copies; the initial nodes are the originals."""
+    shift = max(strategy.nodes, default=-1) + 1
+    nodes = dict(strategy.nodes)
+    for n, node in strategy.nodes.items():
+        nodes[n + shift] = StrategyNode(n + shift, node.state, node.goal,
+                                        tuple(t + shift for t in node.successors))
+    # the originals go to the copies on their first edge, so both halves are reachable
+    for n, node in strategy.nodes.items():
+        if node.successors:
+            first, *rest = node.successors
+            nodes[n] = replace(node, successors=(first + shift, *rest))
+    return replace(strategy, nodes=nodes)
+
+
+@pytest.mark.parametrize("make", [m for m, ok in hand_solved.EXPECTED.items() if ok],
+                         ids=lambda f: f.__name__)
+def test_duplicated_nodes_are_merged(make):
+    """A strategy with each node doubled shrinks back to at most its size, and verifies."""
+    bitgame = bit_blast(make())
+    strategy = synthesize(bitgame, "explicit", minimize=False).strategy
+    doubled = _doubled(strategy)
+    assert verify(bitgame, doubled).ok
+    small = minimize(bitgame, doubled, merge=False)
+    assert len(small) <= len(strategy)
+    assert verify(bitgame, small).ok
+    assert small.meta["strategy_states_unminimized"] == len(doubled)
+
+
+def test_refinement_keeps_memory_apart():
+    """Two nodes of one state that answer differently stay two classes."""
+    states = {0: (0,), 1: (1,), 2: (0,), 3: (1,)}
+    succ = {0: [1], 1: [2], 2: [3], 3: [3]}
+    block = refine(states, succ)
+    assert block[0] != block[2]   # 0 -> 1 -> 2 -> ... differs from 2 -> 3 -> 3 -> ...
+    assert len(set(block.values())) == 4
+    succ[3] = [2]
+    block = refine(states, succ)   # now 0 -> 1 -> 2 -> 3 -> 2 ...: 0 ~ 2 and 1 ~ 3
+    assert block[0] == block[2] and block[1] == block[3]
+
+
+def test_memory_is_needed_and_kept():
+    """[]<>y and []<>!y: merging the nodes of one state blindly would break liveness (the
+    check can fail), and minimisation keeps what the goals need."""
+    bitgame = bit_blast(hand_solved.two_goals_need_memory())
+    strategy = synthesize(bitgame, "explicit", minimize=False).strategy
+    small = minimize(bitgame, strategy)
+    assert verify(bitgame, small).ok
+    assert len(small) <= len(strategy)
+
+
+def test_liveness_check_is_what_keeps_merges_sound(monkeypatch):
+    """With the liveness check switched off, rewiring produces strategies the verifier rejects
+    (on the Example-like game below); with it on, never."""
+    bitgame = bit_blast(hand_solved.two_goals_need_memory())
+    strategy = synthesize(bitgame, "explicit", minimize=False).strategy
+    monkeypatch.setattr(minimize_module._Rewirer, "_live_through", lambda self, u, b: True)
+    broken = minimize(bitgame, strategy)
+    assert not verify(bitgame, broken).ok
+
+
+def test_counterstrategy_unchanged():
+    bitgame = bit_blast(hand_solved.environment_reads_outputs())
+    result = synthesize(bitgame, "explicit")
+    counter = result.counterstrategy
+    assert minimize(bitgame, counter) is counter
+
+
+def test_bounded_controller_minimised():
+    """Bounded synthesis' controllers are minimised too and still verify."""
+    from mrsynth.bounded import bounded_synthesize
+    from mrsynth.minimize import minimize_result
+
+    bitgame = bit_blast(hand_solved.two_goals_need_memory())
+    result = bounded_synthesize(bitgame, solver="explicit")
+    before = len(result.strategy)
+    minimize_result(bitgame, result)
+    assert verify(bitgame, result.strategy).ok
+    assert len(result.strategy) <= before == result.stats["strategy_states_unminimized"]
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(gamegen.games(), st.sampled_from(REPLY_RULES), st.booleans())
+def test_minimisation_keeps_acceptance_and_never_grows(game, reply, doubled):
+    """Property: a strategy the verifier accepts stays accepted after minimisation, with at most
+    as many nodes (also from a strategy with every node doubled)."""
+    bitgame = bit_blast(game)
+    result = synthesize(bitgame, "explicit", reply=reply, counterstrategy=False, minimize=False)
+    if not result.realizable:
+        return
+    strategy = _doubled(result.strategy) if doubled else result.strategy
+    assert verify(bitgame, strategy).ok
+    for merge in (False, True):
+        small = minimize(bitgame, strategy, merge=merge)
+        assert len(small) <= len(strategy)
+        report = verify(bitgame, small)
+        assert report.ok, "\n".join(report.problems)
+    assert len(minimize(bitgame, strategy)) <= len(minimize(bitgame, strategy, merge=False))
