@@ -17,11 +17,15 @@ The first of these classes that has a reply is the class used; which reply of it
     prefers outputs at 0): every part of the system not needed for goal ``j`` keeps still.
 ``progress``
     among the replies of the class, one that also advances the other system goals: the other goals
-    are visited in the order they will be pursued (``j + 1, j + 2, ...``), first those whose
-    variables are disjoint from the goals already taken (in a robot game: one goal per robot),
-    then the rest; for each, the first of *its own* classes (1-3 above, at its own rank and env
-    goal; for the rest only 1-2, strict progress) that is still compatible with everything taken
-    so far is conjoined to the target.  The stronger target is asked first and the plain class
+    are visited in the order they will be pursued (``j + 1, j + 2, ...``): when the reply meets
+    goal ``j`` (class 1), first the goal pursued next; then the goals whose variables are
+    disjoint from the goals already taken (in a robot game: the next goal of each other robot);
+    then those sharing variables with goal ``j`` (the same robot's later goals); then, for each
+    output variable, that it keeps its value (inertia: a robot at rest stays at rest, a motion
+    under way is not called off, so that what no goal asks for does not change); then the rest.
+    For each goal, the first of *its own* classes (1-3 above, at its own rank and env goal; for
+    goals sharing variables with those taken only 1-2, strict progress) that is still compatible
+    with everything taken so far is conjoined to the target.  The stronger target is asked first and the plain class
     target is the fallback, so the construction's guarantee is untouched: the class, the rank of
     goal ``j`` and the memory are those of the canonical rule; only the choice inside the class
     differs.  It uses :meth:`~mrsynth.solvers.base.Backend.sys_reply` alone, so it works on every
@@ -130,6 +134,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         return k, (None if k is None else _first_index(backend, ranks.x[k], state))
 
     helpers = _progress_order(sys_goals) if reply == "progress" else None
+    inertia = _inertia_targets(backend) if reply == "progress" else []
     strengthened: dict[tuple, ast.Formula] = {}
 
     def progress_reply(state: State, x_next: tuple[int, ...], target: ast.Formula,
@@ -139,16 +144,16 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         if y_next is None:
             return None
         key: tuple = (id(target),)
+        strengthened.setdefault(key, target)
         for label, wanted in extras:
             for n, extra in enumerate(wanted):
                 new_key = key + ((label, n),)
+                stronger = strengthened.get(new_key)
+                if stronger is None:  # one formula object per combination: back ends cache
+                    stronger = strengthened[new_key] = ast.conj(strengthened[key], extra)
                 if _target_holds(backend, extra, state, tuple(x_next) + tuple(y_next)):
                     key = new_key  # the reply at hand meets it already: no solver call
                     break
-                stronger = strengthened.get(new_key)
-                if stronger is None:  # one formula object per combination: back ends cache
-                    stronger = strengthened[new_key] = ast.conj(strengthened.get(key, target),
-                                                                extra)
                 y = backend.sys_reply(state, x_next, stronger)
                 if y is not None:
                     y_next, key = y, new_key
@@ -166,22 +171,32 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
             options = replies_wanted(j, None, None)
         else:
             options = replies_wanted(j, k, i)
-        extras: list[tuple[tuple, list[ast.Formula]]] = []
-        if helpers is not None and k is not None:
-            for other, strict in helpers[j]:
-                k2, i2 = rank_of(other, state)
+        ranks_here: dict[int, tuple[int | None, int | None]] = {j: (k, i)}
+
+        def extras_for(pursued: int, *, with_own: bool) -> list[tuple[tuple, list[ast.Formula]]]:
+            """The extras when ``pursued`` is the goal pursued next (with its own classes first
+            when the reply meets goal ``j`` and so hands over to it)."""
+            groups: dict[str, list] = {"own": [], "free": [], "same": [], "rest": []}
+            for other, group in ([(pursued, "own")] if with_own else []) + helpers[pursued]:
+                if other not in ranks_here:
+                    ranks_here[other] = rank_of(other, state)
+                k2, i2 = ranks_here[other]
                 if k2 is None:
                     continue
                 wanted = [t for t, _ in replies_wanted(other, k2, i2)]
-                if strict and k2 > 0:
-                    wanted = wanted[:2]
-                elif strict:
-                    wanted = wanted[:1]
-                extras.append(((other, k2, i2, strict), wanted))
+                if group in ("same", "rest"):
+                    wanted = wanted[:2 if k2 > 0 else 1]  # strict progress only
+                groups[group].append(((other, k2, i2, group), wanted))
+            return (groups["own"] + groups["free"] + groups["same"] + inertia
+                    + groups["rest"])
+
+        use_extras = helpers is not None and k is not None
         out: list[int] = []
         for x_next in backend.env_moves(state):
             for target, j_next in options:
-                if extras:
+                if use_extras:
+                    extras = extras_for(j_next, with_own=j_next != j or len(sys_goals) == 1
+                                        and target is options[0][0])
                     y_next = progress_reply(state, x_next, target, extras)
                 else:
                     y_next = backend.sys_reply(state, x_next, target)
@@ -291,27 +306,42 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
                     tuple(dict.fromkeys(initial)), meta)
 
 
-def _progress_order(goals: tuple[ast.Formula, ...]) -> list[list[tuple[int, bool]]]:
-    """Per pursued goal ``j``: the other goals to advance, as ``(goal, strict)`` in order.
+def _inertia_targets(backend: Backend) -> list[tuple[tuple, list[ast.Formula]]]:
+    """Per output variable of the source game: "it keeps its value", as a progress extra."""
+    out = []
+    outputs = {v.name for v in backend.bitgame.source.outputs}
+    for layout in backend.bitgame.layouts:
+        if layout.variable.name in outputs:
+            same = ast.conj(*(ast.Iff(ast.Var(b, True), ast.Var(b, False)) for b in layout.bits))
+            out.append((("inertia", layout.variable.name), [same]))
+    return out
 
-    Visited in the order they will be pursued (``j + 1, j + 2, ...``); a goal whose variables are
-    disjoint from those of the goals taken so far (``j`` first) is taken with all its classes
-    (``strict=False``), the others afterwards with strict progress only (``strict=True``).
+
+def _progress_order(goals: tuple[ast.Formula, ...]) -> list[list[tuple[int, str]]]:
+    """Per pursued goal ``j``: the other goals to advance, as ``(goal, group)`` in order.
+
+    Visited in the order they will be pursued (``j + 1, j + 2, ...``).  Group ``"free"``: the
+    goal's variables are disjoint from those of ``j`` and of the free goals before it (in a robot
+    game: the next goal of each other robot), taken with all its classes; ``"same"``: it shares
+    variables with ``j`` (the same robot's later goals), strict progress only; ``"rest"``: the
+    others, strict progress only, after inertia.
     """
     names = [{name for name, _ in ast.variables(g)} for g in goals]
     n = len(goals)
     order = []
     for j in range(n):
         claimed = set(names[j])
-        free, rest = [], []
+        free, same, rest = [], [], []
         for step in range(1, n):
             other = (j + step) % n
             if names[other] and not (names[other] & claimed):
                 claimed |= names[other]
-                free.append((other, False))
+                free.append((other, "free"))
+            elif names[other] & names[j]:
+                same.append((other, "same"))
             else:
-                rest.append((other, True))
-        order.append(free + rest)
+                rest.append((other, "rest"))
+        order.append(free + same + rest)
     return order
 
 
