@@ -40,18 +40,22 @@ def test_one_at_a_time_default_is_canonical(capsys):
 
 
 def test_json_sizes_before_and_after(capsys):
-    code, record, _ = synth_json(capsys)
+    """Example 2 with canonical replies: 18 nodes as extracted, fewer minimised."""
+    code, record, _ = synth_json(capsys, "--reply", "canonical")
     assert code == 10 and record["verified"] is True
     assert record["strategy_states"] <= record["strategy_states_unminimized"]
-    code, plain, _ = synth_json(capsys, "--no-minimize")
+    code, plain, _ = synth_json(capsys, "--reply", "canonical", "--no-minimize")
     assert code == 10 and plain["verified"] is True
     assert plain["strategy_states"] == plain["strategy_states_unminimized"]
     assert plain["strategy_states_unminimized"] == record["strategy_states_unminimized"]
     assert record["strategy_states"] < plain["strategy_states"]
+    code, small, _ = synth_json(capsys, "--reply", "canonical", "--minimize", "smallest")
+    assert code == 10 and small["verified"] is True
+    assert small["strategy_states"] <= record["strategy_states"]
 
 
 def test_text_output_names_both_sizes(capsys):
-    code = main(["synth", EX2, "--solver", "explicit"])
+    code = main(["synth", EX2, "--solver", "explicit", "--reply", "canonical"])
     out = capsys.readouterr().out
     assert code == 10
     assert "before minimisation" in out and "verified" in out

@@ -81,6 +81,43 @@ def test_liveness_check_is_what_keeps_merges_sound(monkeypatch):
     assert not verify(bitgame, broken).ok
 
 
+def test_keep_progress_never_raises_a_rank():
+    """keep-progress: every edge of the minimised strategy enters a node whose ranks are those
+    of a node the extracted strategy entered from a node of the same state and memory, or lower."""
+    from mrsynth.solvers import get_backend
+    from mrsynth.solvers.extract import RANKS, extract_strategy
+    from mrsynth.solvers.fixpoint import winning_region
+
+    bitgame = bit_blast(hand_solved.two_assumptions_one_useful())
+    backend = get_backend("explicit")(bitgame)
+    strategy = extract_strategy(backend, winning_region(backend))
+    ranks = strategy.meta[RANKS]
+    best: dict = {}
+    for n, node in strategy.nodes.items():
+        for t in node.successors:
+            key = (node.state, node.goal, strategy.nodes[t].state[: strategy.n_inputs])
+            best.setdefault(key, []).append(tuple(ranks[t]))
+    small = minimize(bitgame, strategy)
+    assert RANKS not in small.meta
+    assert verify(bitgame, small).ok
+    rank_of = {(node.state, node.goal): tuple(ranks[n]) for n, node in strategy.nodes.items()}
+    for node in small.nodes.values():
+        for t in node.successors:
+            target = small.nodes[t]
+            key = (node.state, node.goal, target.state[: small.n_inputs])
+            mine = rank_of[(target.state, target.goal)]
+            assert any(all(x <= y for x, y in zip(mine, old)) for old in best[key])
+
+
+def test_unknown_mode_is_an_error():
+    from mrsynth.errors import MrsynthError
+
+    bitgame = bit_blast(hand_solved.two_goals_need_memory())
+    strategy = synthesize(bitgame, "explicit", minimize=False).strategy
+    with pytest.raises(MrsynthError):
+        minimize(bitgame, strategy, mode="tiny")
+
+
 def test_counterstrategy_unchanged():
     bitgame = bit_blast(hand_solved.environment_reads_outputs())
     result = synthesize(bitgame, "explicit")
@@ -112,9 +149,11 @@ def test_minimisation_keeps_acceptance_and_never_grows(game, reply, doubled):
         return
     strategy = _doubled(result.strategy) if doubled else result.strategy
     assert verify(bitgame, strategy).ok
-    for merge in (False, True):
-        small = minimize(bitgame, strategy, merge=merge)
+    sizes = {}
+    for merge, mode in ((False, "smallest"), (True, "keep-progress"), (True, "smallest")):
+        small = minimize(bitgame, strategy, merge=merge, mode=mode)
+        sizes[merge, mode] = len(small)
         assert len(small) <= len(strategy)
         report = verify(bitgame, small)
         assert report.ok, "\n".join(report.problems)
-    assert len(minimize(bitgame, strategy)) <= len(minimize(bitgame, strategy, merge=False))
+    assert sizes[True, "smallest"] <= sizes[True, "keep-progress"] <= sizes[False, "smallest"]

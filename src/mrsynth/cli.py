@@ -122,6 +122,10 @@ bounded synthesis (--bounded):
                    help="reply rule of the strategy: the first reply of the preferred class "
                         "(canonical) or one that also advances the other goals (progress); "
                         "default progress for the interleaved encoding, canonical otherwise")
+    p.add_argument("--minimize", choices=("keep-progress", "smallest"), default="keep-progress",
+                   help="how to minimise the strategy: never less progress toward any goal per "
+                        "step than the extracted one (keep-progress, default) or as small as the "
+                        "checks allow (smallest; its robots may take longer)")
     p.add_argument("--no-minimize", action="store_true",
                    help="keep the strategy as extracted (default: minimised, see "
                         "mrsynth.minimize)")
@@ -178,10 +182,10 @@ def _run_synth(args: argparse.Namespace) -> int:
         if not args.no_minimize:
             from .minimize import minimize_result
 
-            minimize_result(bitgame, result)
+            minimize_result(bitgame, result, mode=args.minimize)
     else:
         result = synthesize(bitgame, args.solver, options=options, reply=args.reply,
-                            minimize=not args.no_minimize)
+                            minimize=False if args.no_minimize else args.minimize)
     controller = result.strategy if result.realizable else result.counterstrategy
     verified = None
     if controller is not None:

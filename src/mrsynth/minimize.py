@@ -22,7 +22,11 @@ with.  Two steps make the machine smaller without changing what the verifier
    otherwise its edges are put back.  Initial coverage and the one-successor-per-move rule hold
    throughout (every node keeps its state and its moves), ``rho_e`` holds on a new edge as on the
    old one (same source, same inputs), and ``rho_s`` is checked.  The merged machine's plays are
-   new plays, not those of the original; the liveness check is what makes them winning.
+   new plays, not those of the original; the liveness check is what makes them winning.  By
+   default (``keep-progress``) an edge only goes to a node with the same memory and, for every
+   goal, a rank at most as high as the old target's (the ranks come with the extracted
+   strategy): the rewired controller is at every step as far along toward each goal as the one
+   extracted, so it is as quick to meet them; ``smallest`` drops that restriction.
 
 Goals and ``rho_s`` are read on edges with the reference semantics
 :func:`mrsynth.spec.ast.evaluate`; every edge is counted in the liveness check, so it is
@@ -43,12 +47,20 @@ import logging
 from collections import deque
 from typing import Any
 
+from .errors import MrsynthError
 from .spec import ast
 from .spec.bits import BitGame
 from .strategy import Strategy, StrategyNode
 
 log = logging.getLogger(__name__)
 
+#: what minimisation may give up: ``keep-progress`` (default) rewires an edge only to a node
+#: with the same memory and ranks at most as high for every goal; ``smallest`` to any node
+#: the checks allow
+MODES = ("keep-progress", "smallest")
+
+#: ``Strategy.meta`` key of the nodes' ranks (as :data:`mrsynth.solvers.extract.RANKS`)
+RANKS = "ranks"
 #: edges the second step may visit before it stops trying (the result stays valid); Example 1
 #: interleaved needs about 120 million
 DEFAULT_MERGE_BUDGET = 200_000_000
@@ -116,8 +128,10 @@ class _Rewirer:
     """
 
     def __init__(self, bitgame: BitGame, states: dict[int, tuple[int, ...]],
-                 succ: dict[int, list[int]], initial: list[int], budget: int) -> None:
+                 succ: dict[int, list[int]], initial: list[int], budget: int,
+                 progress: dict[int, tuple] | None = None) -> None:
         self.states = states
+        self.progress = progress
         self.n_in = len(bitgame.input_bits)
         self.goals = _EdgeGoals(bitgame)
         self.rho_s = bitgame.game.rho_s
@@ -247,6 +261,10 @@ class _Rewirer:
         """The nodes an edge into ``a`` may go to instead: ``a``'s state first, in id order."""
         same = self.states[a]
         pool = [b for b in self.by_input[same[: self.n_in]] if b != a]
+        if self.progress is not None:
+            goal, ranks = self.progress[a]
+            pool = [b for b in pool if self.progress[b][0] == goal
+                    and all(x <= y for x, y in zip(self.progress[b][1], ranks))]
         return [b for b in pool if self.states[b] == same] + \
             [b for b in pool if self.states[b] != same]
 
@@ -290,7 +308,7 @@ class _Rewirer:
 
 
 def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
-             merge_budget: int = DEFAULT_MERGE_BUDGET) -> Strategy:
+             merge_budget: int = DEFAULT_MERGE_BUDGET, mode: str = "keep-progress") -> Strategy:
     """A strategy the verifier accepts whenever it accepts ``strategy``, with at most as many
     nodes.
 
@@ -305,6 +323,19 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
         (step 2 of the module docstring); otherwise only the partition refinement.
     merge_budget
         Edges step 2 may visit in all; when spent it stops (the result stays valid).
+    mode
+        One of :data:`MODES`.  ``keep-progress``: when the strategy carries its nodes' ranks
+        (``meta['ranks']``, from :func:`mrsynth.solvers.extract.extract_strategy`), step 2 sends
+        an edge only to a node with the same memory (goal pursued next) whose rank is at most as
+        high for every goal, so that the rewired strategy is as far along toward each goal at
+        every step as the one extracted (without ranks, as bounded synthesis' controllers, there
+        is no such restriction).  ``smallest``: to any node the checks allow; the controller is
+        smaller, and its robots may take longer to meet their goals.
+
+    Raises
+    ------
+    MrsynthError
+        For an unknown ``mode``.
 
     Returns
     -------
@@ -313,6 +344,8 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
         memory value of one of the nodes it stands for; ``meta`` is copied, with
         ``strategy_states_unminimized`` added.
     """
+    if mode not in MODES:
+        raise MrsynthError(f"unknown minimisation mode {mode!r}: use one of {', '.join(MODES)}")
     if strategy.kind != "strategy":
         return strategy
     order = reachable(strategy)
@@ -322,7 +355,12 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
     block = refine(states, succ)
     states, succ, initial, order = _quotient(block, states, succ, initial, order)
     if merge:
-        rewirer = _Rewirer(bitgame, states, succ, initial, merge_budget)
+        ranks = strategy.meta.get(RANKS) if mode == "keep-progress" else None
+        progress = None
+        if ranks:
+            progress = {n: (strategy.nodes[n].goal,
+                            tuple(ranks[n] if n in ranks else ranks[str(n)])) for n in states}
+        rewirer = _Rewirer(bitgame, states, succ, initial, merge_budget, progress)
         rewirer.run(order)
         log.debug("rewiring: %d nodes removed in %d tries; budget left %d", rewirer.removed,
                   rewirer.tried, rewirer.budget)
@@ -343,7 +381,7 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
     nodes = {new[n]: StrategyNode(new[n], states[n], goal[n],
                                   tuple(dict.fromkeys(new[t] for t in succ[n])))
              for n in new}
-    meta = dict(strategy.meta)
+    meta = {k: v for k, v in strategy.meta.items() if k != RANKS}  # ids have changed
     meta["strategy_states_unminimized"] = len(strategy)
     return Strategy(strategy.kind, strategy.variables, strategy.n_inputs,
                     dict(sorted(nodes.items())), tuple(new[n] for n in dict.fromkeys(initial)),

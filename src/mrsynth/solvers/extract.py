@@ -76,6 +76,10 @@ def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
 
 #: the reply rules of :func:`extract_strategy`
 REPLY_RULES = ("canonical", "progress")
+#: ``Strategy.meta`` key of each node's ranks: node id -> the rank of its state for every system
+#: goal (:data:`_UNRANKED` outside the care set); read by :mod:`mrsynth.minimize`
+RANKS = "ranks"
+_UNRANKED = 1 << 30
 
 
 def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000,
@@ -136,6 +140,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
     helpers = _progress_order(sys_goals) if reply == "progress" else None
     inertia = _inertia_targets(backend) if reply == "progress" else []
     strengthened: dict[tuple, ast.Formula] = {}
+    rank_vectors: dict[int, list[int]] = {}
 
     def progress_reply(state: State, x_next: tuple[int, ...], target: ast.Formula,
                        extras: list[tuple[tuple, list[ast.Formula]]]) -> tuple[int, ...] | None:
@@ -172,6 +177,11 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         else:
             options = replies_wanted(j, k, i)
         ranks_here: dict[int, tuple[int | None, int | None]] = {j: (k, i)}
+        for other in range(n_goals):
+            if other not in ranks_here:
+                ranks_here[other] = rank_of(other, state)
+        rank_vectors[me] = [_UNRANKED if ranks_here[g][0] is None else ranks_here[g][0]
+                            for g in range(n_goals)]
 
         def extras_for(pursued: int, *, with_own: bool) -> list[tuple[tuple, list[ast.Formula]]]:
             """The extras when ``pursued`` is the goal pursued next (with its own classes first
@@ -210,7 +220,8 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         nid: StrategyNode(nid, state, j, tuple(dict.fromkeys(succ[nid])))
         for (state, j), nid in ids.items()
     }
-    return Strategy("strategy", backend.bitgame.state_bits, backend.n_inputs, nodes, initial)
+    return Strategy("strategy", backend.bitgame.state_bits, backend.n_inputs, nodes, initial,
+                    {RANKS: rank_vectors})
 
 
 def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,

@@ -11,7 +11,7 @@ from ..spec.bits import BitGame
 from ..spec.game import InitSemantics
 from ..minimize import minimize_result
 from ..strategy import Strategy
-from .extract import extract_counterstrategy, extract_strategy
+from .extract import RANKS, extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
 from .registry import DEFAULT_SOLVER, get_backend
 
@@ -48,7 +48,7 @@ def default_reply(bitgame: BitGame) -> str:
 
 def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
                counterstrategy: bool = True, options: dict[str, Any] | None = None,
-               reply: str | None = None, minimize: bool = True) -> SynthesisResult:
+               reply: str | None = None, minimize: bool | str = True) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
 
     Parameters
@@ -65,8 +65,9 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         The strategy's reply rule (:data:`mrsynth.solvers.extract.REPLY_RULES`); default
         :func:`default_reply`.
     minimize
-        Minimise the strategy (:func:`mrsynth.minimize.minimize_result`); the size before is
-        kept in ``stats['strategy_states_unminimized']``.
+        Minimise the strategy (:func:`mrsynth.minimize.minimize_result`): ``True`` or a mode of
+        :data:`mrsynth.minimize.MODES` (``True`` is ``keep-progress``), ``False`` to keep it as
+        extracted; the size before is kept in ``stats['strategy_states_unminimized']``.
     """
     start = time.perf_counter()
     backend = get_backend(solver)(bitgame, **(options or {}))
@@ -85,7 +86,9 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         result.counterstrategy = extract_counterstrategy(backend, fp, efp)
     result.stats.update(backend.stats())
     if minimize:
-        minimize_result(bitgame, result)
+        minimize_result(bitgame, result, **({} if minimize is True else {"mode": minimize}))
+    elif result.strategy is not None:
+        result.strategy.meta.pop(RANKS, None)
     result.seconds = time.perf_counter() - start
     for s in (result.strategy, result.counterstrategy):
         if s is not None:
