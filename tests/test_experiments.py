@@ -153,3 +153,14 @@ def test_scaling_rerender_from_csv(tmp_path):
     assert before.split("## Cost")[0] in after and after.count("## Every run") == 1
     assert mod.main(["--rerender", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "scaling.md").read_text().count("re-rendered") == 1
+
+
+@pytest.mark.slow
+def test_controller_sizes_smallest(tmp_path):
+    mod = _script("controller_sizes")
+    assert mod.main(["--solvers", "explicit", "--replies", "canonical", "--modes", "smallest",
+                     "--out", str(tmp_path)]) == 0
+    rows = _csv(tmp_path / "controller_sizes.csv")
+    assert {r["minimize"] for r in rows} == {"none", "smallest"}
+    assert all(r["verified"] == "True" for r in rows)
+    assert int(rows[1]["nodes"]) <= int(rows[0]["nodes"])
