@@ -462,6 +462,8 @@ def controllers_of(bitgame, solver: str, replies: Sequence[str], *, minimized: b
         fp = winning_region(backend)
     except MrsynthError as err:
         return {reply: f"{type(err).__name__}: {err}" for reply in replies}
+    except MemoryError:
+        return {reply: "out of memory" for reply in replies}
     if not is_realizable(backend, fp):
         return {reply: "unrealizable" for reply in replies}
     fixpoint_seconds = time.perf_counter() - start
@@ -472,6 +474,9 @@ def controllers_of(bitgame, solver: str, replies: Sequence[str], *, minimized: b
             extracted = extract_strategy(backend, fp, reply=reply)
         except MrsynthError as err:
             out[reply] = f"{type(err).__name__}: {err}"
+            continue
+        except MemoryError:
+            out[reply] = "out of memory"
             continue
         t1 = time.perf_counter()
         small = minimize(bitgame, extracted) if minimized else extracted

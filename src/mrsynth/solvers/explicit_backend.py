@@ -274,7 +274,10 @@ class ExplicitBackend(Backend):
                 self._guard_by_id[id(node)] = (node, None)
                 return evaluate_array(node, leaf, size)
             if asked[1] is None:
-                asked = self._guard_by_id[id(node)] = (node, self._guard(node))
+                if node not in self._guard_cache and (len(self._guard_cache) + 1) * len(
+                        self.triple_pair) > _GUARD_CACHE_BYTES:
+                    return evaluate_array(node, leaf, size)
+                asked = self._guard_by_id[id(node)] = (node, self._guard(node))  # shared by equals
             return asked[1][idx]
 
         return ev(target)
@@ -430,6 +433,10 @@ def _groups(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return keys, keys
     starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
     return keys[starts], starts
+
+
+#: the most bytes of whole-game guard arrays kept for transition evaluation
+_GUARD_CACHE_BYTES = 1 << 28
 
 
 def _has_inset(node) -> bool:

@@ -115,6 +115,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         return ids[key]
 
     option_lists: dict[tuple[int, int | None, int | None], list[tuple[ast.Formula, int]]] = {}
+    not_env_goals = [ast.neg(g) for g in env_goals]  # one object each: back ends cache by it
 
     def replies_wanted(j: int, k: int | None, i: int | None) -> list[tuple[ast.Formula, int]]:
         """The targets of a state of goal ``j``, rank ``k``, env goal ``i``, most preferred first
@@ -128,7 +129,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
                 options = [(ast.conj(sys_goals[j], InSet(fp.z)), (j + 1) % n_goals)]
                 if k > 0:
                     options.append((InSet(ranks.y[k - 1]), j))
-                options.append((ast.conj(ast.neg(env_goals[i]), InSet(ranks.x[k][i])), j))
+                options.append((ast.conj(not_env_goals[i], InSet(ranks.x[k][i])), j))
             option_lists[key] = options
         return option_lists[key]
 
