@@ -37,7 +37,7 @@ def test_interleaving_speedup_smallest(tmp_path, capsys):
     assert "| patrol, 2 robots on 2x3, alarms | interleaved | progress | 2/2 |" in text
     assert "ratio of" in text and "## Targets, as measured" in text
     assert (tmp_path / "interleaving_speedup.png").stat().st_size > 10_000
-    assert "one-at-a-time / interleaved" in capsys.readouterr().out
+    assert "a ratio of" in capsys.readouterr().out
 
 
 @pytest.mark.slow
