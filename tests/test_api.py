@@ -54,7 +54,7 @@ def test_readme_example_runs_verbatim(tmp_path, monkeypatch, capsys):
     exec(compile(readme_example(), "README.md", "exec"), {"__name__": "__readme__"})
     out = capsys.readouterr().out.splitlines()
     assert out[0] == "UNREALIZABLE counterstrategy True"
-    assert out[1].startswith("REALIZABLE 18 nodes;")
+    assert out[1].startswith("REALIZABLE 14 nodes;")
     assert out[-1] == "True"
     assert (tmp_path / "example2.json").exists()
 

@@ -214,7 +214,8 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
                solver_options: dict[str, Any] | None = None, motion: str | None = None,
                region_encoding: str | None = None, fairness: str | None = None,
                at_most_one_completion: bool | None = None,
-               robotics_semantics: bool | None = None) -> Result:
+               robotics_semantics: bool | None = None, reply: str | None = None,
+               minimize: bool | str = True) -> Result:
     """Decide realizability; build and check the strategy or counterstrategy.
 
     Parameters
@@ -241,6 +242,12 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
         Keyword options of the back end (such as z3's ``cpre_method``).
     motion, region_encoding, fairness, at_most_one_completion, robotics_semantics
         As for :func:`load`, when ``game_or_path`` is a path.
+    reply
+        The strategy's reply rule, ``canonical`` (default) or ``progress``
+        (:func:`mrsynth.solvers.synthesize`); not with ``bounded``.
+    minimize
+        Minimise the controller (:mod:`mrsynth.minimize`): ``True`` (``keep-progress``), a mode,
+        or ``False``.
 
     Returns
     -------
@@ -271,14 +278,21 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
             raise MrsynthError("back-end options do not apply to bounded synthesis")
         from .bounded import bounded_synthesize
 
+        if reply is not None:
+            raise MrsynthError("the reply rule (--reply) does not apply to bounded synthesis")
         solved = bounded_synthesize(game, solver=solver, max_states=max_states, timeout=timeout)
+        if minimize:
+            from .minimize import minimize_result
+
+            minimize_result(game, solved, **({} if minimize is True else {"mode": minimize}))
     else:
         if max_states is not None:
             raise MrsynthError("max_states applies to bounded synthesis only")
         from .solvers import synthesize as solve
 
         solved = solve(game, solver, strategy=strategy, counterstrategy=strategy,
-                       options=solver_options, monitor=monitor)
+                       options=solver_options, monitor=monitor, reply=reply,
+                       minimize=minimize)
     timings["solve"] = solved.seconds
     controller = solved.strategy if solved.realizable else solved.counterstrategy
     result = Result(realizable=solved.realizable, solver=solved.solver, game=game,

@@ -136,9 +136,21 @@ bounded synthesis (--bounded):
                    help="stop after this many seconds (exit 124); with --bounded: stop only the "
                         "search for the smallest controller (the answer is computed regardless; "
                         "see below)")
+    p.add_argument("--reply", choices=("canonical", "progress"), default=None,
+                   help="reply rule of the strategy: the first reply of the preferred class "
+                        "(canonical, default) or one that also advances the other goals "
+                        "(progress: robots move together more often; slower to extract)")
+    p.add_argument("--minimize", choices=("keep-progress", "smallest"), default="keep-progress",
+                   help="how to minimise the strategy: never less progress toward any goal per "
+                        "step than the extracted one (keep-progress, default) or as small as the "
+                        "checks allow (smallest; its robots may take longer)")
+    p.add_argument("--no-minimize", action="store_true",
+                   help="keep the strategy as extracted (default: minimised, see "
+                        "mrsynth.minimize)")
     p.add_argument("--json", action="store_true",
                    help="print exactly one JSON object (realizable, encoding, solver, "
-                        "solver_reason, seconds, game, strategy_states, stats, verified)")
+                        "solver_reason, seconds, game, strategy_states, "
+                        "strategy_states_unminimized, stats, verified)")
     p.add_argument("-o", "--output", metavar="FILE",
                    help="write the strategy or counterstrategy as slugs-style JSON")
     p.add_argument("--no-verify", action="store_true",
@@ -183,6 +195,8 @@ def _run_synth(args: argparse.Namespace) -> int:
             result = synthesize(args.spec, args.solver, check=not args.no_verify,
                                 bounded=args.bounded, max_states=args.max_states,
                                 timeout=args.timeout, on_progress=status, solver_options=options,
+                                reply=args.reply,
+                                minimize=False if args.no_minimize else args.minimize,
                                 **given_options(args))
         except SynthesisTimeout as err:
             status.close()
@@ -215,6 +229,8 @@ def _run_synth(args: argparse.Namespace) -> int:
     }
     if controller is not None:
         record["strategy_states"] = len(controller)
+        record["strategy_states_unminimized"] = result.stats.get("strategy_states_unminimized",
+                                                                 len(controller))
         record["strategy_kind"] = controller.kind
     if args.bounded:
         record["memory_states"] = result.stats.get("memory_states")
@@ -231,7 +247,10 @@ def _run_synth(args: argparse.Namespace) -> int:
               + (f" (auto: {chosen['reason']})" if chosen else ""))
         if controller is not None:
             check = {True: "verified", False: "VERIFICATION FAILED", None: "not verified"}[verified]
-            print(f"{controller.kind}: {len(controller)} states, {check}")
+            before = record["strategy_states_unminimized"]
+            size = f"{len(controller)} states" + (f" ({before} before minimisation)"
+                                                  if before != len(controller) else "")
+            print(f"{controller.kind}: {size}, {check}")
         if args.bounded and result.realizable:
             if result.stats.get("memory_states") is not None and controller is not None:
                 print(f"smallest controller: {result.stats['memory_states']} memory states "

@@ -121,6 +121,10 @@ class ExplicitBackend(Backend):
         self.names = bitgame.state_bits
         self.bit_index = {n: k for k, n in enumerate(self.names)}
         self._guard_cache: dict[ast.Formula, np.ndarray] = {}
+        # by identity, each entry pinning its formula: has-an-InSet flags, and guards asked more
+        # than once on a few transitions (strategy extraction asks the same goals again and again)
+        self._has_inset_by_id: dict[int, tuple[ast.Formula, bool]] = {}
+        self._guard_by_id: dict[int, tuple[ast.Formula, np.ndarray | None]] = {}
         self._stable: tuple[ast.Formula, np.ndarray] | None = None
         self._explore()
 
@@ -278,8 +282,14 @@ class ExplicitBackend(Backend):
                 return v.set[dst] if v.primed else v.set[src]
             return self._bits(self.S[dst] if v.primed else self.S[src], v.name)
 
+        def has_inset(node) -> bool:
+            seen = self._has_inset_by_id.get(id(node))
+            if seen is None:
+                seen = self._has_inset_by_id[id(node)] = (node, _has_inset(node))
+            return seen[1]
+
         def ev(node) -> np.ndarray:
-            if isinstance(node, (ast.And, ast.Or, ast.Not)) and _has_inset(node):
+            if isinstance(node, (ast.And, ast.Or, ast.Not)) and has_inset(node):
                 if isinstance(node, ast.Not):
                     return ~ev(node.arg)
                 op = np.logical_and if isinstance(node, ast.And) else np.logical_or
@@ -289,7 +299,16 @@ class ExplicitBackend(Backend):
             if idx is None or len(self.triple_pair) < 4 * size:
                 full = self._guard(node)
                 return full if idx is None else full[idx]
-            return evaluate_array(node, leaf, size)
+            asked = self._guard_by_id.get(id(node))
+            if asked is None:  # first time: evaluate on these transitions only
+                self._guard_by_id[id(node)] = (node, None)
+                return evaluate_array(node, leaf, size)
+            if asked[1] is None:
+                if node not in self._guard_cache and (len(self._guard_cache) + 1) * len(
+                        self.triple_pair) > _GUARD_CACHE_BYTES:
+                    return evaluate_array(node, leaf, size)
+                asked = self._guard_by_id[id(node)] = (node, self._guard(node))  # shared by equals
+            return asked[1][idx]
 
         return ev(target)
 
@@ -444,6 +463,10 @@ def _groups(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return keys, keys
     starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
     return keys[starts], starts
+
+
+#: the most bytes of whole-game guard arrays kept for transition evaluation
+_GUARD_CACHE_BYTES = 1 << 28
 
 
 def _has_inset(node) -> bool:

@@ -9,6 +9,28 @@ system answers an environment move ``x'`` with, in this order of preference,
 2. a move into ``Y_j^{k-1}`` (progress in rank),
 3. a move satisfying ``!J^e_i`` into ``X_{j,k,i}`` (waiting for the environment to meet ``J^e_i``).
 
+The first of these classes that has a reply is the class used; which reply of it is chosen is the
+*reply rule* (:data:`REPLY_RULES`):
+
+``canonical``
+    the back end's first reply of the class (:meth:`~mrsynth.solvers.base.Backend.sys_reply`
+    prefers outputs at 0): every part of the system not needed for goal ``j`` keeps still.
+``progress``
+    among the replies of the class, one that also advances the other system goals: the other goals
+    are visited in the order they will be pursued (``j + 1, j + 2, ...``): when the reply meets
+    goal ``j`` (class 1), first the goal pursued next; then the goals whose variables are
+    disjoint from the goals already taken (in a robot game: the next goal of each other robot);
+    then those sharing variables with goal ``j`` (the same robot's later goals); then, for each
+    output variable, that it keeps its value (inertia: a robot at rest stays at rest, a motion
+    under way is not called off, so that what no goal asks for does not change); then the rest.
+    For each goal, the first of *its own* classes (1-3 above, at its own rank and env goal; for
+    goals sharing variables with those taken only 1-2, strict progress) that is still compatible
+    with everything taken so far is conjoined to the target.  The stronger target is asked first and the plain class
+    target is the fallback, so the construction's guarantee is untouched: the class, the rank of
+    goal ``j`` and the memory are those of the canonical rule; only the choice inside the class
+    differs.  It uses :meth:`~mrsynth.solvers.base.Backend.sys_reply` alone, so it works on every
+    back end.
+
 Counterstrategy: the environment's dual.  Its memory is the system goal ``j`` it denies and the
 environment goal ``i`` it pursues next; the layer (rank of the outer mu) and the ``Xb`` rank are
 read off the state.  See :func:`mrsynth.solvers.fixpoint.env_winning_region`.
@@ -52,13 +74,33 @@ def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
     return out
 
 
+#: the reply rules of :func:`extract_strategy`
+REPLY_RULES = ("canonical", "progress")
+#: ``Strategy.meta`` key of each node's ranks: node id -> the rank of its state for every system
+#: goal (:data:`_UNRANKED` outside the care set); read by :mod:`mrsynth.minimize`
+RANKS = "ranks"
+_UNRANKED = 1 << 30
+
+
 def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000,
-                     monitor: Monitor | None = None) -> Strategy:
+                     reply: str = "canonical", monitor: Monitor | None = None) -> Strategy:
     """The system's explicit strategy over the part reachable from the initial states.
 
-    ``monitor`` is told the number of nodes before each node is expanded and may stop the
-    extraction (:class:`~mrsynth.errors.SynthesisTimeout`).
+    Parameters
+    ----------
+    backend, fp
+        The back end and its winning region with ranks.
+    max_nodes
+        Stop with :class:`~mrsynth.errors.SolverError` past this many nodes.
+    reply
+        The reply rule within the preferred class, one of :data:`REPLY_RULES` (see the module
+        docstring).
+    monitor
+        Told the number of nodes before each node is expanded; may stop the extraction
+        (:class:`~mrsynth.errors.SynthesisTimeout`).
     """
+    if reply not in REPLY_RULES:
+        raise SolverError(f"unknown reply rule {reply!r}: use one of {', '.join(REPLY_RULES)}")
     monitor = monitor or unlimited()
     if not fp.complete:
         raise SolverError("the fixpoint stopped early (unrealizable): it has no strategy")
@@ -72,6 +114,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         return numbering.id((state, j))
 
     option_lists: dict[tuple[int, int | None, int | None], list[tuple[ast.Formula, int]]] = {}
+    not_env_goals = [ast.neg(g) for g in env_goals]  # one object each: back ends cache by it
 
     def replies_wanted(j: int, k: int | None, i: int | None) -> list[tuple[ast.Formula, int]]:
         """The targets of a state of goal ``j``, rank ``k``, env goal ``i``, most preferred first
@@ -85,29 +128,100 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
                 options = [(ast.conj(sys_goals[j], InSet(fp.z)), (j + 1) % n_goals)]
                 if k > 0:
                     options.append((InSet(ranks.y[k - 1]), j))
-                options.append((ast.conj(ast.neg(env_goals[i]), InSet(ranks.x[k][i])), j))
+                options.append((ast.conj(not_env_goals[i], InSet(ranks.x[k][i])), j))
             option_lists[key] = options
         return option_lists[key]
+
+    def rank_of(j: int, state: State) -> tuple[int | None, int | None]:
+        ranks = fp.goals[j]
+        k = _first_index(backend, ranks.y, state)
+        return k, (None if k is None else _first_index(backend, ranks.x[k], state))
+
+    helpers = _progress_order(sys_goals) if reply == "progress" else None
+    inertia = _inertia_targets(backend) if reply == "progress" else []
+    strengthened: dict[tuple, ast.Formula] = {}
+    rank_vectors: dict[int, list[int]] = {}
+
+    def progress_reply(state: State, x_next: tuple[int, ...], target: ast.Formula,
+                       extras: list[tuple[tuple, list[ast.Formula]]]) -> tuple[int, ...] | None:
+        """The reply of ``target`` that also meets the first compatible option of each extra."""
+        y_next = backend.sys_reply(state, x_next, target)
+        if y_next is None:
+            return None
+        key: tuple = (id(target),)
+        strengthened.setdefault(key, target)
+        for label, wanted in extras:
+            for n, extra in enumerate(wanted):
+                new_key = key + ((label, n),)
+                stronger = strengthened.get(new_key)
+                if stronger is None:  # one formula object per combination: back ends cache
+                    stronger = strengthened[new_key] = ast.conj(strengthened[key], extra)
+                if _target_holds(backend, extra, state, tuple(x_next) + tuple(y_next)):
+                    key = new_key  # the reply at hand meets it already: no solver call
+                    break
+                y = backend.sys_reply(state, x_next, stronger)
+                if y is not None:
+                    y_next, key = y, new_key
+                    break
+        return y_next
 
     initial = tuple(dict.fromkeys(node(s, 0) for s in _strategy_initial_states(backend, fp.z)))
     for (state, j), me in numbering.unexpanded():
         monitor.check("strategy", nodes=len(numbering.ids))
-        ranks = fp.goals[j]
-        k = _first_index(backend, ranks.y, state)
+        k, i = rank_of(j, state)
         if k is None:
             if not backend.contains(fp.z, state):
                 raise SolverError(f"strategy reached a state outside the winning region: {state}")
             options = replies_wanted(j, None, None)
         else:
-            options = replies_wanted(j, k, _first_index(backend, ranks.x[k], state))
+            options = replies_wanted(j, k, i)
+        ranks_here: dict[int, tuple[int | None, int | None]] = {j: (k, i)}
+        for other in range(n_goals):
+            if other not in ranks_here:
+                ranks_here[other] = rank_of(other, state)
+        rank_vectors[me] = [_UNRANKED if ranks_here[g][0] is None else ranks_here[g][0]
+                            for g in range(n_goals)]
+
+        def extras_for(pursued: int, *, with_own: bool) -> list[tuple[tuple, list[ast.Formula]]]:
+            """The extras when ``pursued`` is the goal pursued next (with its own classes first
+            when the reply meets goal ``j`` and so hands over to it)."""
+            groups: dict[str, list] = {"own": [], "free": [], "same": [], "rest": []}
+            for other, group in ([(pursued, "own")] if with_own else []) + helpers[pursued]:
+                if other not in ranks_here:
+                    ranks_here[other] = rank_of(other, state)
+                k2, i2 = ranks_here[other]
+                if k2 is None:
+                    continue
+                wanted = [t for t, _ in replies_wanted(other, k2, i2)]
+                if group in ("same", "rest"):
+                    wanted = wanted[:2 if k2 > 0 else 1]  # strict progress only
+                groups[group].append(((other, k2, i2, group), wanted))
+            return (groups["own"] + groups["free"] + groups["same"] + inertia
+                    + groups["rest"])
+
+        use_extras = helpers is not None and k is not None
         out: list[int] = []
-        for x_next, y_next, chosen in backend.answer_moves(state, [t for t, _ in options]):
-            if y_next is None:
+        if not use_extras:  # canonical: the back end answers every move of the state at once
+            for x_next, y_next, chosen in backend.answer_moves(state, [t for t, _ in options]):
+                if y_next is None:
+                    raise SolverError(f"no winning reply in state {state} to input {x_next}")
+                out.append(node(x_next + y_next, options[chosen][1]))
+            succ[me] = out
+            continue
+        for x_next in backend.env_moves(state):
+            for target, j_next in options:
+                extras = extras_for(j_next, with_own=j_next != j or len(sys_goals) == 1
+                                    and target is options[0][0])
+                y_next = progress_reply(state, x_next, target, extras)
+                if y_next is not None:
+                    out.append(node(tuple(x_next) + tuple(y_next), j_next))
+                    break
+            else:
                 raise SolverError(f"no winning reply in state {state} to input {x_next}")
-            out.append(node(x_next + y_next, options[chosen][1]))
         succ[me] = out
     nodes = numbering.nodes(succ, memory=lambda key: key[1])
-    return Strategy("strategy", backend.bitgame.state_bits, backend.n_inputs, nodes, initial)
+    return Strategy("strategy", backend.bitgame.state_bits, backend.n_inputs, nodes, initial,
+                    {RANKS: rank_vectors})
 
 
 def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
@@ -194,6 +308,58 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
     nodes = numbering.nodes(succ, memory=lambda key: key[3])
     return Strategy("counterstrategy", backend.bitgame.state_bits, backend.n_inputs, nodes,
                     tuple(dict.fromkeys(initial)), meta)
+
+
+def _inertia_targets(backend: Backend) -> list[tuple[tuple, list[ast.Formula]]]:
+    """Per output variable of the source game: "it keeps its value", as a progress extra."""
+    out = []
+    outputs = {v.name for v in backend.bitgame.source.outputs}
+    for layout in backend.bitgame.layouts:
+        if layout.variable.name in outputs:
+            same = ast.conj(*(ast.Iff(ast.Var(b, True), ast.Var(b, False)) for b in layout.bits))
+            out.append((("inertia", layout.variable.name), [same]))
+    return out
+
+
+def _progress_order(goals: tuple[ast.Formula, ...]) -> list[list[tuple[int, str]]]:
+    """Per pursued goal ``j``: the other goals to advance, as ``(goal, group)`` in order.
+
+    Visited in the order they will be pursued (``j + 1, j + 2, ...``).  Group ``"free"``: the
+    goal's variables are disjoint from those of ``j`` and of the free goals before it (in a robot
+    game: the next goal of each other robot), taken with all its classes; ``"same"``: it shares
+    variables with ``j`` (the same robot's later goals), strict progress only; ``"rest"``: the
+    others, strict progress only, after inertia.
+    """
+    names = [{name for name, _ in ast.variables(g)} for g in goals]
+    n = len(goals)
+    order = []
+    for j in range(n):
+        claimed = set(names[j])
+        free, same, rest = [], [], []
+        for step in range(1, n):
+            other = (j + step) % n
+            if names[other] and not (names[other] & claimed):
+                claimed |= names[other]
+                free.append((other, "free"))
+            elif names[other] & names[j]:
+                same.append((other, "same"))
+            else:
+                rest.append((other, "rest"))
+        order.append(free + same + rest)
+    return order
+
+
+def _target_holds(backend: Backend, target: ast.Formula, state: State, nxt: State) -> bool:
+    """Evaluate a target (whose leaves may be :class:`InSet`) on the step ``state -> nxt``."""
+    if isinstance(target, InSet):
+        return backend.contains(target.set, nxt if target.primed else state)
+    if isinstance(target, ast.Not):
+        return not _target_holds(backend, target.arg, state, nxt)
+    if isinstance(target, ast.And):
+        return all(_target_holds(backend, a, state, nxt) for a in target.args)
+    if isinstance(target, ast.Or):
+        return any(_target_holds(backend, a, state, nxt) for a in target.args)
+    return _holds(target, backend.bitgame.state_bits, state, nxt)
 
 
 def _holds(formula: ast.Formula, names: tuple[str, ...], state: State, nxt: State) -> bool:

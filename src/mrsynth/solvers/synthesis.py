@@ -9,8 +9,9 @@ from typing import Any
 
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
+from ..minimize import minimize_result
 from ..strategy import Strategy
-from .extract import extract_counterstrategy, extract_strategy
+from .extract import RANKS, extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
 from .auto import resolve
 from .progress import Monitor
@@ -53,9 +54,17 @@ def solve_fixpoint(backend, *, monitor: Monitor | None = None):
                           monitor=monitor)
 
 
+def default_reply(bitgame: BitGame) -> str:
+    """The reply rule used when none is given: ``canonical``.  (``progress`` moves robots
+    together more often, but its many targets make extraction several times slower on the SAT
+    and SMT back ends: see ``experiments/results/interleaving_speedup.md``.)"""
+    return "canonical"
+
+
 def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
                counterstrategy: bool = True, options: dict[str, Any] | None = None,
-               monitor: Monitor | None = None) -> SynthesisResult:
+               monitor: Monitor | None = None, reply: str | None = None,
+               minimize: bool | str = True) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
 
     Parameters
@@ -73,6 +82,13 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     monitor
         Told how far the solve has got; its deadline stops it with
         :class:`~mrsynth.errors.SynthesisTimeout` (default: no deadline).
+    reply
+        The strategy's reply rule (:data:`mrsynth.solvers.extract.REPLY_RULES`); default
+        :func:`default_reply`.
+    minimize
+        Minimise the strategy (:func:`mrsynth.minimize.minimize_result`): ``True`` or a mode of
+        :data:`mrsynth.minimize.MODES` (``True`` is ``keep-progress``), ``False`` to keep it as
+        extracted; the size before is kept in ``stats['strategy_states_unminimized']``.
     """
     start = time.perf_counter()
     solver, chosen = resolve(bitgame, solver)
@@ -84,12 +100,19 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     if chosen is not None:
         result.stats["auto"] = {"solver": chosen.solver, "reason": chosen.reason}
     if realizable and strategy:
-        result.strategy = extract_strategy(backend, fp, monitor=monitor)
+        rule = default_reply(bitgame) if reply is None else reply
+        result.strategy = extract_strategy(backend, fp, reply=rule, monitor=monitor)
+        result.strategy.meta["reply"] = rule
+        result.stats["reply"] = rule
     elif not realizable and counterstrategy:
         efp = env_winning_region(backend, monitor=monitor)
         result.stats["env_fixpoint_iterations"] = dict(efp.iterations)
         result.counterstrategy = extract_counterstrategy(backend, fp, efp, monitor=monitor)
     result.stats.update(backend.stats())
+    if minimize:
+        minimize_result(bitgame, result, **({} if minimize is True else {"mode": minimize}))
+    elif result.strategy is not None:
+        result.strategy.meta.pop(RANKS, None)
     result.seconds = time.perf_counter() - start
     for s in (result.strategy, result.counterstrategy):
         if s is not None:
