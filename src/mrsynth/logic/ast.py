@@ -392,3 +392,14 @@ def to_text(f, *, prime_mark: str = "'") -> str:
 def conjuncts(fs: Iterable[Formula]) -> Formula:
     """The conjunction of a section's lines."""
     return conj(*fs)
+
+
+def split_conjuncts(formulas: Iterable[Formula]) -> list[Formula]:
+    """The top-level conjuncts of ``formulas``, nested conjunctions flattened, ``true`` dropped."""
+    out: list[Formula] = []
+    for f in formulas:
+        if isinstance(f, And):
+            out.extend(split_conjuncts(f.args))
+        elif f != TRUE:
+            out.append(f)
+    return out

@@ -47,7 +47,7 @@ from ..errors import SolverError
 from ..logic import ast
 from ..game.bits import BitGame
 from .base import Backend, InSet, State
-from .bdd_order import bit_order, split_conjuncts
+from .bdd_order import bit_order
 
 log = logging.getLogger(__name__)
 
@@ -117,8 +117,8 @@ class BddBackend(Backend):
         self._counts = {"cpre": 0, "nu_iterations": 0}
         self._last_state: tuple[State | None, dict[str, bool]] = (None, {})
         g = self.game
-        self._env_parts = [self._compile(f) for f in split_conjuncts(g.env_safety)]
-        self._sys_parts = [self._compile(f) for f in split_conjuncts(g.sys_safety)]
+        self._env_parts = [self._compile(f) for f in ast.split_conjuncts(g.env_safety)]
+        self._sys_parts = [self._compile(f) for f in ast.split_conjuncts(g.sys_safety)]
         self.rho_e = self._conj_all(self._env_parts)
         self.rho_s = self._conj_all(self._sys_parts)
         if relation == "partitioned":

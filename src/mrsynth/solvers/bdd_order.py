@@ -21,28 +21,16 @@ algorithms. Acta Informatica 57:37-79, 2020.
 from __future__ import annotations
 
 from collections import defaultdict
-from typing import Iterable
 
-from ..logic import ast
 from ..game.bits import BitGame
-
-
-def split_conjuncts(formulas: Iterable[ast.Formula]) -> list[ast.Formula]:
-    """The top-level conjuncts of ``formulas`` (``true`` dropped)."""
-    out: list[ast.Formula] = []
-    for f in formulas:
-        if isinstance(f, ast.And):
-            out.extend(split_conjuncts(f.args))
-        elif f != ast.TRUE:
-            out.append(f)
-    return out
+from ..logic import ast
 
 
 def interaction_weights(bitgame: BitGame) -> dict[tuple[str, str], float]:
     """Pairwise interaction weights of the finite-domain variables of ``bitgame``."""
     owner = {b: lay.variable.name for lay in bitgame.layouts for b in lay.bits}
     game = bitgame.game
-    parts = split_conjuncts(game.env_init + game.sys_init + game.env_safety + game.sys_safety)
+    parts = ast.split_conjuncts(game.env_init + game.sys_init + game.env_safety + game.sys_safety)
     parts += list(game.env_liveness + game.sys_liveness)
     weights: dict[tuple[str, str], float] = defaultdict(float)
     for f in parts:

@@ -43,16 +43,6 @@ def default_memory_budget() -> int:
         return 4 * 2**30
 
 
-def _split(formulas) -> list[ast.Formula]:
-    out: list[ast.Formula] = []
-    for f in formulas:
-        if isinstance(f, ast.And):
-            out.extend(_split(f.args))
-        elif f != ast.TRUE:
-            out.append(f)
-    return out
-
-
 def evaluate_array(f: ast.Formula, leaf, size: int) -> np.ndarray:
     """Evaluate ``f`` elementwise; ``leaf(node)`` gives the array of a :class:`Var` or :class:`InSet`."""
     memo: dict[int, np.ndarray] = {}
@@ -188,10 +178,10 @@ class ExplicitBackend(Backend):
         outputs = [(n, False) for n in self.bitgame.output_bits]
         if self.n_inputs > 24 or self.n_outputs > 24:
             raise GameTooLargeError("the explicit solver handles at most 24 input and 24 output bits")
-        xt, x_origin = self._extend({}, 1, inputs, _split(g.env_init))
+        xt, x_origin = self._extend({}, 1, inputs, ast.split_conjuncts(g.env_init))
         n_x = len(x_origin)
         self._init_inputs = self._pack(xt, inputs, 0, n_x) if inputs else np.zeros(n_x, np.int64)
-        st, origin = self._extend(xt, n_x, outputs, _split(g.sys_init))
+        st, origin = self._extend(xt, n_x, outputs, ast.split_conjuncts(g.sys_init))
         n_s = len(origin)
         init = self._pack(st, inputs, 0, n_s) | self._pack(st, outputs, self.n_inputs, n_s)
         init = np.unique(init)
@@ -203,7 +193,7 @@ class ExplicitBackend(Backend):
         self._init_states = np.array([self.index[s] for s in init.tolist()], dtype=np.int64)
         pair_src, pair_x, triple_pair, triple_dst = [], [], [], []
         n_pairs = n_triples = 0
-        rho_e, rho_s = _split(g.env_safety), _split(g.sys_safety)
+        rho_e, rho_s = ast.split_conjuncts(g.env_safety), ast.split_conjuncts(g.sys_safety)
         x_free = [(n, True) for n in self.bitgame.input_bits]
         y_free = [(n, True) for n in self.bitgame.output_bits]
         frontier = np.array(states, dtype=np.int64)
