@@ -43,16 +43,21 @@ def workspace_of(trace: Trace) -> Workspace:
 
 
 def check_trace(trace: Trace) -> None:
-    """What every trace must show: distinct sensed regions, robots inside their sensed or
-    activated region, at most one completion per step (interleaved)."""
+    """What every trace must show: distinct sensed regions, robots inside their sensed region or
+    one activated since they were last sensed to arrive (a motion called off midway drives the
+    robot back through the region it had entered), at most one completion per step
+    (interleaved)."""
     ws = workspace_of(trace)
+    since_arrival = {r: {trace.steps[0].robots[r].activated} for r in trace.robots}
     for prev, step in zip(trace.steps, trace.steps[1:]):
         sensed = [step.robots[r].sensed for r in trace.robots]
         assert len(set(sensed)) == len(sensed), f"step {step.step}: a shared region"
         for r in trace.robots:
             snap = step.robots[r]
-            assert ws.region_at(snap.position) in (snap.sensed, snap.activated,
-                                                   prev.robots[r].activated)
+            if snap.sensed != prev.robots[r].sensed:
+                since_arrival[r] = set()
+            since_arrival[r] |= {prev.robots[r].activated, snap.activated}
+            assert ws.region_at(snap.position) in {snap.sensed} | since_arrival[r]
             assert snap.moving == (snap.sensed != snap.activated)
         if trace.motion == "interleaved":
             changed = [r for r in trace.robots if prev.robots[r].sensed != step.robots[r].sensed]
