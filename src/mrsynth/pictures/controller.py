@@ -16,7 +16,6 @@ who have Graphviz.
 
 from __future__ import annotations
 
-import io
 import os
 from typing import Any
 
@@ -25,6 +24,7 @@ from matplotlib.figure import Figure
 
 from ..game.bits import BitGame
 from ..strategy import Strategy
+from .png import figure_png
 
 #: goal-counter colours (colour-blind-safe, Okabe-Ito)
 GOAL_COLOURS = ("#e69f00", "#56b4e9", "#009e73", "#f0e442", "#0072b2", "#d55e00", "#cc79a7",
@@ -186,14 +186,7 @@ def controller_png(strategy: Strategy, bitgame: BitGame | None = None,
                    path: str | os.PathLike | None = None, *, dpi: int = 100,
                    title: str | None = None) -> bytes:
     """The PNG of :func:`controller_figure`; written to ``path`` when given."""
-    fig = controller_figure(strategy, bitgame, title=title)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
-    data = buf.getvalue()
-    if path is not None:
-        with open(path, "wb") as out:
-            out.write(data)
-    return data
+    return figure_png(controller_figure(strategy, bitgame, title=title), path, dpi=dpi)
 
 
 def _quote(text: str) -> str:

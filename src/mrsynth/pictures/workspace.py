@@ -9,15 +9,14 @@ region; a region a system goal names (``robotK.in(r)`` or ``robotK.heading(r)`` 
 
 from __future__ import annotations
 
-import io
 import os
 
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from ..logic import ast
 from ..task.task import Task
+from .png import figure_png
 
 ADJACENCY = "#6f8fb5"
 
@@ -118,12 +117,4 @@ def workspace_figure(task: Task) -> Figure:
 def workspace_png(task: Task, path: str | os.PathLike | None = None, *, dpi: int = 110
                   ) -> bytes:
     """The PNG of :func:`workspace_figure`; written to ``path`` when given."""
-    fig = workspace_figure(task)
-    FigureCanvasAgg(fig)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
-    data = buf.getvalue()
-    if path is not None:
-        with open(path, "wb") as out:
-            out.write(data)
-    return data
+    return figure_png(workspace_figure(task), path, dpi=dpi)
