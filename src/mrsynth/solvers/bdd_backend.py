@@ -124,6 +124,9 @@ class BddBackend(Backend):
         if relation == "partitioned":
             self._sys_schedule = self._schedule(self._sys_parts, self._yp_names, cluster_size)
             self._env_schedule = self._schedule(self._env_parts, self._xp_names, cluster_size)
+            # primed variables no cluster mentions: quantified from the target before the clusters
+            self._sys_unscheduled = _unscheduled(self._yp_names, self._sys_schedule)
+            self._env_unscheduled = _unscheduled(self._xp_names, self._env_schedule)
         if reorder:
             self.bdd.group({self._cur[b]: 2 for b in ordered})
             self.bdd.configure(reordering=True)
@@ -262,8 +265,8 @@ class BddBackend(Backend):
         """``exists y'. rho_s & t``."""
         if self.relation == "monolithic":
             return self._and_exists(self.rho_s, t, self._yp_names)
-        free = [v for v in self._yp_names if v in t.support and
-                not any(v in s for _, s in self._sys_schedule)]
+        support = t.support
+        free = [v for v in self._sys_unscheduled if v in support]
         r = self.bdd.exist(free, t) if free else t
         for cluster, qv in self._sys_schedule:
             r = self._and_exists(r, cluster, qv)
@@ -274,8 +277,8 @@ class BddBackend(Backend):
         if self.relation == "monolithic":
             return ~self._and_exists(self.rho_e, ~r, self._xp_names)
         bad = ~r
-        free = [v for v in self._xp_names if v in bad.support and
-                not any(v in s for _, s in self._env_schedule)]
+        support = bad.support
+        free = [v for v in self._env_unscheduled if v in support]
         if free:
             bad = self.bdd.exist(free, bad)
         for cluster, qv in self._env_schedule:
@@ -439,3 +442,9 @@ class BddBackend(Backend):
         if "n_reorderings" in s:
             out["reorderings"] = int(s["n_reorderings"])
         return out
+
+
+def _unscheduled(qvars: list[str], schedule: list[tuple[Any, list[str]]]) -> list[str]:
+    """The variables of ``qvars`` that no cluster of ``schedule`` quantifies."""
+    scheduled = {v for _, qv in schedule for v in qv}
+    return [v for v in qvars if v not in scheduled]
