@@ -40,8 +40,8 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
 from ..solvers.fixpoint import winning_region
-from ..solvers.auto import resolve
-from ..solvers.registry import DEFAULT_SOLVER, get_backend
+from ..solvers.auto import build
+from ..solvers.registry import DEFAULT_SOLVER
 from ..solvers.synthesis import is_realizable, solve_fixpoint
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
@@ -55,7 +55,7 @@ def decide(bitgame: BitGame, solver: str = DEFAULT_SOLVER,
     """Realizability of ``bitgame`` with back end ``solver``: the fixpoint only, no strategy,
     ended as soon as an initial state is lost when ``early``
     (:func:`~mrsynth.solvers.synthesis.solve_fixpoint`)."""
-    backend = get_backend(resolve(bitgame, solver)[0])(bitgame, **(options or {}))
+    backend = build(bitgame, solver, options)[0]
     try:
         fp = solve_fixpoint(backend) if early else winning_region(backend)
         return is_realizable(backend, fp)

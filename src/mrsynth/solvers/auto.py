@@ -1,19 +1,27 @@
 """``auto``: the back end chosen from the game, with the reason.
 
-The rule follows the back-end benchmark (``experiments/results/benchmark_backends.md``): the BDD
-back end on CUDD decides every robot game of the benchmark fastest or within noise of the fastest
-(the explicit reference ties it only on games of a few dozen states, where both take
-milliseconds), and it is the only one that decides the largest ones; so ``auto`` takes ``bdd``
-whenever ``dd.cudd`` imports.  Without CUDD (``dd.autoref`` is pure Python and slow) it takes the
-explicit reference while the game is small enough to list, and the SAT back end otherwise.
+The rule follows the back-end benchmark (``experiments/results/benchmark_backends_per-region.md``
+and ``auto_rule.md``).  With CUDD (``dd.cudd``) available, two back ends matter: the explicit
+reference, whose cost grows with the number of transitions it lists, and ``bdd``, whose cost
+grows with the size of the sets' BDDs.  On games with few transitions the explicit reference is
+faster (3 robots on 2x3 with per-region fairness, 43k transitions: 0.6 s of CPU against 2.7 s),
+on large ones ``bdd`` wins by far (Example 1 interleaved, 4.4M transitions: 23x).  So ``auto``
+first lists the game explicitly with a small transition limit (:data:`EXPLICIT_TRANSITIONS`,
+which bounds what the attempt can cost) and keeps that back end when the game fits; otherwise
+it takes ``bdd``.  Without CUDD (``dd.autoref`` is pure Python and slow) it takes the explicit
+reference while the game is small enough to list (:data:`EXPLICIT_BITS` state bits), and the
+SAT back end otherwise.
 """
 
 from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
+from typing import Any
 
+from ..errors import GameTooLargeError
 from ..game.bits import BitGame
+from .base import Backend
 
 log = logging.getLogger(__name__)
 
@@ -21,6 +29,9 @@ AUTO = "auto"
 
 #: games with at most this many state bits are listed by the explicit back end when CUDD is missing
 EXPLICIT_BITS = 20
+
+#: with CUDD, games with at most this many reachable transitions go to the explicit back end
+EXPLICIT_TRANSITIONS = 60_000
 
 
 @dataclass(frozen=True)
@@ -39,18 +50,33 @@ def _cudd_available() -> bool:
     return True
 
 
-def choose_backend(bitgame: BitGame) -> Choice:
-    """The back end for ``bitgame`` (see the module docstring)."""
+def _choose(bitgame: BitGame) -> tuple[Choice, Backend | None]:
+    """The choice, and the explicit back end when the choice listed the game already."""
     bits = len(bitgame.state_bits)
     if _cudd_available():
-        choice = Choice("bdd", f"{bits} state bits: BDDs on CUDD are the fastest back end on "
-                               "every game of the benchmark")
-    elif bits <= EXPLICIT_BITS:
-        choice = Choice("explicit", f"dd.cudd is not available and {bits} state bits "
-                                    f"(<= {EXPLICIT_BITS}) can be listed")
-    else:
-        choice = Choice("pysat", f"dd.cudd is not available and {bits} state bits "
-                                 f"(> {EXPLICIT_BITS}) are too many to list")
+        from .explicit_backend import ExplicitBackend
+
+        try:
+            listed = ExplicitBackend(bitgame, max_transitions=EXPLICIT_TRANSITIONS)
+        except GameTooLargeError as err:
+            log.debug("auto: not listed explicitly: %s", err)
+            return Choice("bdd", f"{bits} state bits and more than {EXPLICIT_TRANSITIONS:,} "
+                                 "transitions: BDDs on CUDD are the fastest back end on such "
+                                 "games"), None
+        transitions = len(listed.triple_pair)
+        return Choice("explicit", f"{transitions:,} transitions (at most "
+                                  f"{EXPLICIT_TRANSITIONS:,}): the explicit reference is the "
+                                  "fastest back end on games this small"), listed
+    if bits <= EXPLICIT_BITS:
+        return Choice("explicit", f"dd.cudd is not available and {bits} state bits "
+                                  f"(<= {EXPLICIT_BITS}) can be listed"), None
+    return Choice("pysat", f"dd.cudd is not available and {bits} state bits "
+                           f"(> {EXPLICIT_BITS}) are too many to list"), None
+
+
+def choose_backend(bitgame: BitGame) -> Choice:
+    """The back end for ``bitgame`` (see the module docstring)."""
+    choice, _ = _choose(bitgame)
     log.info("auto: %s (%s)", choice.solver, choice.reason)
     return choice
 
@@ -61,3 +87,23 @@ def resolve(bitgame: BitGame, solver: str) -> tuple[str, Choice | None]:
         return solver, None
     choice = choose_backend(bitgame)
     return choice.solver, choice
+
+
+def build(bitgame: BitGame, solver: str,
+          options: dict[str, Any] | None = None) -> tuple[Backend, str, Choice | None]:
+    """The back end ``solver`` (or the one ``auto`` picks) built on ``bitgame``.
+
+    Returns the back end, its registry name and, for ``auto``, the :class:`Choice`.  When
+    ``auto`` listed the game to decide, that listing is the back end returned (unless
+    ``options`` ask for another configuration).
+    """
+    from .registry import get_backend
+
+    choice, built = (None, None)
+    if solver == AUTO:
+        choice, built = _choose(bitgame)
+        log.info("auto: %s (%s)", choice.solver, choice.reason)
+        solver = choice.solver
+    if built is None or options:
+        built = get_backend(solver)(bitgame, **(options or {}))
+    return built, solver, choice

@@ -369,18 +369,22 @@ class BddBackend(Backend):
         values = self._assign(state)
         if x_next is not None:
             values.update(self._assign(x_next, self._xp_names))
-        return self.bdd.let(values, u)
+        return self._let(values, u)
+
+    def _let(self, values: dict[str, bool], u: Any) -> Any:
+        """``u`` with ``values`` substituted (``u`` itself for none: games without inputs)."""
+        return self.bdd.let(values, u) if values else u
 
     def states(self, a, *, inputs=None) -> Iterator[State]:
         if inputs is not None:
-            a = self.bdd.let(self._assign(inputs, self._in_names), a)
+            a = self._let(self._assign(inputs, self._in_names), a)
             for rest in self._assignments(a, self._cur_names[self.n_inputs:]):
                 yield tuple(inputs) + rest
             return
         yield from self._assignments(a, self._cur_names)
 
     def contains(self, a, state) -> bool:
-        return self.bdd.let(self._assign(state), a) == self.bdd.true
+        return self._let(self._assign(state), a) == self.bdd.true
 
     def env_moves(self, state):
         yield from self._assignments(self._restrict(self.rho_e, state), self._xp_names)

@@ -13,9 +13,9 @@ from ..minimize import minimize_result
 from ..strategy import Strategy
 from .extract import RANKS, extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
-from .auto import resolve
+from .auto import build
 from .progress import Monitor
-from .registry import DEFAULT_SOLVER, get_backend
+from .registry import DEFAULT_SOLVER
 
 log = logging.getLogger(__name__)
 
@@ -91,8 +91,7 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         extracted; the size before is kept in ``stats['strategy_states_unminimized']``.
     """
     start = time.perf_counter()
-    solver, chosen = resolve(bitgame, solver)
-    backend = get_backend(solver)(bitgame, **(options or {}))
+    backend, solver, chosen = build(bitgame, solver, options)
     fp = solve_fixpoint(backend, monitor=monitor)
     realizable = is_realizable(backend, fp)
     result = SynthesisResult(realizable=realizable, solver=solver, seconds=0.0)

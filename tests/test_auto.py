@@ -1,0 +1,63 @@
+"""``--solver auto``: which back end it picks, why, and that the pick solves the game."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from mrsynth.compare.specs import Spec
+from mrsynth.loading import LoadOptions
+from mrsynth.solvers import auto, synthesize
+from mrsynth.verify import verify
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _game(spec: str, motion: str = "interleaved"):
+    return Spec.parse(spec).bitgame(motion, "binary", LoadOptions())
+
+
+def test_small_game_is_listed_and_the_listing_is_the_back_end():
+    game = _game(str(ROOT / "examples" / "example2.yaml"))
+    backend, name, choice = auto.build(game, "auto")
+    assert name == "explicit" and choice.solver == "explicit"
+    assert "530 transitions" in choice.reason          # the count the listing found
+    assert len(backend.triple_pair) == 530
+
+
+def test_game_over_the_limit_goes_to_bdd(monkeypatch):
+    """The limit decides: the same game goes to bdd once its transitions exceed it."""
+    game = _game(str(ROOT / "examples" / "example2.yaml"))
+    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)
+    backend, name, choice = auto.build(game, "auto")
+    assert name == "bdd" and type(backend).__name__ == "BddBackend"
+    assert "more than 100 transitions" in choice.reason
+
+
+def test_large_game_goes_to_bdd():
+    choice = auto.choose_backend(_game(str(ROOT / "examples" / "example1.yaml")))
+    assert choice.solver == "bdd" and "CUDD" in choice.reason
+
+
+def test_without_cudd_small_games_are_explicit_and_large_ones_pysat(monkeypatch):
+    monkeypatch.setattr(auto, "_cudd_available", lambda: False)
+    assert auto.choose_backend(_game(str(ROOT / "examples" / "example2.yaml"))).solver == "explicit"
+    monkeypatch.setattr(auto, "EXPLICIT_BITS", 4)
+    assert auto.choose_backend(_game(str(ROOT / "examples" / "example2.yaml"))).solver == "pysat"
+
+
+def test_named_back_end_is_not_second_guessed():
+    game = _game(str(ROOT / "examples" / "example2.yaml"))
+    backend, name, choice = auto.build(game, "pysat")
+    assert name == "pysat" and choice is None
+
+
+@pytest.mark.parametrize("motion", ["one-at-a-time", "interleaved"])
+def test_auto_answers_and_records_its_choice(motion):
+    game = _game(str(ROOT / "examples" / "example2.yaml"), motion)
+    result = synthesize(game, "auto")
+    assert result.realizable is (motion == "interleaved")
+    assert result.stats["auto"]["solver"] == result.solver == "explicit"
+    produced = result.strategy or result.counterstrategy
+    assert verify(game, produced).ok
