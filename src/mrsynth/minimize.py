@@ -28,8 +28,8 @@ with.  Two steps make the machine smaller without changing what the verifier
    strategy): the rewired controller is at every step as far along toward each goal as the one
    extracted, so it is as quick to meet them; ``smallest`` drops that restriction.
 
-Goals and ``rho_s`` are read on edges with the reference semantics
-:func:`mrsynth.logic.ast.evaluate`; every edge is counted in the liveness check, so it is
+Goals and ``rho_s`` are read on edges with :func:`mrsynth.logic.predicate.step_predicate` (the
+reference semantics, compiled once per formula); every edge is counted in the liveness check, so it is
 conservative (the verifier leaves out edges violating rho_e).  The second step stops when it has
 visited ``merge_budget`` edges (deterministically: the result depends on the strategy only).  Only
 the part reachable from the initial nodes is kept; the initial nodes stay.  Counterstrategies are
@@ -48,7 +48,7 @@ from collections import deque
 from typing import Any
 
 from .errors import MrsynthError
-from .logic import ast
+from .logic.predicate import step_predicate
 from .game.bits import BitGame
 from .strategy import Strategy, StrategyNode
 
@@ -99,9 +99,9 @@ class _EdgeGoals:
     """The system and environment goals on an edge, by the states at its ends (memoised)."""
 
     def __init__(self, bitgame: BitGame) -> None:
-        self.names = bitgame.state_bits
-        self.sys_goals = bitgame.game.sys_goals
-        self.env_goals = bitgame.game.env_goals
+        names = bitgame.state_bits
+        self.sys_goals = [step_predicate(g, names) for g in bitgame.game.sys_goals]
+        self.env_goals = [step_predicate(g, names) for g in bitgame.game.env_goals]
         self.memo: dict[tuple, tuple[tuple[bool, ...], bool]] = {}
 
     def __call__(self, source: tuple[int, ...], target: tuple[int, ...]
@@ -109,11 +109,8 @@ class _EdgeGoals:
         key = (source, target)
         out = self.memo.get(key)
         if out is None:
-            env = {(n, False): bool(v) for n, v in zip(self.names, source)}
-            env.update({(n, True): bool(v) for n, v in zip(self.names, target)})
-            out = self.memo[key] = (
-                tuple(bool(ast.evaluate(g, env)) for g in self.sys_goals),
-                tuple(bool(ast.evaluate(g, env)) for g in self.env_goals))
+            out = self.memo[key] = (tuple(g(source, target) for g in self.sys_goals),
+                                    tuple(g(source, target) for g in self.env_goals))
         return out
 
 
@@ -134,7 +131,7 @@ class _Rewirer:
         self.progress = progress
         self.n_in = len(bitgame.input_bits)
         self.goals = _EdgeGoals(bitgame)
-        self.rho_s = bitgame.game.rho_s
+        self.rho_s = step_predicate(bitgame.game.rho_s, bitgame.state_bits)
         self.names = bitgame.state_bits
         self.safe: dict[tuple, bool] = {}
         self.masks: dict[tuple[int, int], tuple[int, int]] = {}
@@ -165,9 +162,7 @@ class _Rewirer:
         key = (self.states[u], self.states[b])
         ok = self.safe.get(key)
         if ok is None:
-            env = {(n, False): bool(v) for n, v in zip(self.names, key[0])}
-            env.update({(n, True): bool(v) for n, v in zip(self.names, key[1])})
-            ok = self.safe[key] = bool(ast.evaluate(self.rho_s, env))
+            ok = self.safe[key] = self.rho_s(*key)
         return ok
 
     def _masks(self, u: int, t: int) -> tuple[int, int]:
