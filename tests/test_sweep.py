@@ -258,3 +258,17 @@ def test_the_spec_hash_follows_the_content(tmp_path):
     assert Spec.from_path(a).content_hash() == Spec.parse(EXAMPLE2).content_hash()
     assert Spec.from_path(b).content_hash() != Spec.from_path(a).content_hash()
     assert Spec.parse("patrol:2:2x2").content_hash() != Spec.parse("patrol:2:2x3").content_hash()
+
+
+def test_the_local_cluster_listens_on_localhost_only_and_shows_its_dashboard(client):
+    """Every listening socket of the embedded cluster (scheduler, dashboards, workers, nannies)
+    is bound to 127.0.0.1, and the one-line description gives the dashboard's address."""
+    import psutil
+
+    me = psutil.Process()
+    processes = [me] + me.children(recursive=True)
+    listening = [c.laddr for p in processes for c in p.net_connections(kind="inet")
+                 if c.status == psutil.CONN_LISTEN]
+    assert len(listening) >= 4  # scheduler, its dashboard, and per worker a nanny and a worker
+    assert {addr.ip for addr in listening} == {"127.0.0.1"}
+    assert "dashboard http://127.0.0.1:" in describe(client)

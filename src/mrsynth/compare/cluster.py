@@ -56,7 +56,8 @@ def local_cluster(workers: int):
         raise MrsynthError("a local cluster needs at least one worker")
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            host=LOCALHOST, memory_limit=0, dashboard_address=":0")
+                            host=LOCALHOST, memory_limit=0,
+                            dashboard_address=f"{LOCALHOST}:0")
 
 
 @contextlib.contextmanager
