@@ -192,6 +192,31 @@ def test_slugs_peer_with_stand_in_binary(tmp_path, monkeypatch):
     assert slugs_peer.slugs_binary() == str(fake)
 
 
+def test_slugs_is_killed_with_its_run_at_the_time_limit(tmp_path, monkeypatch):
+    """A slugs that never answers ends with its run: a timeout row, and no slugs left running."""
+    from mrsynth.compare import slugs_peer
+
+    pid_file = tmp_path / "pid"
+    fake = tmp_path / "slugs"
+    fake.write_text(f"#!/bin/sh\necho $$ > {pid_file}\nexec sleep 300\n")
+    fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv(slugs_peer.SLUGS_ENV, str(fake))
+    [run] = plan([Spec.parse(EXAMPLE2)], motions=["interleaved"], region_encodings=["binary"],
+                 backends=["slugs"])
+    row = run_one(run, Limits(timeout=3, verify=False))
+    assert row.status == "timeout"
+    pid = int(pid_file.read_text())
+    for _ in range(50):
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.1)
+    else:
+        os.kill(pid, 9)
+        pytest.fail("slugs went on running after its run was killed")
+
+
 # ---------------------------------------------------------------------------- the CLI
 
 

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
 from ..errors import GameTooLargeError, MrsynthError
+from .lifetime import die_with_parent
 from .rows import (ERROR, OUT_OF_MEMORY, REALIZABLE, TIMEOUT, TOO_LARGE, UNREALIZABLE, Row)
 from .specs import Run
 
@@ -86,25 +87,6 @@ class Limits:
 
 
 # ---------------------------------------------------------------------------- the child
-
-
-def _die_with_parent(parent: int) -> None:
-    """Have the kernel kill this process when its parent goes (Linux ``PR_SET_PDEATHSIG``).
-
-    A run's parent that is killed itself (a Dask worker that dies) would otherwise leave the run
-    going on with no one to enforce its time limit.
-    """
-    if not sys.platform.startswith("linux"):
-        return
-    import ctypes
-    import signal
-
-    try:
-        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # 1 = PR_SET_PDEATHSIG
-    except (OSError, AttributeError):
-        return
-    if os.getppid() != parent:  # the parent went before the request took effect
-        os._exit(1)
 
 
 def _limit_memory(memory_mb: int) -> None:
@@ -164,7 +146,7 @@ def _bounded(run: Run, bitgame, limits: Limits) -> dict[str, Any]:
 def _child(conn, run: Run, limits: Limits, parent: int) -> None:
     """Body of a run's process: messages ``game``, ``solved``, ``verified``, ``bounded``, ``done``."""
     try:
-        _die_with_parent(parent)
+        die_with_parent(parent)
         _limit_memory(limits.memory_mb)
         bitgame = run.bitgame()
         conn.send({"phase": "game", "state_bits": len(bitgame.state_bits),

@@ -18,12 +18,14 @@ import os
 import shutil
 import subprocess
 import tempfile
+import functools
 import time
 
 from ..errors import SolverError
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
 from ..solvers.synthesis import SynthesisResult
+from .lifetime import die_with_parent
 
 #: the environment variables that name the slugs binary, first found wins (default: ``slugs``
 #: on PATH); ``SLUGS`` is what ``shared/tools/build-slugs``-style build notes export
@@ -73,7 +75,9 @@ def solve(bitgame: BitGame, *, strategy: bool = False) -> SynthesisResult:
             cmd.append("--sysInitRoboticsSemantics")
         cmd.append(path)
         start = time.perf_counter()
-        proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        # slugs goes with the run's process when that is killed at the time limit
+        proc = subprocess.run(cmd, capture_output=True, text=True, check=False,
+                              preexec_fn=functools.partial(die_with_parent, os.getpid()))
         seconds = time.perf_counter() - start
     lines = {line.strip() for line in (proc.stderr + "\n" + proc.stdout).splitlines()}
     if REALIZABLE_LINE in lines:
