@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _common import RESULTS, command_line, fmt_ratio, fmt_seconds, header  # noqa: E402
 
-from mrsynth.solvers.auto import EXPLICIT_TRANSITIONS  # noqa: E402
+from mrsynth.solvers.auto import EXPLICIT_LISTING_WORK, EXPLICIT_TRANSITIONS  # noqa: E402
 
 SOLVED = ("realizable", "unrealizable")
 
@@ -97,7 +97,8 @@ def main(argv=None) -> int:
     body, words = table(cases)
     text = header("How auto picks a back end", command_line("auto_rule.py", argv), [
         f"Read from `{args.runs.name}`.  auto lists a game with the explicit back end when it "
-        f"has at most {EXPLICIT_TRANSITIONS:,} transitions and takes bdd otherwise.  Seconds: "
+        f"has at most {EXPLICIT_TRANSITIONS:,} transitions and listing it evaluates at most "
+        f"{EXPLICIT_LISTING_WORK:,} formula nodes, and takes bdd otherwise.  Seconds: "
         "median of the benchmark's repeats, realizability, strategy and verification.", ""])
     args.out.write_text(text + body + "\n" + "\n".join(words) + "\n")
     print("\n".join(words))

@@ -32,7 +32,15 @@ def test_game_over_the_limit_goes_to_bdd(monkeypatch):
     monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)
     backend, name, choice = auto.build(game, "auto")
     assert name == "bdd" and type(backend).__name__ == "BddBackend"
-    assert "more than 100 transitions" in choice.reason
+    assert "not for the explicit back end" in choice.reason and "CUDD" in choice.reason
+
+
+def test_game_slow_to_list_goes_to_bdd(monkeypatch):
+    """Few transitions but much work to list them (big formulas) is a game for bdd too."""
+    game = _game(str(ROOT / "examples" / "example2.yaml"))
+    monkeypatch.setattr(auto, "EXPLICIT_LISTING_WORK", 1000)
+    backend, name, choice = auto.build(game, "auto")
+    assert name == "bdd" and "more than 1,000 formula nodes" in choice.reason
 
 
 def test_large_game_goes_to_bdd():

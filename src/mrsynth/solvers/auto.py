@@ -6,9 +6,11 @@ reference, whose cost grows with the number of transitions it lists, and ``bdd``
 grows with the size of the sets' BDDs.  On games with few transitions the explicit reference is
 faster (3 robots on 2x3 with per-region fairness, 43k transitions: 0.6 s of CPU against 2.7 s),
 on large ones ``bdd`` wins by far (Example 1 interleaved, 4.4M transitions: 23x).  So ``auto``
-first lists the game explicitly with a small transition limit (:data:`EXPLICIT_TRANSITIONS`,
-which bounds what the attempt can cost) and keeps that back end when the game fits; otherwise
-it takes ``bdd``.  Without CUDD (``dd.autoref`` is pure Python and slow) it takes the explicit
+first lists the game explicitly with a small transition limit (:data:`EXPLICIT_TRANSITIONS`)
+and a limit on the work of listing (:data:`EXPLICIT_LISTING_WORK`: games with large formulas,
+such as big grids' topologies, are slow to list however few their transitions), which together
+bound what the attempt can cost, and keeps that back end when the game fits; otherwise it takes
+``bdd``.  Both limits count the game, not the clock, so the choice is the same on every run.  Without CUDD (``dd.autoref`` is pure Python and slow) it takes the explicit
 reference while the game is small enough to list (:data:`EXPLICIT_BITS` state bits), and the
 SAT back end otherwise.
 """
@@ -32,6 +34,12 @@ EXPLICIT_BITS = 20
 
 #: with CUDD, games with at most this many reachable transitions go to the explicit back end
 EXPLICIT_TRANSITIONS = 60_000
+
+#: ... and only when listing them evaluates at most this many formula nodes
+#: (:attr:`ExplicitBackend.listing_work`): 3 robots on 2x3 interleaved take 1.2e8 and list in
+#: 0.13 s of CPU, 2 robots on 8x8 one at a time take 9.4e9 and 2.1 s, while bdd solves that game
+#: in 0.15 s
+EXPLICIT_LISTING_WORK = 300_000_000
 
 
 @dataclass(frozen=True)
@@ -57,12 +65,12 @@ def _choose(bitgame: BitGame) -> tuple[Choice, Backend | None]:
         from .explicit_backend import ExplicitBackend
 
         try:
-            listed = ExplicitBackend(bitgame, max_transitions=EXPLICIT_TRANSITIONS)
+            listed = ExplicitBackend(bitgame, max_transitions=EXPLICIT_TRANSITIONS,
+                                     max_listing_work=EXPLICIT_LISTING_WORK)
         except GameTooLargeError as err:
-            log.debug("auto: not listed explicitly: %s", err)
-            return Choice("bdd", f"{bits} state bits and more than {EXPLICIT_TRANSITIONS:,} "
-                                 "transitions: BDDs on CUDD are the fastest back end on such "
-                                 "games"), None
+            why = str(err).split(";")[0]
+            return Choice("bdd", f"{bits} state bits, not for the explicit back end ({why}): "
+                                 "BDDs on CUDD are the fastest back end on such games"), None
         transitions = len(listed.triple_pair)
         return Choice("explicit", f"{transitions:,} transitions (at most "
                                   f"{EXPLICIT_TRANSITIONS:,}): the explicit reference is the "

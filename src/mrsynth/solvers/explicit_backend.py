@@ -97,14 +97,22 @@ class ExplicitBackend(Backend):
         Bytes the enumeration may use (default: :func:`default_memory_budget`); the memory of
         each step is estimated before the step is taken, and a game that would need more is
         refused with :class:`~mrsynth.errors.GameTooLargeError` instead of exhausting the machine.
+    max_listing_work
+        Refuse (:class:`~mrsynth.errors.GameTooLargeError`) a game whose listing evaluates more
+        than this many formula nodes on partial assignments (rows times conjunct size, summed;
+        ``None``: no limit).  The count depends on the game only, so ``auto`` uses it to stop
+        listing games that would be slow to list, deterministically.
     """
 
     name = "explicit"
     description = "explicit-state reference solver (numpy masks over reachable states)"
 
     def __init__(self, bitgame: BitGame, *, max_states: int = 400_000,
-                 max_transitions: int = 8_000_000, memory_budget: int | None = None) -> None:
+                 max_transitions: int = 8_000_000, memory_budget: int | None = None,
+                 max_listing_work: int | None = None) -> None:
         super().__init__(bitgame)
+        self.max_listing_work = max_listing_work
+        self.listing_work = 0
         self.max_states = max_states
         self.max_transitions = max_transitions
         self.memory_budget = default_memory_budget() if memory_budget is None else memory_budget
@@ -133,6 +141,8 @@ class ExplicitBackend(Backend):
         # evaluating a conjunct keeps one array per node of it (and 4-byte counters)
         nodes = {level: max(4 * sum(1 for _ in ast.walk(c)) for c in cs)
                  for level, cs in schedule.items()}
+        work = {level: sum(sum(1 for _ in ast.walk(c)) for c in cs)
+                for level, cs in schedule.items()}
         origin = np.arange(rows, dtype=np.int64)
         table = dict(table)
 
@@ -142,6 +152,11 @@ class ExplicitBackend(Backend):
             if not ready:
                 return
             n = len(origin)
+            self.listing_work += n * work[level]
+            if self.max_listing_work is not None and self.listing_work > self.max_listing_work:
+                raise GameTooLargeError(
+                    f"listing the game would evaluate more than {self.max_listing_work:,} formula "
+                    "nodes; use the bdd back end")
             keep = functools.reduce(np.logical_and, (
                 evaluate_array(c, lambda v: table[(v.name, v.primed)], n) for c in ready))
             if not keep.all():
