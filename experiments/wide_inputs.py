@@ -199,7 +199,9 @@ def summarize(cells: dict[str, dict[str, Cell]], solvers: Sequence[str]) -> list
                 continue
             last = done[-1]
             growth = _growth([cells[s][b].seconds for s in done])
-            parts.append(f"{b} up to {_key(last)[1]} people ({cells[last][b].text()} s"
+            n = _key(last)[1]
+            parts.append(f"{b} up to {n} {'person' if n == 1 else 'people'} "
+                         f"({cells[last][b].text()} s"
                          + (f"; x{growth:.3g} per added person over the last three" if growth
                             else "") + ")")
         out.append(f"Ring of {c} cells: " + ", ".join(parts) + ".")
