@@ -29,16 +29,20 @@ Tseitin-encoded circuit, z3 on its own terms.
 from __future__ import annotations
 
 import abc
+import itertools
 import logging
 from typing import Any, Iterator, Sequence
 
 from ..errors import SolverError
 from ..logic import ast
 from .base import Backend, InSet, State
+from .reply_templates import REPLY_FORMS, ReplyTemplates
 
 log = logging.getLogger(__name__)
 
 ENV, SYS, SETS = "env", "sys", "sets"
+#: the ``dont_care`` choices of :class:`CegarBackend`
+DONT_CARES = ("care", "all")
 
 
 class CegarBackend(Backend):
@@ -53,11 +57,38 @@ class CegarBackend(Backend):
         fewer cubes).
     """
 
-    options = {"minimize": "drop literals from learned cubes one by one (default: True)"}
+    options = {"minimize": "drop literals from learned cubes one by one (default: True)",
+               "reply_form": "how a reply found is described when it is generalised: relative "
+                             "(integer outputs as copies of an input or of their current value "
+                             "where the reply allows, default) or constant",
+               "answer_cubes": "strategy extraction answers all moves of a state at once by "
+                               "reply templates (default: True)",
+               "answer_form": "the reply form of those templates (default: booleans)",
+               "answer_frames": "generalise an answered pair with the move described by frame "
+                                "literals (an input that keeps its value: b' <-> b) rather than "
+                                "by its values (default: True)",
+               "dont_care": "what learned cubes need to hold on: care (only the states of the "
+                            "care set a call's candidates lie in, default) or all (every state)"}
 
-    def __init__(self, bitgame, *, minimize: bool = True) -> None:
+    def __init__(self, bitgame, *, minimize: bool = True, reply_form: str = "constant",
+                 answer_cubes: bool = True, answer_form: str = "booleans",
+                 answer_frames: bool = False, dont_care: str = "all") -> None:
         super().__init__(bitgame)
+        for form in (reply_form, answer_form):
+            if form not in REPLY_FORMS:
+                raise SolverError(f"unknown reply form {form!r} (choose from "
+                                  f"{', '.join(REPLY_FORMS)})")
+        if dont_care not in DONT_CARES:
+            raise SolverError(f"unknown don't-care set {dont_care!r} (choose from "
+                              f"{', '.join(DONT_CARES)})")
         self.minimize = minimize
+        self.reply_form = reply_form
+        self.answer_frames = answer_frames
+        self.answer_form = answer_form
+        self.dont_care = dont_care
+        self._care: Any = None
+        self.answer_cubes = answer_cubes
+        self._templates: dict[str, ReplyTemplates] = {}
         self.names = bitgame.state_bits
         self.inputs = bitgame.input_bits
         self.outputs = bitgame.output_bits
@@ -146,7 +177,8 @@ class CegarBackend(Backend):
         base = self.true() if within is None else within
         act = self._fresh(ENV)
         goal = self._indicator(SYS, (self.rho_s, target))
-        cubes = self._sweep(self._indicator(ENV, base), goal, None, act, act, act)
+        dc = self._dont_care(base)
+        cubes = self._sweep(self._indicator(ENV, base), goal, None, act, act, act, dc=dc)
         self._add_clause(ENV, [self._negate(act)])
         return self._remove_cubes(base, cubes) if cubes else base
 
@@ -160,7 +192,10 @@ class CegarBackend(Backend):
         losing stay removed for the rest of the session.
         """
         self.counts["nu_calls"] = self.counts.get("nu_calls", 0) + 1
-        keep = self._family_literal(family)
+        # one don't-care region for a whole family (its stable answers outlive this call): the
+        # care set; a start outside it gets a family of its own, with none
+        dc = self._dont_care(self._care_set(), inside=start)
+        keep = self._family_literal(family if dc or self.dont_care == "all" else None)
         session = self._fresh(ENV)
         w = self._indicator(ENV, start)
         stable_goal = self._indicator(SYS, (self.rho_s, stable))
@@ -174,14 +209,14 @@ class CegarBackend(Backend):
             cubes = []
             for witness in recycle:
                 cube, cube_lits, move = witness
-                if not self._solve(SYS, cube_lits + move + [goal]):
+                if not self._solve(SYS, cube_lits + move + dc[:1] + [goal]):
                     cubes.append(cube)
                     witnesses.append(witness)
                     self.counts["recycled_cubes"] = self.counts.get("recycled_cubes", 0) + 1
                     self._add_clause(ENV, [self._negate(session)] + [self._negate(l) for l in cube_lits])
             recycle = []
             cubes += self._sweep(w, goal, stable_goal, step, keep, session,
-                                 extra=[session, keep], witnesses=witnesses)
+                                 extra=[session, keep], witnesses=witnesses, dc=dc)
             self._add_clause(ENV, [self._negate(step)])
             if not cubes:
                 break
@@ -202,8 +237,23 @@ class CegarBackend(Backend):
         self._losing_pool = {}
         return lit
 
+    def _care_set(self) -> Any:
+        """The care set of the fixpoint (:func:`~mrsynth.solvers.fixpoint.care_formula`)."""
+        if self._care is None:
+            from .fixpoint import care_formula
+
+            self._care = self.from_formula(care_formula(self.game))
+        return self._care
+
+    def _dont_care(self, region: Any, *, inside: Any = None) -> list[Any]:
+        """``[SYS literal, ENV literal]`` of the states learned cubes must hold on (``region``;
+        with ``inside``, only when ``inside`` is a subset of it), or ``[]`` for every state."""
+        if self.dont_care == "all" or (inside is not None and not self.subset(inside, region)):
+            return []
+        return [self._indicator(SYS, region), self._indicator(ENV, region)]
+
     def _sweep(self, w, goal, stable_goal, act_answer, act_stable, act_losing, *, extra=(),
-               witnesses: list | None = None):
+               witnesses: list | None = None, dc: Sequence[Any] = ()):
         """Remove the losing states of the candidate set; return their cubes.
 
         Candidates are states satisfying ``w`` and every clause active under ``act_answer``,
@@ -211,8 +261,12 @@ class CegarBackend(Backend):
         (``stable_goal``) is blocked under ``act_stable``, one answered otherwise under
         ``act_answer``, a losing cube under ``act_losing``.  Each losing cube with the move that
         beats it on every one of its states is appended to ``witnesses``.
+
+        ``dc`` (:meth:`_dont_care`) is the region every candidate lies in: a learned cube needs
+        to hold only on its states, so literals that only exclude states outside it go.
         """
         e = self._indicator(ENV, self.rho_e)
+        dc_sys, dc_env = (list(dc[:1]), list(dc[1:])) if dc else ([], [])
         s_keys = self._keys(self.names, False)
         x_keys = self._keys(self.inputs, True)
         y_keys = self._keys(self.outputs, True)
@@ -226,33 +280,43 @@ class CegarBackend(Backend):
             x_env = self._move_lits(ENV, self.inputs, x, s[: self.n_inputs])
             x_const = self._lits(x_keys, x)
             if self._solve(SYS, s_lits + x_const + [goal]):
-                y_lits = self._reply_lits(self._values(SYS, y_keys))
+                y_lits = self._reply_lits(s, x, self._values(SYS, y_keys))
+                x_ans, x_blk = (x_lits, x_env) if self.answer_frames else (x_const, x_const)
+                pair = s_lits + x_ans
                 probe = act = None
                 if stable_goal is not None:
-                    probe = s_lits + x_const + y_lits + [self._negate(stable_goal)]
+                    probe = pair + y_lits + dc_sys + [self._negate(stable_goal)]
                     act = act_stable if not self._solve(SYS, probe) else None
                 if act is None:
-                    probe = s_lits + x_const + y_lits + [self._negate(goal)]
+                    probe = pair + y_lits + dc_sys + [self._negate(goal)]
                     if self._solve(SYS, probe):
                         raise SolverError("internal: a reply both satisfies and falsifies the target")
                     act = act_answer
                 core = self._core(SYS, probe)
-                keep = [probe[k] for k in sorted(core) if k < len(s_lits) + len(x_const)]
+                n_s = len(s_lits)
+                keep = [s_lits[k] if k < n_s else x_blk[k - n_s]
+                        for k in sorted(core) if k < len(pair)]
                 self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in keep])
                 self.counts["answered_cubes"] += 1
                 continue
             if self._solve(SYS, s_lits + x_lits + [goal]):
                 raise SolverError("internal: a move answered as constants is unanswered as a frame")
-            assumptions = s_lits + x_lits + [goal]
+            if dc_sys:
+                assumptions = s_lits + x_lits + dc_sys + [goal]
+                if self._solve(SYS, assumptions):
+                    raise SolverError("internal: a candidate outside its don't-care region")
+            else:
+                assumptions = s_lits + x_lits + [goal]
             core = self._core(SYS, assumptions)
             chosen = {k for k in core if k < len(s_lits)}
-            if self._solve(ENV, [s_lits[k] for k in sorted(chosen)] + x_env + [self._negate(e)]):
-                probe = s_lits + x_env + [self._negate(e)]
+            if self._solve(ENV, [s_lits[k] for k in sorted(chosen)] + x_env + dc_env
+                           + [self._negate(e)]):
+                probe = s_lits + x_env + dc_env + [self._negate(e)]
                 if self._solve(ENV, probe):
                     raise SolverError("internal: the proposed move violates rho_e")
                 chosen |= {k for k in self._core(ENV, probe) if k < len(s_lits)}
             if self.minimize:
-                chosen = self._shrink(sorted(chosen), s_lits, x_lits, x_env, goal, e)
+                chosen = self._shrink(sorted(chosen), s_lits, x_lits, x_env, goal, e, dc_sys, dc_env)
             cube = [(s_keys[k][0], s[k]) for k in sorted(chosen)]
             cubes.append(cube)
             if witnesses is not None:
@@ -262,27 +326,38 @@ class CegarBackend(Backend):
                              [self._negate(s_lits[k]) for k in sorted(chosen)])
         return cubes
 
-    def _reply_lits(self, values: Sequence[int]) -> list[Any]:
-        """Literals describing a reply found by the system solver, each output bit as a function
-        of the pair ``(s, x')`` it answers.
+    def _reply_lits(self, state, x_next, values: Sequence[int]) -> list[Any]:
+        """Literals describing a reply found by the system solver at ``(state, x_next)``, each
+        output bit as a function of the pair it answers (:mod:`~mrsynth.solvers.reply_templates`).
 
         An output that rho_s ties to an input or state bit (``y' <-> x'``, ``y' <-> !y`` ...) is
         described by that tie, true of every reply, rather than by its value: the cube of pairs
         the reply answers is then free in the tied bit (without this, a system copying k input
-        bits would need 2^k answered cubes, one per value of the copied bits).  Every other
-        output is described by its value.  Each output gets exactly one literal that defines
-        it from ``(s, x')``, so the description holds for some reply at every pair.
+        bits would need 2^k answered cubes, one per value of the copied bits).  With
+        ``reply_form="relative"`` an integer output equal to an input's next value or to its own
+        current value is described as that copy.  Every other output is described by its value.
+        Each output gets exactly one literal that defines it from ``(s, x')``, so the
+        description holds for some reply at every pair.
         """
-        partners = self._output_partners()
-        out = []
-        for name, v in zip(self.outputs, values):
-            tie = partners.get(name)
-            if tie is not None:
-                out.append(self._indicator(SYS, tie))
-            else:
-                bit = self._bit(name, True)
-                out.append(bit if v else self._negate(bit))
-        return out
+        forms, _ = self._reply_templates().describe(state, x_next, values)
+        return [self._template_lit(f) for f in forms]
+
+    def _template_lit(self, f: ast.Formula) -> Any:
+        if isinstance(f, ast.Var):
+            return self._bit(f.name, True)
+        if isinstance(f, ast.Not) and isinstance(f.arg, ast.Var):
+            return self._negate(self._bit(f.arg.name, True))
+        return self._indicator(SYS, f)
+
+    def _reply_templates(self, form: str | None = None) -> ReplyTemplates:
+        """The reply descriptions of a :data:`~mrsynth.solvers.reply_templates.REPLY_FORMS`
+        form (default: ``reply_form``)."""
+        form = form or self.reply_form
+        if form not in self._templates:
+            self._templates[form] = ReplyTemplates(
+                self.bitgame, self._output_partners(), relative=form != "constant",
+                integers=form == "relative")
+        return self._templates[form]
 
     def _output_partners(self) -> dict[str, ast.Formula]:
         """Per output bit, a formula ``y' <-> b`` (or ``y' <-> !b``) that rho_s implies, with ``b``
@@ -350,7 +425,8 @@ class CegarBackend(Backend):
             f = self._frames[name] = ast.Iff(ast.Var(name, True), ast.Var(name, False))
         return f
 
-    def _shrink(self, chosen: list[int], s_lits, x_sys, x_env, goal, e) -> set[int]:
+    def _shrink(self, chosen: list[int], s_lits, x_sys, x_env, goal, e, dc_sys=(), dc_env=()
+                ) -> set[int]:
         """Drop literals from a losing cube while the move stays allowed and unanswered on it.
 
         Each literal is tried once; when dropping it is confirmed by two unsatisfiable calls,
@@ -362,10 +438,10 @@ class CegarBackend(Backend):
             if k not in keep:
                 continue
             trial = [t for t in keep if t != k]
-            sys_query = [s_lits[t] for t in trial] + x_sys + [goal]
+            sys_query = [s_lits[t] for t in trial] + x_sys + list(dc_sys) + [goal]
             if self._solve(SYS, sys_query):
                 continue
-            env_query = [s_lits[t] for t in trial] + x_env + [self._negate(e)]
+            env_query = [s_lits[t] for t in trial] + x_env + list(dc_env) + [self._negate(e)]
             if self._solve(ENV, env_query):
                 continue
             needed = ({trial[p] for p in self._core(SYS, sys_query) if p < len(trial)}
@@ -436,8 +512,60 @@ class CegarBackend(Backend):
                            self._lits(self._keys(self.names, False), state))
 
     def env_moves(self, state):
+        """The moves of ``state``, enumerated per group of input bits that rho_e relates (when
+        rho_e holds for some move, the moves are the product of the groups' assignments: a
+        robot's sensors and its completion are listed apart, not in every combination)."""
         assumptions = [self._indicator(ENV, self.rho_e)] + self._lits(self._keys(self.names, False), state)
-        return iter(sorted(self._enumerate(ENV, assumptions, self._keys(self.inputs, True))))
+        if not self._solve(ENV, assumptions):  # (conjuncts over no input can be false)
+            return iter(())
+        parts = []
+        for group in self._input_groups():
+            if group[0] is None:  # bits rho_e does not mention: every value
+                parts.append((group[1], list(itertools.product((0, 1), repeat=len(group[1])))))
+                continue
+            found = list(self._enumerate(ENV, assumptions, self._keys(group[1], True)))
+            if not found:
+                return iter(())
+            parts.append((group[1], found))
+        pos = {n: k for k, n in enumerate(self.inputs)}
+        moves = []
+        for combo in itertools.product(*(values for _, values in parts)):
+            x = [0] * len(self.inputs)
+            for (names, _), values in zip(parts, combo):
+                for n, v in zip(names, values):
+                    x[pos[n]] = v
+            moves.append(tuple(x))
+        return iter(sorted(moves))
+
+    def _input_groups(self) -> list[tuple[Any, list[str]]]:
+        """The next input bits in groups that no conjunct of rho_e relates to each other:
+        ``(True, bits)`` per group some conjunct mentions, ``(None, bits)`` for the rest."""
+        if getattr(self, "_groups", None) is not None:
+            return self._groups
+        inputs = set(self.inputs)
+        parent = {n: n for n in self.inputs}
+
+        def find(n):
+            while parent[n] != n:
+                parent[n] = parent[parent[n]]
+                n = parent[n]
+            return n
+
+        mentioned = set()
+        for f in ast.split_conjuncts(self.game.env_safety):
+            bits = sorted(name for name, primed in ast.variables(f) if primed and name in inputs)
+            mentioned.update(bits)
+            for other in bits[1:]:
+                parent[find(other)] = find(bits[0])
+        groups: dict[str, list[str]] = {}
+        for n in self.inputs:
+            if n in mentioned:
+                groups.setdefault(find(n), []).append(n)
+        self._groups = [(True, g) for g in groups.values()]
+        free = [n for n in self.inputs if n not in mentioned]
+        if free:
+            self._groups.append((None, free))
+        return self._groups
 
     def sys_replies(self, state, x_next):
         assumptions = ([self._indicator(SYS, self.rho_s)]
@@ -451,6 +579,11 @@ class CegarBackend(Backend):
         base = ([self._indicator(SYS, (self.rho_s, target))]
                 + self._lits(self._keys(self.names, False), state)
                 + self._lits(self._keys(self.inputs, True), x_next))
+        return self._preferred_reply(base)
+
+    def _preferred_reply(self, base: list[Any]) -> tuple[int, ...] | None:
+        """The system solver's reply under ``base``, outputs at 0 where it can; ``None`` when
+        there is none, and then the solver's last call was on ``base`` (its core is at hand)."""
         prefs = [self._negate(self._bit(n, True)) for n in self.outputs]
         checked = False
         while prefs:
@@ -468,6 +601,15 @@ class CegarBackend(Backend):
             if not self._solve(SYS, base):
                 return None
         return self._values(SYS, self._keys(self.outputs, True))
+
+    def answer_moves(self, state, options):
+        """Every move of ``state`` answered by reply templates, a few solver calls per state
+        (:mod:`~mrsynth.solvers.cegar_answers`; with ``answer_cubes`` off: per move)."""
+        if not self.answer_cubes:
+            return super().answer_moves(state, options)
+        from .cegar_answers import answer_moves
+
+        return answer_moves(self, state, options)
 
     def env_choice(self, state, target):
         """A move of the environment after which every reply satisfies ``target``.
@@ -488,7 +630,7 @@ class CegarBackend(Backend):
                 x_lits = self._lits(x_keys, x)
                 if not self._solve(SYS, s_lits + x_lits + [bad]):
                     return x
-                probe = (s_lits + x_lits + self._reply_lits(self._values(SYS, y_keys))
+                probe = (s_lits + x_lits + self._reply_lits(state, x, self._values(SYS, y_keys))
                          + [self._negate(bad)])
                 if self._solve(SYS, probe):
                     raise SolverError("internal: a reply both is and is not a bad one")

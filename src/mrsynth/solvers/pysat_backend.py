@@ -144,7 +144,7 @@ class PysatBackend(CegarBackend):
         The game.
     sat_solver
         A python-sat solver name (default ``cadical153``; ``glucose4``, ``minisat22`` ...).
-    minimize
+    **cegar_options
         See :class:`~mrsynth.solvers.cegar.CegarBackend`.
     """
 
@@ -152,8 +152,8 @@ class PysatBackend(CegarBackend):
     description = "SAT (python-sat): circuit sets, counterexample-guided cube learning for cpre"
     options = {**CegarBackend.options, "sat_solver": "python-sat solver name (default cadical153)"}
 
-    def __init__(self, bitgame, *, sat_solver: str = "cadical153", minimize: bool = True) -> None:
-        super().__init__(bitgame, minimize=minimize)
+    def __init__(self, bitgame, *, sat_solver: str = "cadical153", **cegar_options) -> None:
+        super().__init__(bitgame, **cegar_options)
         self.c = Circuit()
         self.cur = {n: self.c.var(("cur", n)) for n in self.names}
         self.nxt = {n: self.c.var(("nxt", n)) for n in self.names}

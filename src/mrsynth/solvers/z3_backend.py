@@ -42,7 +42,7 @@ class Z3Backend(CegarBackend):
         The game.
     cpre_method
         ``cegar`` or ``qe`` (see the module docstring).
-    minimize
+    **cegar_options
         See :class:`~mrsynth.solvers.cegar.CegarBackend`.
     """
 
@@ -50,10 +50,10 @@ class Z3Backend(CegarBackend):
     description = "SMT (z3): term sets; cpre by cube learning on z3 solvers or z3 quantifier elimination"
     options = {**CegarBackend.options, "cpre_method": "cegar (default) or qe"}
 
-    def __init__(self, bitgame, *, cpre_method: str = "cegar", minimize: bool = True) -> None:
+    def __init__(self, bitgame, *, cpre_method: str = "cegar", **cegar_options) -> None:
         if cpre_method not in CPRE_METHODS:
             raise SolverError(f"unknown cpre method {cpre_method!r} (choose from {', '.join(CPRE_METHODS)})")
-        super().__init__(bitgame, minimize=minimize)
+        super().__init__(bitgame, **cegar_options)
         self.cpre_method = cpre_method
         self.ctx = z3.Context()
         self.cur = {n: z3.Bool(n, self.ctx) for n in self.names}
