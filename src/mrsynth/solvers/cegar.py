@@ -67,12 +67,16 @@ class CegarBackend(Backend):
                "answer_frames": "generalise an answered pair with the move described by frame "
                                 "literals (an input that keeps its value: b' <-> b) rather than "
                                 "by its values (default: True)",
+               "expand_moves": "when a reply answers a pair, ask whether it answers every move "
+                               "of the state, and if so block a cube of states rather than of "
+                               "pairs (default: False)",
                "dont_care": "what learned cubes need to hold on: care (only the states of the "
                             "care set a call's candidates lie in, default) or all (every state)"}
 
     def __init__(self, bitgame, *, minimize: bool = True, reply_form: str = "constant",
                  answer_cubes: bool = True, answer_form: str = "booleans",
-                 answer_frames: bool = False, dont_care: str = "all") -> None:
+                 answer_frames: bool = False, expand_moves: bool = False,
+                 dont_care: str = "all") -> None:
         super().__init__(bitgame)
         for form in (reply_form, answer_form):
             if form not in REPLY_FORMS:
@@ -85,6 +89,7 @@ class CegarBackend(Backend):
         self.reply_form = reply_form
         self.answer_frames = answer_frames
         self.answer_form = answer_form
+        self.expand_moves = expand_moves
         self.dont_care = dont_care
         self._care: Any = None
         self.answer_cubes = answer_cubes
@@ -292,8 +297,18 @@ class CegarBackend(Backend):
                     if self._solve(SYS, probe):
                         raise SolverError("internal: a reply both satisfies and falsifies the target")
                     act = act_answer
-                core = self._core(SYS, probe)
                 n_s = len(s_lits)
+                core = self._core(SYS, probe)  # (before the solver is asked anything else)
+                if self.expand_moves:  # the same reply for every move of the state?
+                    met = stable_goal if act is act_stable and act is not act_answer else goal
+                    every = s_lits + [self._indicator(SYS, self.rho_e)] + y_lits + dc_sys + [
+                        self._negate(met)]
+                    if not self._solve(SYS, every):
+                        core = self._core(SYS, every)
+                        keep = [s_lits[k] for k in sorted(core) if k < n_s]
+                        self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in keep])
+                        self.counts["answered_states"] = self.counts.get("answered_states", 0) + 1
+                        continue
                 keep = [s_lits[k] if k < n_s else x_blk[k - n_s]
                         for k in sorted(core) if k < len(pair)]
                 self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in keep])
