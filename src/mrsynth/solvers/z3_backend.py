@@ -31,6 +31,10 @@ from .z3_terms import to_z3
 log = logging.getLogger(__name__)
 
 CPRE_METHODS = ("cegar", "qe")
+#: z3's solver for the CEGAR queries: ``sat`` (``SolverFor("QF_FD")``, z3's incremental SAT solver,
+#: for finite-domain problems) or ``smt`` (the default ``Solver()``, which answers queries under
+#: assumptions with its SMT core)
+Z3_SOLVERS = ("sat", "smt")
 
 
 class Z3Backend(CegarBackend):
@@ -42,15 +46,20 @@ class Z3Backend(CegarBackend):
         The game.
     cpre_method
         ``cegar`` or ``qe`` (see the module docstring).
+    z3_solver
+        :data:`Z3_SOLVERS`: which z3 solver answers the CEGAR queries.
     **cegar_options
         See :class:`~mrsynth.solvers.cegar.CegarBackend`.
     """
 
     name = "z3"
     description = "SMT (z3): term sets; cpre by cube learning on z3 solvers or z3 quantifier elimination"
-    options = {**CegarBackend.options, "cpre_method": "cegar (default) or qe"}
+    options = {**CegarBackend.options, "cpre_method": "cegar (default) or qe",
+               "z3_solver": "smt (the general Solver(), default) or sat (z3's incremental SAT "
+                            "solver, SolverFor('QF_FD'): measured no faster)"}
 
-    def __init__(self, bitgame, *, cpre_method: str = "cegar", **cegar_options) -> None:
+    def __init__(self, bitgame, *, cpre_method: str = "cegar", z3_solver: str = "smt",
+                 **cegar_options) -> None:
         if cpre_method not in CPRE_METHODS:
             raise SolverError(f"unknown cpre method {cpre_method!r} (choose from {', '.join(CPRE_METHODS)})")
         super().__init__(bitgame, **cegar_options)
@@ -59,7 +68,13 @@ class Z3Backend(CegarBackend):
         self.cur = {n: z3.Bool(n, self.ctx) for n in self.names}
         self.nxt = {n: z3.Bool(n + "'", self.ctx) for n in self.names}
         self._prime_pairs = [(self.cur[n], self.nxt[n]) for n in self.names]
-        self.solvers = {role: z3.Solver(ctx=self.ctx) for role in ("env", "sys", "sets")}
+        self._decls = {False: {n: t.decl() for n, t in self.cur.items()},
+                       True: {n: t.decl() for n, t in self.nxt.items()}}
+        self._negations: dict[int, tuple[Any, Any]] = {}
+        if z3_solver not in Z3_SOLVERS:
+            raise SolverError(f"unknown z3 solver {z3_solver!r} (choose from {', '.join(Z3_SOLVERS)})")
+        self.solvers = {role: (z3.SolverFor("QF_FD", ctx=self.ctx) if z3_solver == "sat"
+                               else z3.Solver(ctx=self.ctx)) for role in ("env", "sys", "sets")}
         self._indicators: dict[str, dict[int, tuple[Any, Any]]] = {r: {} for r in self.solvers}
         self._primed: dict[int, tuple[Any, Any]] = {}
         self._fresh_ids = itertools.count()
@@ -141,7 +156,12 @@ class Z3Backend(CegarBackend):
         return (self.nxt if primed else self.cur)[name]
 
     def _negate(self, lit):
-        return lit.arg(0) if z3.is_not(lit) else z3.Not(lit)
+        key = lit.get_id()
+        hit = self._negations.get(key)
+        if hit is None:
+            neg = lit.arg(0) if z3.is_not(lit) else z3.Not(lit)
+            hit = self._negations[key] = (lit, neg)  # (holding lit keeps its id from reuse)
+        return hit[1]
 
     def _indicator(self, role, node, primed=False):
         term = self._term(node)
@@ -164,15 +184,24 @@ class Z3Backend(CegarBackend):
         return z3.Bool(f"!act{next(self._fresh_ids)}", self.ctx)
 
     def _solve_raw(self, role, assumptions):
-        r = self.solvers[role].check(*assumptions)
+        # straight to the C API: Solver.check casts and checks every assumption in Python,
+        # which cost more than the solving on these small queries
+        solver = self.solvers[role]
+        n = len(assumptions)
+        arr = (z3.Ast * n)(*(a.as_ast() for a in assumptions)) if n else None
+        r = z3.CheckSatResult(z3.Z3_solver_check_assumptions(self.ctx.ref(), solver.solver, n,
+                                                              arr))
         if r == z3.unknown:
-            raise SolverError(f"z3 answered unknown: {self.solvers[role].reason_unknown()}")
+            raise SolverError(f"z3 answered unknown: {solver.reason_unknown()}")
         return r == z3.sat
 
     def _values(self, role, keys):
         m = self.solvers[role].model()
-        return tuple(1 if z3.is_true(m.eval((self.nxt if p else self.cur)[n], model_completion=True))
-                     else 0 for n, p in keys)
+        out = []
+        for n, p in keys:
+            v = m.get_interp(self._decls[p][n])
+            out.append(1 if v is not None and z3.is_true(v) else 0)
+        return tuple(out)
 
     def _core(self, role, assumptions):
         core = {c.get_id() for c in self.solvers[role].unsat_core()}
