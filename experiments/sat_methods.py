@@ -8,8 +8,11 @@ phases' seconds, the solver calls (in the fixpoint and in all), the cubes learne
 (losing, answered) and the strategy's size, and each variant's total time over the ``bdd`` back
 end's on the same instance (measured side by side in one run: read the ratios, not the seconds).
 
-Run ``python experiments/sat_methods.py`` (about 15 minutes); ``--variants`` and ``--instances``
-choose a part.  Writes ``experiments/results/sat_methods.md`` and ``.csv``.
+Run ``python experiments/sat_methods.py --name sat_methods_variants`` (every variant, about 12
+minutes); ``--variants`` and ``--instances`` choose a part (``--variants bdd pysat-per-move pysat
+z3-per-move z3`` for the defaults before and after).  Writes
+``experiments/results/NAME_table.md`` and ``NAME.csv`` (``--name``, default ``sat_methods``);
+the notes on the attempts are ``experiments/results/sat_methods.md``.
 """
 
 from __future__ import annotations
@@ -135,6 +138,8 @@ def main(argv=None) -> int:
                         default=list(INSTANCES))
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
     parser.add_argument("--out", type=Path, default=RESULTS)
+    parser.add_argument("--name", default="sat_methods",
+                        help="the outputs are NAME_table.md and NAME.csv")
     args = parser.parse_args(argv)
     command = command_line("sat_methods.py", argv)
     rows = []
@@ -189,9 +194,9 @@ def write(rows, args, command: str) -> None:
             f"{fmt_seconds(r['total'])} | {ratio} | {calls} | {r.get('fix_losing_cubes') or '-'} | "
             f"{r.get('fix_answered_cubes') or '-'} | {r['states']} ({r['extracted']}) | "
             f"{r['verified']} |")
-    (args.out / "sat_methods_table.md").write_text("\n".join(lines) + "\n")
+    (args.out / f"{args.name}_table.md").write_text("\n".join(lines) + "\n")
     keys = sorted({k for r in rows for k in r})
-    with open(args.out / "sat_methods.csv", "w", newline="") as fh:
+    with open(args.out / f"{args.name}.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys)
         w.writeheader()
         w.writerows(rows)

@@ -22,6 +22,13 @@ back end and reused by every call; what a call learns about its target is kept u
 activation literal that is retired at the end of the call, while the definitions of the sets
 (the only clauses shared between calls) stay valid for ever.
 
+Strategy extraction answers all moves of a state at once by reply templates
+(:mod:`~mrsynth.solvers.cegar_answers`).  The options ``reply_form``, ``answer_frames``,
+``expand_moves`` (quantifier expansion over the moves: a reply checked against every move of the
+state) and ``dont_care`` (cubes generalised against the care set) are further generalisations
+of learned cubes; measured on the paper's examples and the patrol family they gave more cubes or
+more calls, so they are off by default (``experiments/results/sat_methods.md``).
+
 Back ends provide the literal-level hooks (:class:`CegarBackend` is abstract): pysat on a
 Tseitin-encoded circuit, z3 on its own terms.
 """
@@ -92,6 +99,7 @@ class CegarBackend(Backend):
         self.expand_moves = expand_moves
         self.dont_care = dont_care
         self._care: Any = None
+        self._move_groups: list[tuple[Any, list[str]]] | None = None
         self.answer_cubes = answer_cubes
         self._templates: dict[str, ReplyTemplates] = {}
         self.names = bitgame.state_bits
@@ -555,8 +563,8 @@ class CegarBackend(Backend):
     def _input_groups(self) -> list[tuple[Any, list[str]]]:
         """The next input bits in groups that no conjunct of rho_e relates to each other:
         ``(True, bits)`` per group some conjunct mentions, ``(None, bits)`` for the rest."""
-        if getattr(self, "_groups", None) is not None:
-            return self._groups
+        if self._move_groups is not None:
+            return self._move_groups
         inputs = set(self.inputs)
         parent = {n: n for n in self.inputs}
 
@@ -576,11 +584,11 @@ class CegarBackend(Backend):
         for n in self.inputs:
             if n in mentioned:
                 groups.setdefault(find(n), []).append(n)
-        self._groups = [(True, g) for g in groups.values()]
+        self._move_groups = [(True, g) for g in groups.values()]
         free = [n for n in self.inputs if n not in mentioned]
         if free:
-            self._groups.append((None, free))
-        return self._groups
+            self._move_groups.append((None, free))
+        return self._move_groups
 
     def sys_replies(self, state, x_next):
         assumptions = ([self._indicator(SYS, self.rho_s)]
