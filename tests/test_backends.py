@@ -225,3 +225,83 @@ def test_explicit_memory_budget_refuses_before_listing():
         ExplicitBackend(bitgame, memory_budget=10_000)
     assert synthesize(bitgame, "explicit").realizable is True
     assert default_memory_budget() > 2**28
+
+
+def _refined_options(backend, fp, state):
+    """Progress-style options for ``state``: each class target with groups of set memberships."""
+    from mrsynth.solvers.base import InSet
+
+    ranks = fp.goals[0]
+    sets = [InSet(fp.z)] + [InSet(y) for y in ranks.y] + [InSet(x) for row in ranks.x for x in row]
+    groups = [sets[k:k + 2] for k in range(0, len(sets), 2)]
+    return [(InSet(fp.z_care), groups), (ast.TRUE, groups[::-1])]
+
+
+@pytest.mark.parametrize("name", ["explicit", "bdd", "pysat", "z3"])
+@pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
+def test_batched_refined_answers_match_the_one_move_at_a_time_default(make, name):
+    """Each back end's ``answer_moves_refined`` gives, move by move, the option of the default
+    (one ``sys_reply`` per move and formula tried) and a reply meeting the same narrowed target;
+    bdd and explicit give the very same reply (the least), as the default does on them."""
+    from mrsynth.solvers import get_backend
+    from mrsynth.solvers.base import Backend
+    from mrsynth.solvers.fixpoint import winning_region
+
+    bitgame = bit_blast(make())
+    backend = get_backend(name)(bitgame)
+    fp = winning_region(backend)
+    if not fp.complete:
+        return
+    for state in list(backend.states(fp.z))[:12]:
+        options = _refined_options(backend, fp, state)
+        fast = backend.answer_moves_refined(state, options)
+        slow = Backend.answer_moves_refined(backend, state, options)
+        assert [(x, k) for x, _, k in fast] == [(x, k) for x, _, k in slow]
+        if name in ("explicit", "bdd"):
+            assert fast == slow
+        for (x, y, k), (_, y_slow, _) in zip(fast, slow):
+            if k is None:
+                continue
+            nxt = tuple(x) + tuple(y)
+            nxt_slow = tuple(x) + tuple(y_slow)
+            for group in options[k][1]:
+                # the first formula of a group a reply meets is the one the narrowing took
+                firsts = [next((n for n, f in enumerate(group) if backend.contains(f.set, s)),
+                               None) for s in (nxt, nxt_slow)]
+                assert firsts[0] == firsts[1], (state, x, group)
+
+
+@pytest.mark.parametrize("reply", REPLY_RULES)
+@pytest.mark.parametrize("name", ["bdd", pytest.param("explicit", marks=pytest.mark.slow),
+                                  pytest.param("pysat", marks=pytest.mark.slow)])
+def test_example1_interleaved_both_replies(name, reply):
+    """Example 1 interleaved, both reply rules, minimised and verified; ``smallest`` is within the
+    paper's 204 states."""
+    from pathlib import Path
+
+    from mrsynth.loading import LoadOptions, load_bitgame
+
+    path = Path(__file__).resolve().parent.parent / "examples" / "example1.yaml"
+    bitgame = load_bitgame(path, LoadOptions(motion="interleaved"))
+    result = synthesize(bitgame, name, reply=reply)
+    assert result.realizable and result.stats["reply"] == reply
+    _check(bitgame, result)
+    assert len(result.strategy) <= result.stats["strategy_states_unminimized"]
+    small = synthesize(bitgame, name, reply=reply, minimize="smallest")
+    _check(bitgame, small)
+    assert len(small.strategy) <= 204
+
+
+def test_default_reply_rule_by_motion_and_back_end():
+    from pathlib import Path
+
+    from mrsynth.loading import LoadOptions, load_bitgame
+    from mrsynth.solvers.synthesis import default_reply
+
+    path = Path(__file__).resolve().parent.parent / "examples" / "example2.yaml"
+    inter = load_bitgame(path, LoadOptions(motion="interleaved"))
+    one = load_bitgame(path, LoadOptions(motion="one-at-a-time"))
+    assert [default_reply(inter, s) for s in ("explicit", "bdd", "pysat", "z3")] == [
+        "progress", "progress", "canonical", "canonical"]
+    assert {default_reply(one, s) for s in ("explicit", "bdd", "pysat", "z3")} == {"canonical"}
+    assert synthesize(inter, "auto").stats["reply"] == "progress"

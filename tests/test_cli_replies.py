@@ -26,10 +26,16 @@ def test_reply_rule_is_used_and_verified(capsys, reply):
     assert record["stats"]["reply"] == reply
 
 
-@pytest.mark.parametrize("encoding,default", [("interleaved", "canonical")])
-def test_default_reply_is_canonical(capsys, encoding, default):
-    code, record, _ = synth_json(capsys, "--encoding", encoding)
-    assert code == 10 and record["stats"]["reply"] == default
+def test_default_reply_of_interleaved_is_progress(capsys):
+    code, record, _ = synth_json(capsys, "--encoding", "interleaved")
+    assert code == 10 and record["stats"]["reply"] == "progress" and record["verified"]
+
+
+@pytest.mark.parametrize("solver", ["pysat", "z3"])
+def test_default_reply_of_sat_back_ends_is_canonical(capsys, solver):
+    code = main(["synth", EX2, "--solver", solver, "--json"])
+    record = json.loads(capsys.readouterr().out)
+    assert code == 10 and record["stats"]["reply"] == "canonical" and record["verified"]
 
 
 def test_one_at_a_time_default_is_canonical(capsys):

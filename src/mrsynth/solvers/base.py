@@ -27,6 +27,8 @@ from ..logic import ast
 from ..game.bits import BitGame
 
 State = tuple[int, ...]
+#: an option of :meth:`Backend.answer_moves_refined`: a target and its groups of preferences
+RefinedOption = tuple[ast.Formula, Sequence[Sequence[ast.Formula]]]
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,6 +167,47 @@ class Backend(abc.ABC):
             else:
                 out.append((tuple(x_next), None, None))
         return out
+
+    def answer_moves_refined(self, state: State, options: Sequence[RefinedOption]
+                             ) -> list[tuple[tuple[int, ...], tuple[int, ...] | None, int | None]]:
+        """:meth:`answer_moves` with each option's replies narrowed by preferences.
+
+        ``options`` are ``(target, groups)``; for every move the first option whose target has a
+        reply is taken, as in :meth:`answer_moves`, and its replies are then narrowed group by
+        group: of a group (a sequence of formulas, most preferred first), the first formula that
+        some reply still left satisfies is conjoined, and a group none of whose formulas can be
+        met is skipped.  The reply given is :meth:`sys_reply`'s for the narrowed target, so the
+        option chosen never depends on the groups, only the reply within it.  This default asks
+        :meth:`sys_reply` once per move and formula tried; back ends answer all moves at once.
+        """
+        out: list[tuple[tuple[int, ...], tuple[int, ...] | None, int | None]] = []
+        for x_next in self.env_moves(state):
+            for k, (target, groups) in enumerate(options):
+                y_next = self.sys_reply(state, x_next, target)
+                if y_next is None:
+                    continue
+                narrowed = target
+                for group in groups:
+                    for extra in group:
+                        stronger = self._narrowed(narrowed, extra)
+                        y = self.sys_reply(state, x_next, stronger)
+                        if y is not None:
+                            y_next, narrowed = y, stronger
+                            break
+                out.append((tuple(x_next), tuple(y_next), k))
+                break
+            else:
+                out.append((tuple(x_next), None, None))
+        return out
+
+    def _narrowed(self, target: ast.Formula, extra: ast.Formula) -> ast.Formula:
+        """``target & extra``, one formula object per pair (back ends cache by the object)."""
+        cache = self.__dict__.setdefault("_narrowed_targets", {})
+        key = (id(target), id(extra))
+        hit = cache.get(key)
+        if hit is None or hit[0] is not target or hit[1] is not extra:
+            hit = cache[key] = (target, extra, ast.conj(target, extra))
+        return hit[2]
 
     @abc.abstractmethod
     def env_choice(self, state: State, target: ast.Formula) -> tuple[int, ...] | None:

@@ -419,6 +419,52 @@ class BddBackend(Backend):
         found.sort(key=lambda t: t[0])
         return found
 
+    def answer_moves_refined(self, state, options):
+        """Every move of ``state`` answered at once, each option's replies narrowed group by group:
+        one relational step per option and formula tried, not one query per move."""
+        values = self._assign(state)
+        let, false, exist = self.bdd.let, self.bdd.false, self.bdd.exist
+        replies = let(values, self.rho_s)
+        remaining = let(values, self.rho_e)
+        restricted: dict[int, tuple[ast.Formula, Any]] = {}
+
+        def here(f: ast.Formula) -> Any:
+            hit = restricted.get(id(f))
+            if hit is None:
+                hit = restricted[id(f)] = (f, let(values, self._target(f)))
+            return hit[1]
+
+        names = self._xp_names + self._yp_names
+        n_x = len(self._xp_names)
+        bits_of = operator.itemgetter(*names) if len(names) > 1 else (
+            lambda a: tuple(a[n] for n in names))
+        found = []
+        for k, (target, groups) in enumerate(options):
+            if remaining == false:
+                break
+            b = replies & here(target) & remaining
+            if b == false:
+                continue
+            moves = exist(self._yp_names, b)
+            remaining &= ~moves
+            for group in groups:
+                undecided, chosen = moves, false
+                for extra in group:
+                    if undecided == false:
+                        break
+                    c = b & here(extra) & undecided
+                    if c == false:
+                        continue
+                    chosen |= c
+                    undecided &= ~exist(self._yp_names, c)
+                b = chosen | (b & undecided)
+            for a in self.bdd.pick_iter(self._least_replies(b), care_vars=names):
+                bits = tuple(map(int, bits_of(a)))
+                found.append((bits[:n_x], bits[n_x:], k))
+        found.extend((x, None, None) for x in self._assignments(remaining, self._xp_names))
+        found.sort(key=lambda t: t[0])
+        return found
+
     def _least_replies(self, b: Any) -> Any:
         """``b`` (over x', y') with, for every x', only its least y' in the game's bit order."""
         for v in self._yp_names:

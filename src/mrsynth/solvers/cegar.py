@@ -101,6 +101,10 @@ class CegarBackend(Backend):
         """The model's values of bits ``(name, primed)`` after a satisfiable call."""
 
     @abc.abstractmethod
+    def _model_holds(self, role: str, lits: Sequence[Any]) -> list[bool]:
+        """Whether each literal is true in the model of the last (satisfiable) call."""
+
+    @abc.abstractmethod
     def _core(self, role: str, assumptions: Sequence[Any]) -> set[int]:
         """Positions in ``assumptions`` of the unsatisfiable core of the last call."""
 
@@ -451,6 +455,10 @@ class CegarBackend(Backend):
         base = ([self._indicator(SYS, (self.rho_s, target))]
                 + self._lits(self._keys(self.names, False), state)
                 + self._lits(self._keys(self.inputs, True), x_next))
+        return self._preferred_reply(base)
+
+    def _preferred_reply(self, base: list) -> tuple[int, ...] | None:
+        """A reply under the assumptions ``base``, preferring outputs at 0 (see :meth:`sys_reply`)."""
         prefs = [self._negate(self._bit(n, True)) for n in self.outputs]
         checked = False
         while prefs:
@@ -468,6 +476,58 @@ class CegarBackend(Backend):
             if not self._solve(SYS, base):
                 return None
         return self._values(SYS, self._keys(self.outputs, True))
+
+    def answer_moves_refined(self, state, options):
+        """Per move, the option's narrowing in one solver session, and then its least reply.
+
+        Every formula tried is one assumption (its indicator).  The model of the last
+        satisfiable call stays a witness while assumptions are only added after satisfiable
+        calls, so a formula it meets is taken without a call.  The reply is the least in the
+        game's bit order (each output bit at 0 where some reply left allows it), as the bdd and
+        explicit back ends choose: the strategy does not depend on the solver's history.
+        """
+        s_lits = self._lits(self._keys(self.names, False), state)
+        x_keys = self._keys(self.inputs, True)
+        zeros = [self._negate(self._bit(n, True)) for n in self.outputs]
+        compiled = []
+        for target, groups in options:
+            flat: list = []   # the indicator of every formula tried, once each
+            where: dict[int, int] = {}
+            positions = []
+            for group in groups:
+                row = []
+                for extra in group:
+                    if id(extra) not in where:
+                        where[id(extra)] = len(flat)
+                        flat.append(self._indicator(SYS, extra))
+                    row.append(where[id(extra)])
+                positions.append(row)
+            positions += [[len(flat) + b] for b in range(len(zeros))]
+            compiled.append((self._indicator(SYS, (self.rho_s, target)), positions, flat + zeros))
+        out: list = []
+        for x_next in self.env_moves(state):
+            head = s_lits + self._lits(x_keys, x_next)
+            for k, (goal, positions, lits) in enumerate(compiled):
+                base = [goal] + head
+                if not self._solve(SYS, base):
+                    continue
+                met = self._model_holds(SYS, lits)  # the last model: a witness of ``base``
+                for row in positions:
+                    for at in row:
+                        if met[at]:
+                            base.append(lits[at])
+                            break
+                        if self._solve(SYS, base + [lits[at]]):
+                            base.append(lits[at])
+                            met = self._model_holds(SYS, lits)
+                            break
+                n_out = len(zeros)
+                y_next = tuple(0 if v else 1 for v in met[len(met) - n_out:])
+                out.append((tuple(x_next), y_next, k))
+                break
+            else:
+                out.append((tuple(x_next), None, None))
+        return out
 
     def env_choice(self, state, target):
         """A move of the environment after which every reply satisfies ``target``.

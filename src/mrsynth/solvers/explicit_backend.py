@@ -435,6 +435,64 @@ class ExplicitBackend(Backend):
             return None
         return self._tuple(int(self.S[self.triple_dst[idx[ok[0]]]]), self.n_inputs, self.n_outputs)
 
+    def answer_moves_refined(self, state, options):
+        """Every move of ``state`` answered at once on its transitions, each option's replies
+        narrowed group by group (one evaluation per option and formula tried)."""
+        pairs = self._pairs(state)
+        n = len(pairs)
+        if not n:
+            return []
+        lo = int(np.searchsorted(self.triple_pair, pairs.start, "left"))
+        hi = int(np.searchsorted(self.triple_pair, pairs.stop - 1, "right"))
+        idx = np.arange(lo, hi)
+        pid = self.triple_pair[idx] - pairs.start  # the move of each transition, 0..n-1
+        evaluated: dict[int, tuple[ast.Formula, np.ndarray]] = {}
+
+        def here(f: ast.Formula) -> np.ndarray:
+            hit = evaluated.get(id(f))
+            if hit is None:
+                hit = evaluated[id(f)] = (f, self._eval_transitions(f, idx))
+            return hit[1]
+
+        def answered(mask: np.ndarray) -> np.ndarray:
+            return np.bincount(pid[mask], minlength=n) > 0
+
+        remaining = np.ones(n, dtype=bool)
+        reply = np.full(n, -1)
+        option = np.full(n, -1)
+        for k, (target, groups) in enumerate(options):
+            if not remaining.any():
+                break
+            b = here(target) & remaining[pid]
+            if not b.any():
+                continue
+            moves = answered(b)
+            remaining &= ~moves
+            for group in groups:
+                undecided, chosen = moves.copy(), np.zeros(len(idx), dtype=bool)
+                for extra in group:
+                    if not undecided.any():
+                        break
+                    c = b & here(extra) & undecided[pid]
+                    if c.any():
+                        chosen |= c
+                        undecided &= ~answered(c)
+                b = chosen | (b & undecided[pid])
+            first = np.flatnonzero(b)
+            movers, at = np.unique(pid[first], return_index=True)
+            reply[movers] = idx[first[at]]
+            option[movers] = k
+        out = []
+        for m, p in enumerate(pairs):
+            x = self._tuple(int(self.pair_x[p]), 0, self.n_inputs)
+            if option[m] < 0:
+                out.append((x, None, None))
+            else:
+                y = self._tuple(int(self.S[self.triple_dst[reply[m]]]), self.n_inputs,
+                                self.n_outputs)
+                out.append((x, y, int(option[m])))
+        return out
+
     def env_choice(self, state, target):
         for p in self._pairs(state):
             idx = self._triples(p)

@@ -28,8 +28,11 @@ The first of these classes that has a reply is the class used; which reply of it
     with everything taken so far is conjoined to the target.  The stronger target is asked first and the plain class
     target is the fallback, so the construction's guarantee is untouched: the class, the rank of
     goal ``j`` and the memory are those of the canonical rule; only the choice inside the class
-    differs.  It uses :meth:`~mrsynth.solvers.base.Backend.sys_reply` alone, so it works on every
-    back end.
+    differs.  The back end answers all moves of a state at once with
+    :meth:`~mrsynth.solvers.base.Backend.answer_moves_refined` (one relational step per target
+    tried on bdd, one array evaluation on explicit, one solver session per move on pysat/z3);
+    the default for the interleaved encoding on explicit and bdd (see
+    :func:`mrsynth.solvers.synthesis.default_reply`).
 
 Counterstrategy: the environment's dual.  Its memory is the system goal ``j`` it denies and the
 environment goal ``i`` it pursues next; the layer (rank of the outer mu) and the ``Xb`` rank are
@@ -139,31 +142,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
 
     helpers = _progress_order(sys_goals) if reply == "progress" else None
     inertia = _inertia_targets(backend) if reply == "progress" else []
-    strengthened: dict[tuple, ast.Formula] = {}
     rank_vectors: dict[int, list[int]] = {}
-
-    def progress_reply(state: State, x_next: tuple[int, ...], target: ast.Formula,
-                       extras: list[tuple[tuple, list[ast.Formula]]]) -> tuple[int, ...] | None:
-        """The reply of ``target`` that also meets the first compatible option of each extra."""
-        y_next = backend.sys_reply(state, x_next, target)
-        if y_next is None:
-            return None
-        key: tuple = (id(target),)
-        strengthened.setdefault(key, target)
-        for label, wanted in extras:
-            for n, extra in enumerate(wanted):
-                new_key = key + ((label, n),)
-                stronger = strengthened.get(new_key)
-                if stronger is None:  # one formula object per combination: back ends cache
-                    stronger = strengthened[new_key] = ast.conj(strengthened[key], extra)
-                if _target_holds(backend, extra, state, tuple(x_next) + tuple(y_next)):
-                    key = new_key  # the reply at hand meets it already: no solver call
-                    break
-                y = backend.sys_reply(state, x_next, stronger)
-                if y is not None:
-                    y_next, key = y, new_key
-                    break
-        return y_next
 
     initial = tuple(dict.fromkeys(node(s, 0) for s in _strategy_initial_states(backend, fp.z)))
     for (state, j), me in numbering.unexpanded():
@@ -208,16 +187,15 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
                 out.append(node(x_next + y_next, options[chosen][1]))
             succ[me] = out
             continue
-        for x_next in backend.env_moves(state):
-            for target, j_next in options:
-                extras = extras_for(j_next, with_own=j_next != j or len(sys_goals) == 1
-                                    and target is options[0][0])
-                y_next = progress_reply(state, x_next, target, extras)
-                if y_next is not None:
-                    out.append(node(tuple(x_next) + tuple(y_next), j_next))
-                    break
-            else:
+        refined = []
+        for target, j_next in options:
+            extras = extras_for(j_next, with_own=j_next != j or len(sys_goals) == 1
+                                and target is options[0][0])
+            refined.append((target, [wanted for _, wanted in extras]))
+        for x_next, y_next, chosen in backend.answer_moves_refined(state, refined):
+            if y_next is None:
                 raise SolverError(f"no winning reply in state {state} to input {x_next}")
+            out.append(node(x_next + y_next, options[chosen][1]))
         succ[me] = out
     nodes = numbering.nodes(succ, memory=lambda key: key[1])
     return Strategy("strategy", backend.bitgame.state_bits, backend.n_inputs, nodes, initial,
@@ -347,19 +325,6 @@ def _progress_order(goals: tuple[ast.Formula, ...]) -> list[list[tuple[int, str]
                 rest.append((other, "rest"))
         order.append(free + same + rest)
     return order
-
-
-def _target_holds(backend: Backend, target: ast.Formula, state: State, nxt: State) -> bool:
-    """Evaluate a target (whose leaves may be :class:`InSet`) on the step ``state -> nxt``."""
-    if isinstance(target, InSet):
-        return backend.contains(target.set, nxt if target.primed else state)
-    if isinstance(target, ast.Not):
-        return not _target_holds(backend, target.arg, state, nxt)
-    if isinstance(target, ast.And):
-        return all(_target_holds(backend, a, state, nxt) for a in target.args)
-    if isinstance(target, ast.Or):
-        return any(_target_holds(backend, a, state, nxt) for a in target.args)
-    return _holds(target, backend.bitgame.state_bits, state, nxt)
 
 
 def _holds(formula: ast.Formula, names: tuple[str, ...], state: State, nxt: State) -> bool:

@@ -296,6 +296,10 @@ class PysatBackend(CegarBackend):
             out.append(1 if v <= len(model) and model[v - 1] > 0 else 0)
         return tuple(out)
 
+    def _model_holds(self, role, lits):
+        model = self.solvers[role].get_model()
+        return [abs(l) <= len(model) and (model[abs(l) - 1] > 0) == (l > 0) for l in lits]
+
     def _core(self, role, assumptions):
         core = set(self.solvers[role].get_core() or ())
         return {k for k, lit in enumerate(assumptions) if lit in core}

@@ -54,10 +54,23 @@ def solve_fixpoint(backend, *, monitor: Monitor | None = None):
                           monitor=monitor)
 
 
-def default_reply(bitgame: BitGame) -> str:
-    """The reply rule used when none is given: ``canonical``.  (``progress`` moves robots
-    together more often, but its many targets make extraction several times slower on the SAT
-    and SMT back ends: see ``experiments/results/interleaving_speedup.md``.)"""
+#: back ends whose default reply rule stays ``canonical`` on interleaved games: their progress
+#: extraction asks the solver once per move and preference tried, and the progress strategy has
+#: several times the nodes; see ``experiments/results/controller_sizes.md``
+CANONICAL_BY_DEFAULT = frozenset({"pysat", "z3"})
+
+
+def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
+    """The reply rule used when none is given.
+
+    ``progress`` for the interleaved encoding (robots move together, see
+    ``experiments/results/interleaving_speedup.md``), except on the back ends of
+    :data:`CANONICAL_BY_DEFAULT`; ``canonical`` for every other game (one robot at a time moves
+    one robot per step anyway).
+    """
+    motion = bitgame.source.meta.get("motion", bitgame.game.meta.get("motion"))
+    if motion == "interleaved" and solver not in CANONICAL_BY_DEFAULT:
+        return "progress"
     return "canonical"
 
 
@@ -100,7 +113,7 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     if chosen is not None:
         result.stats["auto"] = {"solver": chosen.solver, "reason": chosen.reason}
     if realizable and strategy:
-        rule = default_reply(bitgame) if reply is None else reply
+        rule = default_reply(bitgame, solver) if reply is None else reply
         result.strategy = extract_strategy(backend, fp, reply=rule, monitor=monitor)
         result.strategy.meta["reply"] = rule
         result.stats["reply"] = rule

@@ -174,6 +174,10 @@ class Z3Backend(CegarBackend):
         return tuple(1 if z3.is_true(m.eval((self.nxt if p else self.cur)[n], model_completion=True))
                      else 0 for n, p in keys)
 
+    def _model_holds(self, role, lits):
+        m = self.solvers[role].model()
+        return [z3.is_true(m.eval(l, model_completion=True)) for l in lits]
+
     def _core(self, role, assumptions):
         core = {c.get_id() for c in self.solvers[role].unsat_core()}
         return {k for k, lit in enumerate(assumptions) if lit.get_id() in core}
