@@ -320,7 +320,8 @@ def write_markdown(path: Path, runs, tasks, configs, args, controllers: dict,
         f"period ({args.period:g} s) and arrival criterion.  One robot at a time, a step that "
         f"moves a robot waits for its arrival.  Strategies: solver `{args.solver}`, one "
         "fixpoint per task and motion model, one strategy per reply rule, minimised "
-        "(`mrsynth.minimize`) and checked by the verifier.  Ratios are one robot at a time "
+        f"(`mrsynth.minimize`, mode `{'none' if args.no_minimize else args.minimize}`) and "
+        "checked by the verifier.  Ratios are one robot at a time "
         f"({BASELINE[1]} replies, its default) over interleaved.", "",
         "## Targets, as measured", "", *[f"- {g}" for g in goals], "",
         "## Runs", "",
@@ -430,6 +431,8 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     p.add_argument("--size-solvers", nargs="*", default=[], metavar="SOLVER",
                    help="also build Example 1's interleaved strategies with these back ends and "
                         "report their sizes after minimisation")
+    p.add_argument("--minimize", choices=("keep-progress", "smallest"), default="keep-progress",
+                   help="minimisation mode of mrsynth.minimize (default keep-progress)")
     p.add_argument("--no-minimize", action="store_true",
                    help="simulate the strategies as extracted (sizes are reported either way)")
     p.add_argument("--period", type=float, default=0.5,
@@ -445,8 +448,8 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     return args
 
 
-def controllers_of(bitgame, solver: str, replies: Sequence[str], *, minimized: bool = True
-                   ) -> dict[str, Controller | str]:
+def controllers_of(bitgame, solver: str, replies: Sequence[str], *, minimized: bool = True,
+                   mode: str = "keep-progress") -> dict[str, Controller | str]:
     """One fixpoint, then a minimised, verified strategy per reply rule (or why there is none)."""
     from mrsynth.errors import MrsynthError
     from mrsynth.minimize import minimize
@@ -479,7 +482,7 @@ def controllers_of(bitgame, solver: str, replies: Sequence[str], *, minimized: b
             out[reply] = "out of memory"
             continue
         t1 = time.perf_counter()
-        small = minimize(bitgame, extracted) if minimized else extracted
+        small = minimize(bitgame, extracted, mode=mode) if minimized else extracted
         t2 = time.perf_counter()
         out[reply] = Controller(small, len(small), len(extracted), verify(bitgame, small).ok,
                                 fixpoint_seconds, t1 - t0, t2 - t1)
@@ -501,7 +504,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         for motion in MOTIONS:
             replies = [r for m, r in configs if m == motion]
             made = controllers_of(task.bitgame(motion), args.solver, replies,
-                                  minimized=not args.no_minimize)
+                                  minimized=not args.no_minimize, mode=args.minimize)
             bitgame = task.bitgame(motion)
             for reply, ctl in made.items():
                 controllers[(task.name, (motion, reply))] = ctl
@@ -523,7 +526,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 sizes[(args.solver, reply)] = ctl.nodes
         for solver in args.size_solvers:
             for reply, ctl in controllers_of(ex1[0].bitgame("interleaved"), solver,
-                                             args.replies).items():
+                                             args.replies, mode=args.minimize).items():
                 sizes[(solver, reply)] = ctl.nodes if isinstance(ctl, Controller) else ctl
                 print(f"example1 interleaved {solver} {reply}: {sizes[(solver, reply)]} nodes",
                       flush=True)
