@@ -203,6 +203,10 @@ class Z3Backend(CegarBackend):
             out.append(1 if v is not None and z3.is_true(v) else 0)
         return tuple(out)
 
+    def _model_holds(self, role, lits):
+        m = self.solvers[role].model()
+        return [z3.is_true(m.eval(l, model_completion=True)) for l in lits]
+
     def _core(self, role, assumptions):
         core = {c.get_id() for c in self.solvers[role].unsat_core()}
         return {k for k, lit in enumerate(assumptions) if lit.get_id() in core}
