@@ -26,9 +26,9 @@ def test_reply_rule_is_used_and_verified(capsys, reply):
     assert record["stats"]["reply"] == reply
 
 
-def test_default_reply_of_interleaved_is_progress(capsys):
+def test_default_reply_of_interleaved_is_canonical(capsys):
     code, record, _ = synth_json(capsys, "--encoding", "interleaved")
-    assert code == 10 and record["stats"]["reply"] == "progress" and record["verified"]
+    assert code == 10 and record["stats"]["reply"] == "canonical" and record["verified"]
 
 
 @pytest.mark.parametrize("solver", ["pysat", "z3"])

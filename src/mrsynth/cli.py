@@ -139,9 +139,8 @@ bounded synthesis (--bounded):
     p.add_argument("--reply", choices=("canonical", "progress"), default=None,
                    help="reply rule of the strategy: the first reply of the preferred class "
                         "(canonical) or one that also advances the other goals (progress: robots "
-                        "move together). Default: progress on interleaved games with the explicit, "
-                        "bdd and auto back ends; canonical otherwise (one robot at a time, and "
-                        "pysat/z3, whose progress extraction is many times slower)")
+                        "move together on the patrol family, not on the paper's examples; pysat/z3 "
+                        "extract it several times slower). Default: canonical")
     p.add_argument("--minimize", choices=("keep-progress", "smallest"), default="keep-progress",
                    help="how to minimise the strategy: never less progress toward any goal per "
                         "step than the extracted one (keep-progress, default) or as small as the "

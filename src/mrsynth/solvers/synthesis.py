@@ -54,23 +54,17 @@ def solve_fixpoint(backend, *, monitor: Monitor | None = None):
                           monitor=monitor)
 
 
-#: back ends whose default reply rule stays ``canonical`` on interleaved games: their progress
-#: extraction asks the solver once per move and preference tried, and the progress strategy has
-#: several times the nodes; see ``experiments/results/controller_sizes.md``
-CANONICAL_BY_DEFAULT = frozenset({"pysat", "z3"})
-
-
 def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
-    """The reply rule used when none is given.
+    """The reply rule used when none is given: ``canonical``, for every game and back end.
 
-    ``progress`` for the interleaved encoding (robots move together, see
-    ``experiments/results/interleaving_speedup.md``), except on the back ends of
-    :data:`CANONICAL_BY_DEFAULT`; ``canonical`` for every other game (one robot at a time moves
-    one robot per step anyway).
+    ``progress`` (``--reply progress``) moves robots together on the patrol family (1.74-1.84x
+    faster than one robot at a time against 1.01-1.09x, ``interleaving_speedup.md``) but not on
+    the paper's examples: on Example 1 it gives a smaller speed-up (1.52 against 1.60), 618
+    nodes against 432 and 13x the solve time (minimising its 2,779 extracted nodes); on
+    Example 2 random runs move both robots at once in 0-4 of 120 steps against 33-48.  So it is
+    an option, not the default.  ``bitgame`` and ``solver`` are kept for a rule that depends on
+    them.
     """
-    motion = bitgame.source.meta.get("motion", bitgame.game.meta.get("motion"))
-    if motion == "interleaved" and solver not in CANONICAL_BY_DEFAULT:
-        return "progress"
     return "canonical"
 
 
