@@ -139,3 +139,19 @@ def sweep_words(args) -> str:
         return "runs one at a time"
     return (f"runs {args.workers} at a time on a local Dask cluster of {args.workers} worker "
             f"processes (timings share the machine's {os.cpu_count()} cores)")
+
+
+def available_solvers(names):
+    """The solvers of ``names`` that can run here, and a line per one that cannot (printed too)."""
+    from mrsynth.compare import backends as compare_backends
+
+    solvers, skipped = [], []
+    for name in names:
+        reason = compare_backends.unavailable_reason(name)
+        if reason:
+            line = reason if reason.startswith(f"{name}:") else f"{name}: {reason}"
+            print(f"{line}, skipped")
+            skipped.append(f"{line}, skipped.")
+        else:
+            solvers.append(name)
+    return solvers, skipped

@@ -211,15 +211,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    solvers, skipped = [], []
-    for name in args.solvers:
-        reason = compare_backends.unavailable_reason(name)
-        if reason:
-            line = reason if reason.startswith(f"{name}:") else f"{name}: {reason}"
-            print(f"{line}, skipped")
-            skipped.append(f"{line}, skipped.")
-        else:
-            solvers.append(name)
+    solvers, skipped = _common.available_solvers(args.solvers)
     mine = [s for s in solvers if not compare_backends.get(s).is_peer]
     peers = [s for s in solvers if compare_backends.get(s).is_peer]
     limits = Limits(timeout=args.timeout, memory_mb=args.memory_mb, verify=False, strategy=False)

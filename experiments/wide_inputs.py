@@ -296,15 +296,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         head += (f"Re-rendered from {NAME}.csv by `python experiments/{NAME}.py --rerender` on "
                  f"{_common.machine()['date']}; the runs are those of the header above.\n\n")
     else:
-        solvers, skipped = [], []
-        for name in args.solvers:
-            reason = compare_backends.unavailable_reason(name)
-            if reason:
-                line = reason if reason.startswith(f"{name}:") else f"{name}: {reason}"
-                print(f"{line}, skipped")
-                skipped.append(f"{line}, skipped.")
-            else:
-                solvers.append(name)
+        solvers, skipped = _common.available_solvers(args.solvers)
         cases = instances(args.cells, args.max_people, out / NAME)
         jobs = plan_jobs(cases, solvers, max(1, args.repeats))
         limits = Limits(timeout=args.timeout, memory_mb=args.memory_mb, verify=False,

@@ -8,10 +8,10 @@ from hypothesis import HealthCheck, given, settings
 
 import gamegen
 import hand_solved
+from test_backends import _check
 from mrsynth.errors import SolverError
 from mrsynth.game.bits import bit_blast
 from mrsynth.solvers import synthesize
-from mrsynth.verify import verify
 
 #: one method at a time, and all of them at once
 VARIANTS = [{"answer_cubes": False}, {"reply_form": "relative"}, {"reply_form": "booleans"},
@@ -20,13 +20,6 @@ VARIANTS = [{"answer_cubes": False}, {"reply_form": "relative"}, {"reply_form": 
             {"reply_form": "relative", "answer_frames": True, "dont_care": "care",
              "expand_moves": True}]
 IDS = ["-".join(f"{k}={v}" for k, v in o.items()) for o in VARIANTS]
-
-
-def _check(bitgame, result) -> None:
-    controller = result.strategy if result.realizable else result.counterstrategy
-    assert controller is not None
-    report = verify(bitgame, controller)
-    assert report.ok, "\n".join(report.problems)
 
 
 @pytest.mark.parametrize("options", VARIANTS, ids=IDS)

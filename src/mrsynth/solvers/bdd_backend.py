@@ -400,28 +400,7 @@ class BddBackend(Backend):
     def answer_moves(self, state, options):
         """Every move of ``state`` answered at once: per option, the moves it answers and, for each,
         the least reply (one relational step per option, not one query per move)."""
-        values = self._assign(state)
-        let, false = self.bdd.let, self.bdd.false
-        replies = let(values, self.rho_s)
-        remaining = let(values, self.rho_e)
-        names = self._xp_names + self._yp_names
-        n_x = len(self._xp_names)
-        bits_of = operator.itemgetter(*names) if len(names) > 1 else (
-            lambda a: tuple(a[n] for n in names))
-        found = []
-        for k, target in enumerate(options):
-            if remaining == false:
-                break
-            b = replies & let(values, self._target(target)) & remaining
-            if b == false:
-                continue
-            remaining &= ~self.bdd.exist(self._yp_names, b)
-            for a in self.bdd.pick_iter(self._least_replies(b), care_vars=names):
-                bits = tuple(map(int, bits_of(a)))
-                found.append((bits[:n_x], bits[n_x:], k))
-        found.extend((x, None, None) for x in self._assignments(remaining, self._xp_names))
-        found.sort(key=lambda t: t[0])
-        return found
+        return self.answer_moves_refined(state, [(target, ()) for target in options])
 
     def answer_moves_refined(self, state, options):
         """Every move of ``state`` answered at once, each option's replies narrowed group by group:
