@@ -26,9 +26,11 @@ def test_reply_rule_is_used_and_verified(capsys, reply):
     assert record["stats"]["reply"] == reply
 
 
-def test_default_reply_of_interleaved_is_canonical(capsys):
-    code, record, _ = synth_json(capsys, "--encoding", "interleaved")
-    assert code == 10 and record["stats"]["reply"] == "canonical" and record["verified"]
+@pytest.mark.parametrize("solver", ["explicit", "bdd", "auto"])
+def test_default_reply_of_interleaved_is_progress(capsys, solver):
+    code = main(["synth", EX2, "--solver", solver, "--encoding", "interleaved", "--json"])
+    record = json.loads(capsys.readouterr().out)
+    assert code == 10 and record["stats"]["reply"] == "progress" and record["verified"]
 
 
 @pytest.mark.parametrize("solver", ["pysat", "z3"])

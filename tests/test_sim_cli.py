@@ -21,7 +21,9 @@ def shares_a_region(trace) -> bool:
 
 def test_simulate_writes_trace_png_and_gif(tmp_path, capsys):
     out = {k: tmp_path / f"ex2.{k}" for k in ("json", "png", "gif")}
-    status = main(["simulate", EX2, "--encoding", "interleaved", "--environment", "random",
+    events = tmp_path / "glass.yaml"   # glass on while robot 2 drives toward r4, off later
+    events.write_text("- {time: 0.6, robot1.glass: true}\n- {time: 3.0, robot1.glass: false}\n")
+    status = main(["simulate", EX2, "--encoding", "interleaved", "--environment", str(events),
                    "--seed", "1", "--steps", "40", "--trace", str(out["json"]),
                    "--png", str(out["png"]), "--gif", str(out["gif"]), "--frames", "6",
                    "--panels", "2"])
@@ -39,15 +41,19 @@ def test_simulate_writes_trace_png_and_gif(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_the_done_when_command(tmp_path, capsys, monkeypatch):
+@pytest.mark.parametrize("seed,reply,together", [("1", "canonical", 10), ("3", None, 0)])
+def test_the_done_when_command(tmp_path, capsys, monkeypatch, seed, reply, together):
+    """With canonical replies robot 2 shuttles between r4 and r5 and moves with robot 1 all run
+    long; with progress replies (the default) it rests in r4 from about 3.7 s, so the robots move
+    together only if the glass toggles before (seed 3: at 0.5 s; seed 1: at 11.5 s)."""
     monkeypatch.chdir(tmp_path)
     status = main(["simulate", EX2, "--encoding", "interleaved", "--environment", "random",
-                   "--seed", "1", "--steps", "300", "--png", "ex2.png", "--gif", "ex2.gif",
-                   "--trace", "ex2.json"])
+                   "--seed", seed, "--steps", "300", "--png", "ex2.png", "--gif", "ex2.gif",
+                   "--trace", "ex2.json"] + (["--reply", reply] if reply else []))
     assert status == 0
     trace = read_trace(tmp_path / "ex2.json")
     assert len(trace.steps) == 301
-    assert sum(len(s.moving()) == 2 for s in trace.steps) > 10
+    assert sum(len(s.moving()) == 2 for s in trace.steps) > together
     assert not shares_a_region(trace)
     with Image.open(tmp_path / "ex2.gif") as gif:
         assert gif.n_frames == 60

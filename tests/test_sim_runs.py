@@ -11,7 +11,7 @@ from mrsynth.encodings import encode_bits
 from mrsynth.errors import SimulationError
 from mrsynth.loading import LoadOptions, load_bitgame
 from mrsynth.sim.abstraction import DiscreteModel
-from mrsynth.sim.environment import RandomEnvironment
+from mrsynth.sim.environment import RandomEnvironment, ScriptedEnvironment, SensorEvent
 from mrsynth.sim.executor import Executor, ExecutorOptions, generators, simulate
 from mrsynth.sim.report import environment_story, moving_together, unmeetable_goals
 from mrsynth.sim.trace import Trace, read_trace
@@ -65,19 +65,44 @@ def check_trace(trace: Trace) -> None:
 
 
 def test_example2_interleaved_robots_move_at_once_and_never_share_a_region(example2, tmp_path):
+    """The paper's point: robot 1 answers the glass while robot 2 is on its way to r4.  The glass
+    comes on while robot 2 leaves r6 and goes off again later; from then on the sensor toggles at
+    random."""
     bg, strategy = example2["interleaved"]
+    assert strategy.meta["reply"] == "progress"       # the default of interleaved motion
+    events = [SensorEvent(0.6, (("robot1_glass", True),)),
+              SensorEvent(3.0, (("robot1_glass", False),))]
+    env = ScriptedEnvironment(DiscreteModel(bg).sensors, events)
+    run_rng, _ = generators(1)
+    trace = simulate(bg, strategy, environment=env, rng=run_rng,
+                     options=ExecutorOptions(max_steps=30))
+    check_trace(trace)
+    assert moving_together(trace) > 0, "no step in which both robots move"
+    assert trace.visits[0] >= 1
     trace = random_run(bg, strategy, seed=1, steps=120)
     path = tmp_path / "ex2.json"
     trace.write(path)
     back = read_trace(path)
     assert len(back.steps) == 121
-    both = [s for s in back.steps if len(s.moving()) == 2]
-    assert both, "no step in which both robots move"
     assert moving_together(back) == len([s for s in back.steps[1:] if len(s.moving()) == 2])
     check_trace(back)
     assert back.error is None and back.stopped_by == "steps"
     assert back.visits[0] >= 1                     # robot 2 has visited r4
     assert any("sensor robot1_glass" in s.event for s in back.steps)
+
+
+def test_example2_progress_keeps_robot2_in_r4_and_canonical_shuttles_it(example2):
+    """Progress replies: once in r4 robot 2 stays there (its goal holds at every step) while
+    robot 1 answers the glass; canonical replies send it back and forth between r4 and r5."""
+    bg, strategy = example2["interleaved"]
+    canonical = synthesize(bg, "explicit", reply="canonical").strategy
+    for rule, controller in (("progress", strategy), ("canonical", canonical)):
+        trace = random_run(bg, controller, seed=2, steps=120)
+        check_trace(trace)
+        where = [s.robots["robot2"].sensed for s in trace.steps]
+        first = where.index("r4")
+        left_r4 = any(w != "r4" for w in where[first:])
+        assert left_r4 == (rule == "canonical"), rule
 
 
 def test_runs_are_reproducible(example2):

@@ -243,8 +243,9 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     motion, region_encoding, fairness, at_most_one_completion, robotics_semantics
         As for :func:`load`, when ``game_or_path`` is a path.
     reply
-        The strategy's reply rule, ``canonical`` (default) or ``progress``
-        (:func:`mrsynth.solvers.synthesize`); not with ``bounded``.
+        The strategy's reply rule, ``canonical`` or ``progress``; by default the one
+        :func:`mrsynth.solvers.synthesis.default_reply` picks (``progress`` for interleaved
+        motion on the explicit, bdd and auto back ends); not with ``bounded``.
     minimize
         Minimise the controller (:mod:`mrsynth.minimize`): ``True`` (``keep-progress``), a mode,
         or ``False``.

@@ -138,9 +138,11 @@ bounded synthesis (--bounded):
                         "see below)")
     p.add_argument("--reply", choices=("canonical", "progress"), default=None,
                    help="reply rule of the strategy: the first reply of the preferred class "
-                        "(canonical) or one that also advances the other goals (progress: robots "
-                        "move together on the patrol family, not on the paper's examples; pysat/z3 "
-                        "extract it several times slower). Default: canonical")
+                        "(canonical: robots not needed for the goal pursued keep still) or one "
+                        "that also advances the other goals (progress: robots move together). "
+                        "Default: progress for interleaved motion on the explicit, bdd and auto "
+                        "back ends, canonical otherwise (pysat/z3 extract progress several times "
+                        "slower)")
     p.add_argument("--minimize", choices=("keep-progress", "smallest"), default="keep-progress",
                    help="how to minimise the strategy: never less progress toward any goal per "
                         "step than the extracted one (keep-progress, default) or as small as the "

@@ -23,14 +23,18 @@ with.  Two steps make the machine smaller without changing what the verifier
    throughout (every node keeps its state and its moves), ``rho_e`` holds on a new edge as on the
    old one (same source, same inputs), and ``rho_s`` is checked.  The merged machine's plays are
    new plays, not those of the original; the liveness check is what makes them winning.  By
-   default (``keep-progress``) an edge only goes to a node with the same memory and, for every
-   goal, a rank at most as high as the old target's (the ranks come with the extracted
-   strategy): the rewired controller is at every step as far along toward each goal as the one
-   extracted, so it is as quick to meet them; ``smallest`` drops that restriction.
+   default (``keep-progress``) an edge only goes to a node whose rank is, for every goal, at most
+   as high as the old target's (the ranks are those of the node's state, and come with the
+   extracted strategy): the rewired controller is at every step as far along toward each goal as
+   the one extracted, so it is as quick to meet them; ``smallest`` drops that restriction.  The
+   memory (the goal pursued next) is not part of the restriction: it is the extraction's
+   bookkeeping, not progress, and nodes of one state with different memories are the
+   duplicates minimisation exists to remove (Example 1 interleaved with progress replies: 2,779
+   nodes extracted, 368 minimised with the memory kept equal, 128 without).
 
 Goals and ``rho_s`` are read on edges with :func:`mrsynth.logic.predicate.step_predicate` (the
-reference semantics, compiled once per formula); every edge is counted in the liveness check, so it is
-conservative (the verifier leaves out edges violating rho_e).  The second step stops when it has
+reference semantics, compiled once per formula); every edge is counted in the liveness check, so it
+is conservative (the verifier leaves out edges violating rho_e).  The second step stops when it has
 visited ``merge_budget`` edges (deterministically: the result depends on the strategy only).  Only
 the part reachable from the initial nodes is kept; the initial nodes stay.  Counterstrategies are
 returned as they are.
@@ -55,15 +59,16 @@ from .strategy import Strategy, StrategyNode
 log = logging.getLogger(__name__)
 
 #: what minimisation may give up: ``keep-progress`` (default) rewires an edge only to a node
-#: with the same memory and ranks at most as high for every goal; ``smallest`` to any node
-#: the checks allow
+#: with ranks at most as high for every goal; ``smallest`` to any node the checks allow
 MODES = ("keep-progress", "smallest")
 
 #: ``Strategy.meta`` key of the nodes' ranks (as :data:`mrsynth.solvers.extract.RANKS`)
 RANKS = "ranks"
 #: edges the second step may visit before it stops trying (the result stays valid); Example 1
-#: interleaved needs about 120 million
-DEFAULT_MERGE_BUDGET = 200_000_000
+#: interleaved needs about 120 million with canonical replies and about 300 million with
+#: progress replies (each check is cheaper as the machine shrinks: 100 million edges leave 747
+#: of its 2,779 nodes, the whole run 128)
+DEFAULT_MERGE_BUDGET = 1_000_000_000
 
 
 def reachable(strategy: Strategy) -> list[int]:
@@ -257,9 +262,8 @@ class _Rewirer:
         same = self.states[a]
         pool = [b for b in self.by_input[same[: self.n_in]] if b != a]
         if self.progress is not None:
-            goal, ranks = self.progress[a]
-            pool = [b for b in pool if self.progress[b][0] == goal
-                    and all(x <= y for x, y in zip(self.progress[b][1], ranks))]
+            ranks = self.progress[a]
+            pool = [b for b in pool if all(x <= y for x, y in zip(self.progress[b], ranks))]
         return [b for b in pool if self.states[b] == same] + \
             [b for b in pool if self.states[b] != same]
 
@@ -321,11 +325,11 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
     mode
         One of :data:`MODES`.  ``keep-progress``: when the strategy carries its nodes' ranks
         (``meta['ranks']``, from :func:`mrsynth.solvers.extract.extract_strategy`), step 2 sends
-        an edge only to a node with the same memory (goal pursued next) whose rank is at most as
-        high for every goal, so that the rewired strategy is as far along toward each goal at
-        every step as the one extracted (without ranks, as bounded synthesis' controllers, there
-        is no such restriction).  ``smallest``: to any node the checks allow; the controller is
-        smaller, and its robots may take longer to meet their goals.
+        an edge only to a node whose rank is at most as high for every goal, so that the
+        rewired strategy is as far along toward each goal at every step as the one extracted
+        (without ranks, as bounded synthesis' controllers, there is no such restriction).
+        ``smallest``: to any node the checks allow; the controller is smaller, and its robots
+        may take longer to meet their goals.
 
     Raises
     ------
@@ -353,8 +357,7 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
         ranks = strategy.meta.get(RANKS) if mode == "keep-progress" else None
         progress = None
         if ranks:
-            progress = {n: (strategy.nodes[n].goal,
-                            tuple(ranks[n] if n in ranks else ranks[str(n)])) for n in states}
+            progress = {n: tuple(ranks[n] if n in ranks else ranks[str(n)]) for n in states}
         rewirer = _Rewirer(bitgame, states, succ, initial, merge_budget, progress)
         rewirer.run(order)
         log.debug("rewiring: %d nodes removed in %d tries; budget left %d", rewirer.removed,
@@ -397,7 +400,8 @@ def _quotient(block, states, succ, initial, order):
 
 def minimize_result(bitgame: BitGame, result: Any, **options: Any) -> None:
     """Minimise ``result.strategy`` in place (a :class:`~mrsynth.solvers.SynthesisResult` or the
-    like); ``result.stats`` gets ``strategy_states_unminimized`` and ``strategy_states_minimized``."""
+    like); ``result.stats`` gets ``strategy_states_unminimized`` and
+    ``strategy_states_minimized``."""
     strategy = getattr(result, "strategy", None)
     if strategy is None or strategy.kind != "strategy":
         return

@@ -39,6 +39,11 @@ def add_parser(sub) -> None:
     p.add_argument("--solver", choices=SOLVER_CHOICES, default=DEFAULT_SOLVER,
                    help="back end used when synthesizing (default: auto, the one mrsynth picks for the "
                         "game)")
+    p.add_argument("--reply", choices=("canonical", "progress"), default=None,
+                   help="reply rule when synthesizing, as for synth (default: progress for "
+                        "interleaved motion on the explicit, bdd and auto back ends: robots "
+                        "move together and rest once their goal holds; canonical: robots not "
+                        "needed for the goal pursued keep still or shuttle)")
     p.add_argument("--environment", metavar="ENV", default=None,
                    help="random (default for a strategy), counterstrategy (default for an "
                         "unrealizable spec) or a YAML file of timed sensor events")
@@ -141,7 +146,7 @@ def _strategy(args: argparse.Namespace, bitgame):
     """The strategy from synthesis (a counterstrategy if unrealizable)."""
     from ..solvers import synthesize
 
-    result = synthesize(bitgame, args.solver)
+    result = synthesize(bitgame, args.solver, reply=args.reply)
     controller = result.strategy if result.realizable else result.counterstrategy
     if controller is None:
         raise SimulationError("synthesis gave neither a strategy nor a counterstrategy")

@@ -54,17 +54,29 @@ def solve_fixpoint(backend, *, monitor: Monitor | None = None):
                           monitor=monitor)
 
 
-def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
-    """The reply rule used when none is given: ``canonical``, for every game and back end.
+#: back ends that extract ``progress`` replies about as fast as ``canonical`` ones (a relational
+#: step or an array evaluation per target); pysat and z3 need one solver session per move
+PROGRESS_BACKENDS = ("explicit", "bdd")
 
-    ``progress`` (``--reply progress``) moves robots together on the patrol family (1.74-1.84x
-    faster than one robot at a time against 1.01-1.09x, ``interleaving_speedup.md``) but not on
-    the paper's examples: on Example 1 it gives a smaller speed-up (1.52 against 1.60), 618
-    nodes against 432 and 13x the solve time (minimising its 2,779 extracted nodes); on
-    Example 2 random runs move both robots at once in 0-4 of 120 steps against 33-48.  So it is
-    an option, not the default.  ``bitgame`` and ``solver`` are kept for a rule that depends on
-    them.
+
+def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
+    """The reply rule used when none is given.
+
+    ``progress`` for a task's game in the interleaved motion model solved by the explicit or the
+    bdd back end (so also by ``auto``, which picks one of them), ``canonical`` otherwise.
+
+    Why (``experiments/results/interleaving_speedup.md``): with interleaved motion the canonical
+    rule keeps every robot but the one of the goal pursued still, so the robots seldom move
+    together (0-5 % of the steps on the patrol family, and the interleaved controller is barely
+    faster than one robot at a time), while ``progress`` moves two or more robots in 60-90 % of
+    the steps.  One robot at a time there is nothing to gain (at most one robot moves per step),
+    and slugs files have no motion model.  On pysat and z3 ``progress`` is several times slower
+    to extract (one solver session per move; Example 1: 55 s against 10 s with pysat), so
+    they keep ``canonical`` unless asked.
     """
+    motion = bitgame.source.meta.get("motion")
+    if motion == "interleaved" and solver in PROGRESS_BACKENDS:
+        return "progress"
     return "canonical"
 
 
