@@ -138,7 +138,11 @@ def test_paper_examples(spec, motion, expected, region_encoding, config):
     path = Path(__file__).resolve().parent.parent / "examples" / spec
     bitgame = load_bitgame(path, LoadOptions(motion=motion, region_encoding=region_encoding))
     small = spec == "example2.yaml" or name == "bdd"  # Example 1's strategies: bdd is fast
-    result = synthesize(bitgame, name, options=options, strategy=small, counterstrategy=small)
+    # Example 1 interleaved with progress replies (the default) takes seconds to minimise; it is
+    # test_example1_interleaved_both_replies' job
+    reply = "canonical" if spec == "example1.yaml" and motion == "interleaved" else None
+    result = synthesize(bitgame, name, options=options, strategy=small, counterstrategy=small,
+                        reply=reply)
     assert result.realizable is expected
     if small:
         _check(bitgame, result)

@@ -157,3 +157,28 @@ def test_minimisation_keeps_acceptance_and_never_grows(game, reply, doubled):
         report = verify(bitgame, small)
         assert report.ok, "\n".join(report.problems)
     assert sizes[True, "smallest"] <= sizes[True, "keep-progress"] <= sizes[False, "smallest"]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 12).flatmap(lambda n: st.tuples(
+    st.just(n), st.sets(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), max_size=30),
+    st.integers(0, n - 1), st.integers(0, n - 1))))
+def test_bit_set_searches_agree_with_networkx(graph):
+    """The rewirer's two-ended path search and its reachable sets, against networkx."""
+    import networkx as nx
+
+    n, edges, source, target = graph
+    g = nx.DiGraph()
+    g.add_nodes_from(range(10, 10 + n))     # node ids need not be bit positions
+    g.add_edges_from((10 + a, 10 + b) for a, b in edges)
+    rewirer = object.__new__(minimize_module._Rewirer)
+    rewirer.bit = {10 + k: k for k in range(n)}
+    rewirer.budget = 10 ** 9
+    rewirer.avoid_out = [[sum(1 << (t - 10) for t in g.successors(10 + k)) for k in range(n)]]
+    rewirer.avoid_in = [[sum(1 << (t - 10) for t in g.predecessors(10 + k)) for k in range(n)]]
+    s, t = 10 + source, 10 + target
+    assert rewirer._path(s, t, 0) == nx.has_path(g, s, t)
+    ahead = rewirer._reach(s, 0, forward=True)
+    assert {10 + k for k in range(n) if ahead >> k & 1} == nx.descendants(g, s) | {s}
+    back = rewirer._reach(s, 0, forward=False)
+    assert {10 + k for k in range(n) if back >> k & 1} == nx.ancestors(g, s) | {s}

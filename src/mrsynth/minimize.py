@@ -34,8 +34,11 @@ with.  Two steps make the machine smaller without changing what the verifier
 
 Goals and ``rho_s`` are read on edges with :func:`mrsynth.logic.predicate.step_predicate` (the
 reference semantics, compiled once per formula); every edge is counted in the liveness check, so it
-is conservative (the verifier leaves out edges violating rho_e).  The second step stops when it has
-visited ``merge_budget`` edges (deterministically: the result depends on the strategy only).  Only
+is conservative (the verifier leaves out edges violating rho_e).  The graphs are bit sets (one
+integer per node), and whether a new edge ``u -> b`` closes a cycle is searched from ``b`` and
+from ``u`` at once, so that the search stops when either side runs out; the strongly connected
+component is computed only when it does close one.  The second step stops when its searches have
+expanded ``merge_budget`` nodes (deterministically: the result depends on the strategy only).  Only
 the part reachable from the initial nodes is kept; the initial nodes stay.  Counterstrategies are
 returned as they are.
 
@@ -64,11 +67,9 @@ MODES = ("keep-progress", "smallest")
 
 #: ``Strategy.meta`` key of the nodes' ranks (as :data:`mrsynth.solvers.extract.RANKS`)
 RANKS = "ranks"
-#: edges the second step may visit before it stops trying (the result stays valid); Example 1
-#: interleaved needs about 120 million with canonical replies and about 300 million with
-#: progress replies (each check is cheaper as the machine shrinks: 100 million edges leave 747
-#: of its 2,779 nodes, the whole run 128)
-DEFAULT_MERGE_BUDGET = 1_000_000_000
+#: nodes the second step's searches may expand before it stops trying (the result stays valid);
+#: Example 1 interleaved needs about 10 million to run to the end with progress replies
+DEFAULT_MERGE_BUDGET = 200_000_000
 
 
 def reachable(strategy: Strategy) -> list[int]:
@@ -148,10 +149,16 @@ class _Rewirer:
         for n, moves in self.succ.items():
             for t in moves.values():
                 self.pred[t].add(n)
-        self.avoid_succ: list[dict[int, set[int]]] = [{n: set() for n in states}
-                                                      for _ in range(self.n_sys)]
-        self.avoid_pred: list[dict[int, set[int]]] = [{n: set() for n in states}
-                                                      for _ in range(self.n_sys)]
+        # the graphs of avoiding edges as bit sets over the nodes' positions (one Python integer
+        # per node: reachability is a few big-integer operations per node instead of a set
+        # difference per edge): per system goal j, the edges that miss it, out of and into each
+        # node, and per environment goal i, those of them that meet i
+        self.bit = {n: k for k, n in enumerate(states)}
+        self.node_at = list(states)
+        size = len(states)
+        self.avoid_out = [[0] * size for _ in range(self.n_sys)]
+        self.avoid_in = [[0] * size for _ in range(self.n_sys)]
+        self.env_out = [[[0] * size for _ in range(self.n_env)] for _ in range(self.n_sys)]
         for n, moves in self.succ.items():
             for t in moves.values():
                 self._link(n, t, True)
@@ -180,59 +187,96 @@ class _Rewirer:
                                      sum(1 << k for k, v in enumerate(je) if v))
         return out
 
-    def _reach(self, start: int, j: int, *, forward: bool) -> set[int] | None:
-        """Nodes reachable from (``forward``) or reaching ``start`` along edges that miss goal
-        ``j``; None when the budget is spent."""
-        nbrs = (self.avoid_succ if forward else self.avoid_pred)[j]
-        seen = {start}
-        stack = [start]
-        while stack:
-            near = nbrs[stack.pop()]
-            self.budget -= len(near)
+    def _layer(self, frontier: int, nbrs: list[int]) -> int:
+        """The nodes one edge away from the bit set ``frontier`` along ``nbrs``."""
+        self.budget -= frontier.bit_count()
+        reached = 0
+        while frontier:
+            low = frontier & -frontier
+            reached |= nbrs[low.bit_length() - 1]
+            frontier ^= low
+        return reached
+
+    def _reach(self, start: int, j: int, *, forward: bool) -> int | None:
+        """The positions (a bit set) of the nodes reachable from (``forward``) or reaching
+        ``start`` along edges that miss goal ``j``; None when the budget is spent."""
+        nbrs = (self.avoid_out if forward else self.avoid_in)[j]
+        seen = frontier = 1 << self.bit[start]
+        while frontier:
+            frontier = self._layer(frontier, nbrs) & ~seen
             if self.budget < 0:
                 return None
-            step = near - seen
-            seen |= step
-            stack.extend(step)
+            seen |= frontier
         return seen
+
+    def _path(self, source: int, target: int, j: int) -> bool | None:
+        """Whether ``target`` is reachable from ``source`` along edges that miss goal ``j``
+        (None when the budget is spent): searched from both ends a layer at a time, so that it
+        stops as soon as either side runs out (most new edges close no cycle) or they meet."""
+        ahead = ahead_front = 1 << self.bit[source]
+        back = back_front = 1 << self.bit[target]
+        out, into = self.avoid_out[j], self.avoid_in[j]
+        while True:
+            if ahead & back:
+                return True
+            if not ahead_front or not back_front:
+                return False
+            if ahead_front.bit_count() <= back_front.bit_count():
+                ahead_front = self._layer(ahead_front, out) & ~ahead
+                ahead |= ahead_front
+            else:
+                back_front = self._layer(back_front, into) & ~back
+                back |= back_front
+            if self.budget < 0:
+                return None
 
     def _live_through(self, u: int, b: int) -> bool:
         """No cycle through the edge ``u -> b`` avoids a system goal while meeting every
         environment goal (the edge is in the graph)."""
         js_new, _ = self._masks(u, b)
-        every = (1 << self.n_env) - 1
         for j in range(self.n_sys):
             if js_new >> j & 1:
                 continue
-            backward = self._reach(u, j, forward=False)
-            if backward is None:
+            closes = self._path(b, u, j)
+            if closes is None:
                 return False
-            if b not in backward:
+            if not closes:
                 continue  # the new edge closes no cycle that avoids goal j
-            forward = self._reach(u, j, forward=True)
+            backward = self._reach(u, j, forward=False)
+            forward = None if backward is None else self._reach(u, j, forward=True)
             if forward is None:
                 return False
             scc = forward & backward
-            met = 0
-            avoid, masks = self.avoid_succ[j], self.masks  # every edge's masks are known
-            for x in scc:
-                for t in avoid[x] & scc:
-                    met |= masks[(x, t)][1]
-                if met == every:
-                    return False
+            unmet = list(self.env_out[j])  # per env goal: its edges out of each node
+            rest = scc
+            while rest and unmet:
+                low = rest & -rest
+                k = low.bit_length() - 1
+                unmet = [out for out in unmet if not out[k] & scc]
+                rest ^= low
+            if not unmet:
+                return False
         return True
 
     def _link(self, u: int, t: int, add: bool) -> None:
         """Add or drop the edge ``u -> t`` in the per-goal graphs of avoiding edges."""
-        js, _ = self._masks(u, t)
+        js, je = self._masks(u, t)
+        ku, kt = self.bit[u], self.bit[t]
         for j in range(self.n_sys):
-            if not js >> j & 1:
-                if add:
-                    self.avoid_succ[j][u].add(t)
-                    self.avoid_pred[j][t].add(u)
-                else:
-                    self.avoid_succ[j][u].discard(t)
-                    self.avoid_pred[j][t].discard(u)
+            if js >> j & 1:
+                continue
+            if add:
+                self.avoid_out[j][ku] |= 1 << kt
+                self.avoid_in[j][kt] |= 1 << ku
+            else:
+                self.avoid_out[j][ku] &= ~(1 << kt)
+                self.avoid_in[j][kt] &= ~(1 << ku)
+            for i, out in enumerate(self.env_out[j]):
+                if je >> i & 1:
+                    if add:
+                        out[ku] |= 1 << kt
+                    else:
+                        out[ku] &= ~(1 << kt)
 
     def _redirect(self, u: int, a: int, b: int) -> None:
         self.succ[u][self.states[a][: self.n_in]] = b
@@ -321,7 +365,8 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
         Also remove nodes by choosing other replies where ``rho_s`` and the liveness check allow
         (step 2 of the module docstring); otherwise only the partition refinement.
     merge_budget
-        Edges step 2 may visit in all; when spent it stops (the result stays valid).
+        Nodes step 2's searches may expand in all; when spent it stops (the result stays
+        valid).
     mode
         One of :data:`MODES`.  ``keep-progress``: when the strategy carries its nodes' ranks
         (``meta['ranks']``, from :func:`mrsynth.solvers.extract.extract_strategy`), step 2 sends
