@@ -49,8 +49,32 @@ VARIANTS = {
     "pysat-care": ("pysat", {"dont_care": "care"},
                    "+ don't-cares: cubes generalised against the care set (the reachable "
                    "over-approximation of the fixpoint)"),
+    "pysat-vars": ("pysat", {"cube_terms": "variables"},
+                   "+ cubes over source variables: the cores choose among whole variables "
+                   "(v = its value) instead of bits"),
+    "pysat-relations": ("pysat", {"cube_terms": "relations"},
+                        "+ cubes over variables and (dis)equalities between integer variables "
+                        "of one domain (a1 = a2, c1 != a2)"),
+    "pysat-vars-bits": ("pysat", {"cube_terms": "variables", "refine_bits": True},
+                        "+ cubes over source variables, then the kept variables' bits dropped "
+                        "one by one"),
+    "pysat-relations-bits": ("pysat", {"cube_terms": "relations", "refine_bits": True},
+                             "+ cubes over variables and (dis)equalities, then bits"),
     "z3-per-move": ("z3", {"answer_cubes": False}, "z3, strategy moves answered one by one"),
     "z3": ("z3", {}, "z3 defaults (the same methods as pysat)"),
+    "z3-vars": ("z3", {"cube_terms": "variables"}, "z3, cubes over source variables"),
+    "z3-relations": ("z3", {"cube_terms": "relations"},
+                     "z3, cubes over variables and (dis)equalities between them"),
+    "z3-vars-bits": ("z3", {"cube_terms": "variables", "refine_bits": True},
+                     "z3, cubes over source variables, then bits"),
+    "z3-ints": ("z3", {"z3_ints": True},
+                "z3, binary integer variables as bit-vectors (bits as extracts), rho_e, rho_s "
+                "and goals compiled from the source game's comparisons"),
+    "z3-ints-vars": ("z3", {"z3_ints": True, "cube_terms": "variables"},
+                     "z3 ints, cubes over variables as bit-vector equalities"),
+    "z3-ints-vars-bits": ("z3", {"z3_ints": True, "cube_terms": "variables",
+                                 "refine_bits": True},
+                          "z3 ints, cubes over variables as equalities, then bits"),
 }
 #: variants run on the large instances too (the others only on the small ones)
 LARGE_VARIANTS = ("bdd", "pysat-per-move", "pysat", "z3")

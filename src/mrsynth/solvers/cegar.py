@@ -25,7 +25,9 @@ activation literal that is retired at the end of the call, while the definitions
 Strategy extraction answers all moves of a state at once by reply templates
 (:mod:`~mrsynth.solvers.cegar_answers`).  The options ``reply_form``, ``answer_frames``,
 ``expand_moves`` (quantifier expansion over the moves: a reply checked against every move of the
-state) and ``dont_care`` (cubes generalised against the care set) are further generalisations
+state), ``dont_care`` (cubes generalised against the care set) and ``cube_terms`` (the cores
+choose among whole source variables, "v = 3", and relations between them, "v = w", rather than
+among bits; ``refine_bits`` then drops the kept variables' bits) are further generalisations
 of learned cubes; measured on the paper's examples and the patrol family they gave more cubes or
 more calls, so they are off by default (``experiments/results/sat_methods.md``).
 
@@ -50,6 +52,8 @@ log = logging.getLogger(__name__)
 ENV, SYS, SETS = "env", "sys", "sets"
 #: the ``dont_care`` choices of :class:`CegarBackend`
 DONT_CARES = ("care", "all")
+#: the ``cube_terms`` choices of :class:`CegarBackend`: what a learned cube is made of
+CUBE_TERMS = ("bits", "variables", "relations")
 
 
 class CegarBackend(Backend):
@@ -78,12 +82,21 @@ class CegarBackend(Backend):
                                "of the state, and if so block a cube of states rather than of "
                                "pairs (default: False)",
                "dont_care": "what learned cubes need to hold on: care (only the states of the "
-                            "care set a call's candidates lie in, default) or all (every state)"}
+                            "care set a call's candidates lie in, default) or all (every state)",
+               "cube_terms": "what the cores of learned cubes choose among: bits (one literal per "
+                             "state bit, default), variables (one per source variable: v = its "
+                             "value, all its bits at once; answered moves likewise per input "
+                             "variable) or relations (variables, and per pair of integer "
+                             "variables of one domain v = w or v != w as the state has it)",
+               "refine_bits": "with cube_terms variables or relations: after the variable-level "
+                              "shrinking of a losing cube, drop the kept variables' bits one by "
+                              "one too (default: False)"}
 
     def __init__(self, bitgame, *, minimize: bool = True, reply_form: str = "constant",
                  answer_cubes: bool = True, answer_form: str = "booleans",
                  answer_frames: bool = False, expand_moves: bool = False,
-                 dont_care: str = "all") -> None:
+                 dont_care: str = "all", cube_terms: str = "bits",
+                 refine_bits: bool = False) -> None:
         super().__init__(bitgame)
         for form in (reply_form, answer_form):
             if form not in REPLY_FORMS:
@@ -92,6 +105,12 @@ class CegarBackend(Backend):
         if dont_care not in DONT_CARES:
             raise SolverError(f"unknown don't-care set {dont_care!r} (choose from "
                               f"{', '.join(DONT_CARES)})")
+        if cube_terms not in CUBE_TERMS:
+            raise SolverError(f"unknown cube terms {cube_terms!r} (choose from "
+                              f"{', '.join(CUBE_TERMS)})")
+        self.cube_terms = cube_terms
+        self.refine_bits = refine_bits
+        self._atom_lits: dict[tuple, tuple[Any, Any]] = {}
         self.minimize = minimize
         self.reply_form = reply_form
         self.answer_frames = answer_frames
@@ -116,6 +135,7 @@ class CegarBackend(Backend):
         self._partners: dict[str, ast.Formula] | None = None
         self.rho_e = ast.conj(*self.game.env_safety)
         self.rho_s = ast.conj(*self.game.sys_safety)
+        self._var_groups, self._move_vars, self._relations = self._variable_atoms(bitgame)
 
     # ------------------------------------------------------------------ hooks
     @abc.abstractmethod
@@ -153,8 +173,9 @@ class CegarBackend(Backend):
         """Positions in ``assumptions`` of the unsatisfiable core of the last call."""
 
     @abc.abstractmethod
-    def _remove_cubes(self, base: Any, cubes: list[list[tuple[str, int]]]) -> Any:
-        """The set ``base`` minus every cube (a cube: current-bit values)."""
+    def _remove_cubes(self, base: Any, cubes: list[list[Any]]) -> Any:
+        """The set ``base`` minus every cube (a cube: current-bit values ``(bit, value)`` and,
+        with ``cube_terms="relations"``, formulas over the current state)."""
 
     # ------------------------------------------------------------------ small helpers
     @abc.abstractmethod
@@ -225,12 +246,12 @@ class CegarBackend(Backend):
             goal = self._indicator(SYS, (self.rho_s, ast.disj(stable, ast.conj(guard, InSet(x)))))
             cubes = []
             for witness in recycle:
-                cube, cube_lits, move = witness
-                if not self._solve(SYS, cube_lits + move + dc[:1] + [goal]):
+                cube, cube_sys, cube_env, move = witness
+                if not self._solve(SYS, cube_sys + move + dc[:1] + [goal]):
                     cubes.append(cube)
                     witnesses.append(witness)
                     self.counts["recycled_cubes"] = self.counts.get("recycled_cubes", 0) + 1
-                    self._add_clause(ENV, [self._negate(session)] + [self._negate(l) for l in cube_lits])
+                    self._add_clause(ENV, [self._negate(session)] + [self._negate(l) for l in cube_env])
             recycle = []
             cubes += self._sweep(w, goal, stable_goal, step, keep, session,
                                  extra=[session, keep], witnesses=witnesses, dc=dc)
@@ -298,8 +319,12 @@ class CegarBackend(Backend):
             x_const = self._lits(x_keys, x)
             if self._solve(SYS, s_lits + x_const + [goal]):
                 y_lits = self._reply_lits(s, x, self._values(SYS, y_keys))
-                x_ans, x_blk = (x_lits, x_env) if self.answer_frames else (x_const, x_const)
-                pair = s_lits + x_ans
+                a_sys, a_env, _ = self._state_atoms(s, s_lits)  # (after the model is read)
+                if self.answer_frames:
+                    x_ans, x_blk = x_lits, x_env
+                else:
+                    x_ans, x_blk = self._move_atoms(x, x_const)
+                pair = a_sys + x_ans
                 probe = act = None
                 if stable_goal is not None:
                     probe = pair + y_lits + dc_sys + [self._negate(stable_goal)]
@@ -309,49 +334,160 @@ class CegarBackend(Backend):
                     if self._solve(SYS, probe):
                         raise SolverError("internal: a reply both satisfies and falsifies the target")
                     act = act_answer
-                n_s = len(s_lits)
+                n_s = len(a_sys)
                 core = self._core(SYS, probe)  # (before the solver is asked anything else)
                 if self.expand_moves:  # the same reply for every move of the state?
                     met = stable_goal if act is act_stable and act is not act_answer else goal
-                    every = s_lits + [self._indicator(SYS, self.rho_e)] + y_lits + dc_sys + [
+                    every = a_sys + [self._indicator(SYS, self.rho_e)] + y_lits + dc_sys + [
                         self._negate(met)]
                     if not self._solve(SYS, every):
                         core = self._core(SYS, every)
-                        keep = [s_lits[k] for k in sorted(core) if k < n_s]
+                        keep = [a_env[k] for k in sorted(core) if k < n_s]
                         self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in keep])
                         self.counts["answered_states"] = self.counts.get("answered_states", 0) + 1
                         continue
-                keep = [s_lits[k] if k < n_s else x_blk[k - n_s]
+                keep = [a_env[k] if k < n_s else x_blk[k - n_s]
                         for k in sorted(core) if k < len(pair)]
                 self._add_clause(ENV, [self._negate(act)] + [self._negate(l) for l in keep])
                 self.counts["answered_cubes"] += 1
                 continue
-            if self._solve(SYS, s_lits + x_lits + [goal]):
+            a_sys, a_env, entries = self._state_atoms(s, s_lits)
+            if self._solve(SYS, a_sys + x_lits + [goal]):
                 raise SolverError("internal: a move answered as constants is unanswered as a frame")
             if dc_sys:
-                assumptions = s_lits + x_lits + dc_sys + [goal]
+                assumptions = a_sys + x_lits + dc_sys + [goal]
                 if self._solve(SYS, assumptions):
                     raise SolverError("internal: a candidate outside its don't-care region")
             else:
-                assumptions = s_lits + x_lits + [goal]
+                assumptions = a_sys + x_lits + [goal]
+            n_a = len(a_sys)
             core = self._core(SYS, assumptions)
-            chosen = {k for k in core if k < len(s_lits)}
-            if self._solve(ENV, [s_lits[k] for k in sorted(chosen)] + x_env + dc_env
+            chosen = {k for k in core if k < n_a}
+            if self._solve(ENV, [a_env[k] for k in sorted(chosen)] + x_env + dc_env
                            + [self._negate(e)]):
-                probe = s_lits + x_env + dc_env + [self._negate(e)]
+                probe = a_env + x_env + dc_env + [self._negate(e)]
                 if self._solve(ENV, probe):
                     raise SolverError("internal: the proposed move violates rho_e")
-                chosen |= {k for k in self._core(ENV, probe) if k < len(s_lits)}
+                chosen |= {k for k in self._core(ENV, probe) if k < n_a}
             if self.minimize:
-                chosen = self._shrink(sorted(chosen), s_lits, x_lits, x_env, goal, e, dc_sys, dc_env)
-            cube = [(s_keys[k][0], s[k]) for k in sorted(chosen)]
+                # every relation joins (whether the solver's core blamed it or not: z3's did
+                # not), so that the constants it stands for can go
+                chosen |= set(range(self._n_relations()))
+                chosen = self._shrink(self._shrink_order(chosen), a_sys, x_lits, x_env, goal, e,
+                                      dc_sys, dc_env, s_env=a_env)
+            if self.refine_bits and self.cube_terms != "bits":
+                c_sys, c_env, c_entries = self._refine_bits(
+                    chosen, s, s_lits, a_sys, a_env, entries, x_lits, x_env, goal, e, dc_sys,
+                    dc_env)
+            else:
+                c_sys = [a_sys[k] for k in sorted(chosen)]
+                c_env = [a_env[k] for k in sorted(chosen)]
+                c_entries = [entries[k] for k in sorted(chosen)]
+            cube = [entry for group in c_entries for entry in group]
             cubes.append(cube)
             if witnesses is not None:
-                witnesses.append((cube, [s_lits[k] for k in sorted(chosen)], x_lits))
+                witnesses.append((cube, c_sys, c_env, x_lits))
             self.counts["losing_cubes"] += 1
-            self._add_clause(ENV, [self._negate(act_losing)] +
-                             [self._negate(s_lits[k]) for k in sorted(chosen)])
+            self._add_clause(ENV, [self._negate(act_losing)] + [self._negate(l) for l in c_env])
         return cubes
+
+    # ------------------------------------------------------------------ cube terms
+    def _variable_atoms(self, bitgame):
+        """Positions of each source variable's bits among the state bits, of each input
+        variable's among the input bits, and the pairs of integer variables that ``relations``
+        compares: ``(bits of v, bits of w, v = w, v != w)``."""
+        pos = {n: k for k, n in enumerate(self.names)}
+        in_pos = {n: k for k, n in enumerate(self.inputs)}
+        groups = [(lay, [pos[b] for b in lay.bits]) for lay in bitgame.layouts if lay.bits]
+        moves = [[in_pos[b] for b in lay.bits] for lay in bitgame.layouts
+                 if lay.bits and lay.bits[0] in in_pos]
+        relations = []
+        ints = [(lay, where) for lay, where in groups if not lay.variable.is_bool]
+        for (la, wa), (lb, wb) in itertools.combinations(ints, 2):
+            da, db = la.variable.domain, lb.variable.domain
+            if (da.lo, da.hi) != (db.lo, db.hi) or len(wa) != len(wb) or la.encoding != lb.encoding:
+                continue
+            eq = ast.conj(*(ast.Iff(ast.Var(p), ast.Var(q)) for p, q in zip(la.bits, lb.bits)))
+            relations.append((wa, wb, eq, ast.neg(eq)))
+        return groups, moves, relations
+
+    def _group_lits(self, key: tuple, lits: Sequence[Any]) -> tuple[Any, Any]:
+        """The (system, environment) literals of the conjunction ``lits`` (cached by ``key``)."""
+        if len(lits) == 1:
+            return lits[0], lits[0]
+        hit = self._atom_lits.get(key)
+        if hit is None:
+            hit = self._atom_lits[key] = (self._indicator(SYS, tuple(lits)),
+                                          self._indicator(ENV, tuple(lits)))
+        return hit
+
+    def _state_atoms(self, s: Sequence[int], s_lits: list[Any]
+                     ) -> tuple[list[Any], list[Any], list[list[Any]]]:
+        """What the cores of a state's cubes choose among (``cube_terms``): per atom its system
+        and environment literals and its cube entries (``(bit, value)`` or a formula).
+
+        With ``bits`` the atoms are the state's bit literals; with ``variables`` one per source
+        variable ("v has its value in ``s``", all its bits); with ``relations`` also, per pair of
+        integer variables of one domain, ``v = w`` or ``v != w`` as in ``s``.  The relations come
+        first: assumed before the constants, they are what the solver's propagation blames
+        (a constant assumed after ``v = w`` and ``w = 3`` is already implied), while
+        :meth:`_shrink` tries to drop the constants first (:meth:`_shrink_order`).
+        """
+        if self.cube_terms == "bits":
+            return s_lits, s_lits, [[(n, v)] for n, v in zip(self.names, s)]
+        a_sys, a_env, entries = [], [], []
+        if self.cube_terms == "relations":
+            for wa, wb, eq, neq in self._relations:
+                f = eq if all(s[p] == s[q] for p, q in zip(wa, wb)) else neq
+                a_sys.append(self._indicator(SYS, f))
+                a_env.append(self._indicator(ENV, f))
+                entries.append([f])
+        for k, (_, where) in enumerate(self._var_groups):
+            values = tuple(s[p] for p in where)
+            lit_sys, lit_env = self._group_lits(("s", k, values), [s_lits[p] for p in where])
+            a_sys.append(lit_sys)
+            a_env.append(lit_env)
+            entries.append([(self.names[p], s[p]) for p in where])
+        return a_sys, a_env, entries
+
+    def _n_relations(self) -> int:
+        """How many atoms of :meth:`_state_atoms` are relations (they come first)."""
+        return len(self._relations) if self.cube_terms == "relations" else 0
+
+    def _shrink_order(self, chosen) -> list[int]:
+        """The atoms of a cube in the order :meth:`_shrink` tries to drop them: constants
+        before relations."""
+        n_rel = self._n_relations()
+        return sorted(chosen, key=lambda k: (k < n_rel, k))
+
+    def _refine_bits(self, chosen, s, s_lits, a_sys, a_env, entries, x_lits, x_env, goal, e,
+                     dc_sys, dc_env):
+        """``refine_bits``: the bits of the variables a variable-level shrink kept, dropped one
+        by one in turn (the relations kept stay candidates too, tried last).  Returns the cube's
+        system and environment literals and entries."""
+        n_rel = self._n_relations()
+        rel = [k for k in sorted(chosen) if k < n_rel]
+        bits = [p for k in sorted(chosen) if k >= n_rel for p in self._var_groups[k - n_rel][1]]
+        l_sys = [a_sys[k] for k in rel] + [s_lits[p] for p in bits]
+        l_env = [a_env[k] for k in rel] + [s_lits[p] for p in bits]
+        ents = [entries[k] for k in rel] + [[(self.names[p], s[p])] for p in bits]
+        order = list(range(len(rel), len(l_sys))) + list(range(len(rel)))
+        keep = sorted(self._shrink(order, l_sys, x_lits, x_env, goal, e, dc_sys, dc_env,
+                                   s_env=l_env))
+        return [l_sys[k] for k in keep], [l_env[k] for k in keep], [ents[k] for k in keep]
+
+    def _move_atoms(self, x: Sequence[int], x_lits: list[Any]) -> tuple[list[Any], list[Any]]:
+        """The (system, environment) literals an answered move's core chooses among: its bits,
+        or with ``cube_terms`` other than ``bits`` one per input variable."""
+        if self.cube_terms == "bits":
+            return x_lits, x_lits
+        out_sys, out_env = [], []
+        for k, where in enumerate(self._move_vars):
+            values = tuple(x[p] for p in where)
+            lit_sys, lit_env = self._group_lits(("x", k, values), [x_lits[p] for p in where])
+            out_sys.append(lit_sys)
+            out_env.append(lit_env)
+        return out_sys, out_env
 
     def _reply_lits(self, state, x_next, values: Sequence[int]) -> list[Any]:
         """Literals describing a reply found by the system solver at ``(state, x_next)``, each
@@ -452,23 +588,26 @@ class CegarBackend(Backend):
             f = self._frames[name] = ast.Iff(ast.Var(name, True), ast.Var(name, False))
         return f
 
-    def _shrink(self, chosen: list[int], s_lits, x_sys, x_env, goal, e, dc_sys=(), dc_env=()
-                ) -> set[int]:
+    def _shrink(self, chosen: list[int], s_lits, x_sys, x_env, goal, e, dc_sys=(), dc_env=(),
+                *, s_env=None) -> set[int]:
         """Drop literals from a losing cube while the move stays allowed and unanswered on it.
 
         Each literal is tried once; when dropping it is confirmed by two unsatisfiable calls,
         the literals outside both of their cores go too (the two calls stay unsatisfiable under
-        the smaller cube, so no further call is needed for them).
+        the smaller cube, so no further call is needed for them).  Literals are tried in the
+        order of ``chosen`` and assumed in the order of their positions.  ``s_lits`` are the cube's
+        literals in the system solver, ``s_env`` (default: the same) in the environment solver.
         """
+        s_env = s_lits if s_env is None else s_env
         keep = list(chosen)
         for k in chosen:
             if k not in keep:
                 continue
-            trial = [t for t in keep if t != k]
+            trial = sorted(t for t in keep if t != k)  # (assumed in index order)
             sys_query = [s_lits[t] for t in trial] + x_sys + list(dc_sys) + [goal]
             if self._solve(SYS, sys_query):
                 continue
-            env_query = [s_lits[t] for t in trial] + x_env + list(dc_env) + [self._negate(e)]
+            env_query = [s_env[t] for t in trial] + x_env + list(dc_env) + [self._negate(e)]
             if self._solve(ENV, env_query):
                 continue
             needed = ({trial[p] for p in self._core(SYS, sys_query) if p < len(trial)}

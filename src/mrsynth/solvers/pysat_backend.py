@@ -306,7 +306,8 @@ class PysatBackend(CegarBackend):
 
     def _remove_cubes(self, base, cubes):
         c = self.c
-        clauses = [c.OR([-(self.cur[n]) if v else self.cur[n] for n, v in cube]) for cube in cubes]
+        clauses = [c.OR([(-(self.cur[e[0]]) if e[1] else self.cur[e[0]]) if isinstance(e, tuple)
+                         else -self._compile_once(e) for e in cube]) for cube in cubes]
         return c.AND([base] + clauses)
 
     def stats(self):

@@ -25,7 +25,8 @@ from ..logic import ast
 
 def to_z3(f: Any, var: Callable[[str, bool], Any], ctx: z3.Context, *,
           memo: dict[int, Any] | None = None,
-          leaf: Callable[[Any], Any] | None = None) -> z3.BoolRef:
+          leaf: Callable[[Any], Any] | None = None,
+          integer: Callable[[Any], Any] | None = None) -> z3.BoolRef:
     """The z3 term of the bit-level formula ``f`` in context ``ctx``.
 
     Parameters
@@ -44,6 +45,11 @@ def to_z3(f: Any, var: Callable[[str, bool], Any], ctx: z3.Context, *,
     leaf
         The term of any other node (the z3 back end's :class:`~mrsynth.solvers.base.InSet`), or
         ``None`` when it is not one either.
+    integer
+        The term of an :class:`~mrsynth.logic.ast.IntVar` or :class:`~mrsynth.logic.ast.IntConst`
+        (z3 integers, or bit-vectors of one width: then comparisons are unsigned); with it,
+        :class:`~mrsynth.logic.ast.Compare` and :class:`~mrsynth.logic.ast.Add` are compiled
+        as z3 (dis)equalities, comparisons and sums.  Default: integer terms are refused.
 
     Raises
     ------
@@ -81,6 +87,8 @@ def to_z3(f: Any, var: Callable[[str, bool], Any], ctx: z3.Context, *,
                 r = z3.AtMost(*kids, 1) if len(kids) > 1 else z3.BoolVal(True, ctx)
             else:
                 r = z3.PbEq([(k, 1) for k in kids], 1) if len(kids) > 1 else kids[0]
+        elif isinstance(g, ast.Compare) and integer is not None:
+            r = _compare(g.op, term(g.left), term(g.right))
         else:
             r = leaf(g) if leaf is not None else None
             if r is None:
@@ -88,4 +96,23 @@ def to_z3(f: Any, var: Callable[[str, bool], Any], ctx: z3.Context, *,
         memo[key] = r
         return r
 
+    def term(t):
+        if isinstance(t, ast.Add):
+            return term(t.left) + term(t.right)
+        if isinstance(t, (ast.IntVar, ast.IntConst)):
+            return integer(t)
+        raise SolverError(f"not an integer term: {t!r}")
+
     return go(f)
+
+
+def _compare(op: str, a, b):
+    if z3.is_bv(a):
+        fn = {"=": lambda: a == b, "!=": lambda: a != b, "<": lambda: z3.ULT(a, b),
+              "<=": lambda: z3.ULE(a, b), ">": lambda: z3.UGT(a, b), ">=": lambda: z3.UGE(a, b)}
+    else:
+        fn = {"=": lambda: a == b, "!=": lambda: a != b, "<": lambda: a < b,
+              "<=": lambda: a <= b, ">": lambda: a > b, ">=": lambda: a >= b}
+    if op not in fn:
+        raise SolverError(f"unknown comparison {op!r}")
+    return fn[op]()
