@@ -67,6 +67,8 @@ VARIANTS = {
                      "z3, cubes over variables and (dis)equalities between them"),
     "z3-vars-bits": ("z3", {"cube_terms": "variables", "refine_bits": True},
                      "z3, cubes over source variables, then bits"),
+    "z3-core-min": ("z3", {"z3_core_minimize": True},
+                    "z3 with core.minimize (smaller unsatisfiable cores)"),
     "z3-ints": ("z3", {"z3_ints": True},
                 "z3, binary integer variables as bit-vectors (bits as extracts), rho_e, rho_s "
                 "and goals compiled from the source game's comparisons"),

@@ -39,7 +39,8 @@ def test_pysat_methods_hand_solved(make, options):
 #: the z3 back end's own options, with the cube terms they change
 Z3_VARIANTS = [{"cube_terms": "variables"}, {"cube_terms": "relations", "refine_bits": True},
                {"z3_ints": True}, {"z3_ints": True, "cube_terms": "variables"},
-               {"z3_ints": True, "cube_terms": "relations", "refine_bits": True}]
+               {"z3_ints": True, "cube_terms": "relations", "refine_bits": True},
+               {"z3_core_minimize": True}]
 Z3_IDS = ["-".join(f"{k}={v}" for k, v in o.items()) for o in Z3_VARIANTS]
 
 

@@ -69,10 +69,13 @@ class Z3Backend(CegarBackend):
                "z3_solver": "smt (the general Solver(), default) or sat (z3's incremental SAT "
                             "solver, SolverFor('QF_FD'): measured no faster)",
                "z3_ints": "binary integer variables as z3 bit-vectors, their bits as extracts, "
-                          "variable atoms of cubes as equalities (default: False)"}
+                          "variable atoms of cubes as equalities (default: False)",
+               "z3_core_minimize": "z3's core.minimize: smaller unsatisfiable cores, so smaller "
+                                   "learned cubes (default: False)"}
 
     def __init__(self, bitgame, *, cpre_method: str = "cegar", z3_solver: str = "smt",
-                 z3_ints: bool = False, **cegar_options) -> None:
+                 z3_ints: bool = False, z3_core_minimize: bool = False,
+                 **cegar_options) -> None:
         if cpre_method not in CPRE_METHODS:
             raise SolverError(f"unknown cpre method {cpre_method!r} (choose from {', '.join(CPRE_METHODS)})")
         if z3_ints and cpre_method != "cegar":
@@ -116,6 +119,9 @@ class Z3Backend(CegarBackend):
             raise SolverError(f"unknown z3 solver {z3_solver!r} (choose from {', '.join(Z3_SOLVERS)})")
         self.solvers = {role: (z3.SolverFor("QF_FD", ctx=self.ctx) if z3_solver == "sat"
                                else z3.Solver(ctx=self.ctx)) for role in ("env", "sys", "sets")}
+        if z3_core_minimize:
+            for solver in self.solvers.values():
+                solver.set("core.minimize", True)
         self._indicators: dict[str, dict[int, tuple[Any, Any]]] = {r: {} for r in self.solvers}
         self._primed: dict[int, tuple[Any, Any]] = {}
         self._fresh_ids = itertools.count()
