@@ -68,8 +68,10 @@ MODES = ("keep-progress", "smallest")
 #: ``Strategy.meta`` key of the nodes' ranks (as :data:`mrsynth.solvers.extract.RANKS`)
 RANKS = "ranks"
 #: nodes the second step's searches may expand before it stops trying (the result stays valid);
-#: Example 1 interleaved needs about 10 million to run to the end with progress replies
-DEFAULT_MERGE_BUDGET = 200_000_000
+#: to run to the end, Example 1 interleaved needs 4.6 million with progress replies (2.5 s) and
+#: the patrols of ``experiments/interleaving_speedup.py`` up to 12 million (2 robots on 4x4 with
+#: alarms, 3,488 nodes); 3 robots on 3x3 with alarms (26,215 nodes) spent 200 million in 350 s
+DEFAULT_MERGE_BUDGET = 50_000_000
 
 
 def reachable(strategy: Strategy) -> list[int]:
