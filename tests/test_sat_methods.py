@@ -57,28 +57,29 @@ def test_z3_methods_hand_solved(make, options):
     _check(bitgame, result)
 
 
+def _agree_with_reference(game, solver, variants) -> None:
+    """Every variant of ``solver`` answers ``game`` as the explicit reference, verified."""
+    bitgame = bit_blast(game)
+    reference = synthesize(bitgame, "explicit")
+    for options in variants:
+        result = synthesize(bitgame, solver, options=options)
+        assert result.realizable == reference.realizable, options
+        _check(bitgame, result)
+
+
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(gamegen.games())
 def test_pysat_methods_agree_on_random_games(game):
-    bitgame = bit_blast(game)
-    reference = synthesize(bitgame, "explicit")
-    for options in (VARIANTS[-1], {"expand_moves": True}, {"answer_form": "relative"},
-                    {"cube_terms": "variables"}, {"cube_terms": "relations"},
-                    {"cube_terms": "relations", "refine_bits": True}):
-        result = synthesize(bitgame, "pysat", options=options)
-        assert result.realizable == reference.realizable, options
-        _check(bitgame, result)
+    _agree_with_reference(game, "pysat", (
+        VARIANTS[-1], {"expand_moves": True}, {"answer_form": "relative"},
+        {"cube_terms": "variables"}, {"cube_terms": "relations"},
+        {"cube_terms": "relations", "refine_bits": True}))
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(gamegen.games())
 def test_z3_cube_terms_agree_on_random_games(game):
-    bitgame = bit_blast(game)
-    reference = synthesize(bitgame, "explicit")
-    for options in Z3_VARIANTS:
-        result = synthesize(bitgame, "z3", options=options)
-        assert result.realizable == reference.realizable, options
-        _check(bitgame, result)
+    _agree_with_reference(game, "z3", Z3_VARIANTS)
 
 
 @pytest.mark.parametrize("options", [{"reply_form": "values"}, {"answer_form": "x"},

@@ -39,6 +39,19 @@ examples:
   mrsynth show examples/example2.yaml ex2.json --png ex2-controller.png"""
 
 
+def _add_reply_option(p: argparse.ArgumentParser, what: str = "of the strategy") -> None:
+    """``--reply``, the reply rule of :func:`mrsynth.solvers.extract.extract_strategy`."""
+    from .solvers.extract import REPLY_RULES
+
+    p.add_argument("--reply", choices=REPLY_RULES, default=None,
+                   help=f"reply rule {what}: the first reply of the preferred class (canonical: "
+                        "robots not needed for the goal pursued keep still) or one that also "
+                        "advances the other goals (progress: robots move together and rest once "
+                        "their goal holds). Default: progress for interleaved motion on the "
+                        "explicit, bdd and auto back ends, canonical otherwise (pysat/z3 extract "
+                        "progress several times slower)")
+
+
 def _add_spec_options(p: argparse.ArgumentParser) -> None:
     from .encodings import FAIRNESS, MOTIONS
     from .game.bits import ENCODINGS
@@ -136,13 +149,7 @@ bounded synthesis (--bounded):
                    help="stop after this many seconds (exit 124); with --bounded: stop only the "
                         "search for the smallest controller (the answer is computed regardless; "
                         "see below)")
-    p.add_argument("--reply", choices=("canonical", "progress"), default=None,
-                   help="reply rule of the strategy: the first reply of the preferred class "
-                        "(canonical: robots not needed for the goal pursued keep still) or one "
-                        "that also advances the other goals (progress: robots move together). "
-                        "Default: progress for interleaved motion on the explicit, bdd and auto "
-                        "back ends, canonical otherwise (pysat/z3 extract progress several times "
-                        "slower)")
+    _add_reply_option(p)
     p.add_argument("--minimize", choices=("keep-progress", "smallest"), default="keep-progress",
                    help="how to minimise the strategy: never less progress toward any goal per "
                         "step than the extracted one (keep-progress, default) or as small as the "

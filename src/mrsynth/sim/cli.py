@@ -22,7 +22,7 @@ examples:
 
 def add_parser(sub) -> None:
     """Add the ``simulate`` subcommand to the subparsers object ``sub``."""
-    from ..cli import _add_spec_options
+    from ..cli import _add_reply_option, _add_spec_options
     from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
 
     p = sub.add_parser(
@@ -39,11 +39,7 @@ def add_parser(sub) -> None:
     p.add_argument("--solver", choices=SOLVER_CHOICES, default=DEFAULT_SOLVER,
                    help="back end used when synthesizing (default: auto, the one mrsynth picks for the "
                         "game)")
-    p.add_argument("--reply", choices=("canonical", "progress"), default=None,
-                   help="reply rule when synthesizing, as for synth (default: progress for "
-                        "interleaved motion on the explicit, bdd and auto back ends: robots "
-                        "move together and rest once their goal holds; canonical: robots not "
-                        "needed for the goal pursued keep still or shuttle)")
+    _add_reply_option(p, "when synthesizing")
     p.add_argument("--environment", metavar="ENV", default=None,
                    help="random (default for a strategy), counterstrategy (default for an "
                         "unrealizable spec) or a YAML file of timed sensor events")

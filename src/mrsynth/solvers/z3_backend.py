@@ -39,13 +39,14 @@ log = logging.getLogger(__name__)
 
 CPRE_METHODS = ("cegar", "qe")
 
-
-class _NotInVectors(Exception):
-    """A source formula that ``z3_ints`` does not compile (a one-hot or negative integer)."""
 #: z3's solver for the CEGAR queries: ``sat`` (``SolverFor("QF_FD")``, z3's incremental SAT solver,
 #: for finite-domain problems) or ``smt`` (the default ``Solver()``, which answers queries under
 #: assumptions with its SMT core)
 Z3_SOLVERS = ("sat", "smt")
+
+
+class _NotInVectors(Exception):
+    """A source formula that ``z3_ints`` does not compile (a one-hot or negative integer)."""
 
 
 class Z3Backend(CegarBackend):
@@ -169,11 +170,8 @@ class Z3Backend(CegarBackend):
             return leaves(t.left) + leaves(t.right) if isinstance(t, ast.Add) else 1
 
         def sums_fit(f) -> bool:  # at most 4 summands of values below 2**(width - 3)
-            if isinstance(f, ast.Compare):
-                return leaves(f.left) <= 4 and leaves(f.right) <= 4
-            kids = getattr(f, "args", None) or [getattr(f, a) for a in ("arg", "left", "right")
-                                                if hasattr(f, a)]
-            return all(sums_fit(k) for k in kids)
+            return all(leaves(c.left) <= 4 and leaves(c.right) <= 4 for c in ast.walk(f)
+                       if isinstance(c, ast.Compare))
 
         def source(fs):
             terms = []
