@@ -112,7 +112,7 @@ def add_run_options(p, *, timeout: float) -> None:
 
 def add_sweep_arguments(parser) -> None:
     """``--workers``, ``--scheduler`` and ``--resume``, as ``mrsynth compare`` has them."""
-    from mrsynth.compare.cli import add_sweep_arguments as add
+    from mrsynth.cli.compare import add_sweep_arguments as add
 
     add(parser)
 
@@ -120,8 +120,8 @@ def add_sweep_arguments(parser) -> None:
 def sweep(args, jobs, limits, results: Path, desc: str):
     """Carry out ``jobs`` where ``args`` says (``--workers``, ``--scheduler``), rows appended
     to ``results`` as they arrive (``--resume`` keeps those there); the rows in job order."""
-    from mrsynth.compare.cluster import connect, describe, quiet_dask
-    from mrsynth.compare.sweep import run_sweep
+    from mrsynth.comparison.cluster import connect, describe, quiet_dask
+    from mrsynth.comparison.sweep import run_sweep
 
     quiet_dask()
     with connect(workers=args.workers, scheduler=args.scheduler) as client:
@@ -143,7 +143,7 @@ def sweep_words(args) -> str:
 
 def available_solvers(names):
     """The solvers of ``names`` that can run here, and a line per one that cannot (printed too)."""
-    from mrsynth.compare import backends as compare_backends
+    from mrsynth.comparison import backends as compare_backends
 
     solvers, skipped = [], []
     for name in names:

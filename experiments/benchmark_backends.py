@@ -1,7 +1,7 @@
 """Time mrsynth's back ends against each other on the paper's examples and the patrol family.
 
 Every instance is solved by every back end (``explicit``, ``pysat``, ``z3``, ``z3-qe``), each run
-in its own process under a time limit (``mrsynth.compare.runner``); a run's time is
+in its own process under a time limit (``mrsynth.comparison.runner``); a run's time is
 realizability plus the strategy plus its independent verification (a strategy that fails
 verification is reported, not timed).  Instances are timed ``--repeats`` times and the table
 reports the median and the ratio of each back end's median to the fastest back end's on that
@@ -10,7 +10,7 @@ the same robot count.  ``--fairness per-region`` uses the paper's per-region com
 (one environment goal per robot and region) instead of the default one goal per robot, and writes
 ``benchmark_backends_per-region.*``.
 
-The runs are a sweep (:mod:`mrsynth.compare.sweep`): the repeats of an instance and the growing
+The runs are a sweep (:mod:`mrsynth.comparison.sweep`): the repeats of an instance and the growing
 grids of a robot count follow one another, the rest run side by side on a local Dask cluster
 (``--workers``, default the cores: timings then share the machine; ``--workers 0`` for one run
 at a time) or a running one (``--scheduler``); every run is appended to ``..._runs.csv`` as it
@@ -34,14 +34,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import (EXAMPLES, RESULTS, add_sweep_arguments, command_line, header,  # noqa: E402
                      sweep, sweep_words)
 
-from mrsynth.compare.backends import BACKENDS as REGISTRY  # noqa: E402
-from mrsynth.compare.families import patrol  # noqa: E402
-from mrsynth.compare.rows import SKIPPED, Row  # noqa: E402
-from mrsynth.compare.runner import Limits  # noqa: E402
-from mrsynth.compare.specs import Run, Spec  # noqa: E402
-from mrsynth.compare.sweep import Job  # noqa: E402
+from mrsynth.comparison.backends import BACKENDS as REGISTRY  # noqa: E402
+from mrsynth.comparison.families import patrol  # noqa: E402
+from mrsynth.comparison.rows import SKIPPED, Row  # noqa: E402
+from mrsynth.comparison.runner import Limits  # noqa: E402
+from mrsynth.comparison.specs import Run, Spec  # noqa: E402
+from mrsynth.comparison.sweep import Job  # noqa: E402
 from mrsynth.encodings import FAIRNESS  # noqa: E402
-from mrsynth.loading import LoadOptions  # noqa: E402
+from mrsynth.spec.loading import LoadOptions  # noqa: E402
 from mrsynth.solvers import SOLVERS  # noqa: E402
 
 BACKENDS = tuple(SOLVERS) + ("z3-qe",)

@@ -2,7 +2,7 @@
 
 The paper's slugs automaton for Example 1 has 204 states.  For each back end this script computes
 the winning region once, extracts a strategy with each reply rule (:mod:`mrsynth.solvers.extract`)
-and minimises it in each mode (:mod:`mrsynth.minimize`), and checks every controller with the
+and minimises it in each mode (:mod:`mrsynth.controller.minimize`), and checks every controller with the
 verifier.  Sizes do not depend on the machine; the seconds do (read them as rough).
 
 Outputs (``experiments/results/`` or ``--out``): ``controller_sizes.md`` and ``.csv``.
@@ -29,12 +29,12 @@ PAPER_STATES = 204
 
 def measure(spec: Path, solver: str, replies: Sequence[str], modes: Sequence[str]) -> list[dict]:
     """One row per reply rule and minimisation mode (``none``: as extracted)."""
-    from mrsynth.loading import LoadOptions, load_bitgame
-    from mrsynth.minimize import minimize
+    from mrsynth.spec.loading import LoadOptions, load_bitgame
+    from mrsynth.controller.minimize import minimize
     from mrsynth.solvers import get_backend
     from mrsynth.solvers.extract import extract_strategy
     from mrsynth.solvers.fixpoint import winning_region
-    from mrsynth.verify import verify
+    from mrsynth.verifier import verify
 
     bitgame = load_bitgame(spec, LoadOptions(motion="interleaved"))
     start = time.perf_counter()
@@ -80,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
              f"(commit {m['commit']}; load {m['load']}; {m['cpus']} CPUs, shared).", "",
              f"The paper's slugs automaton has {PAPER_STATES} states.  `none` is the strategy as "
              "extracted; `keep-progress` (the default) and `smallest` are the minimisation "
-             "modes of `mrsynth.minimize`.", "",
+             "modes of `mrsynth.controller.minimize`.", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         lines.append(f"| {r['solver']} | {r['reply']} | {r['minimize']} | {r['nodes']} | "

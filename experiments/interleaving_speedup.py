@@ -27,7 +27,7 @@ One robot at a time, a step that moves a robot waits for its arrival before the 
 game's motion is instantaneous); sensor changes during the move are seen at the next step.
 
 Tasks: the paper's Example 1 (examples/example1.yaml) and the patrol family
-(:func:`mrsynth.compare.families.patrol`): ``patrol-<k>r-<rows>x<cols>`` with alarm sensors (each
+(:func:`mrsynth.comparison.families.patrol`): ``patrol-<k>r-<rows>x<cols>`` with alarm sensors (each
 robot keeps a beacon on during its alarm), ``patrol-<k>r-<rows>x<cols>-plain`` without.  A task
 whose game is too large for the back end, or whose synthesis fails, is reported as such.
 Example 2 is not here: it has no strategy one robot at a time.
@@ -78,9 +78,9 @@ class Task:
     spec: str  # a task file under the repository, or "patrol:k:rows:cols:sensors"
 
     def bitgame(self, motion: str):
-        from mrsynth.compare.families import patrol
+        from mrsynth.comparison.families import patrol
         from mrsynth.encodings import encode_bits
-        from mrsynth.loading import LoadOptions, load_bitgame
+        from mrsynth.spec.loading import LoadOptions, load_bitgame
 
         if self.spec.startswith("patrol:"):
             k, rows, cols, sensors = (int(x) for x in self.spec.split(":")[1:])
@@ -320,7 +320,7 @@ def write_markdown(path: Path, runs, tasks, configs, args, controllers: dict,
         f"period ({args.period:g} s) and arrival criterion.  One robot at a time, a step that "
         f"moves a robot waits for its arrival.  Strategies: solver `{args.solver}`, one "
         "fixpoint per task and motion model, one strategy per reply rule, minimised "
-        f"(`mrsynth.minimize`, mode `{'none' if args.no_minimize else args.minimize}`) and "
+        f"(`mrsynth.controller.minimize`, mode `{'none' if args.no_minimize else args.minimize}`) and "
         "checked by the verifier.  Ratios are one robot at a time "
         f"({BASELINE[1]} replies, its default) over interleaved.", "",
         "## Targets, as measured", "", *[f"- {g}" for g in goals], "",
@@ -432,7 +432,7 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
                    help="also build Example 1's interleaved strategies with these back ends and "
                         "report their sizes after minimisation")
     p.add_argument("--minimize", choices=("keep-progress", "smallest"), default="keep-progress",
-                   help="minimisation mode of mrsynth.minimize (default keep-progress)")
+                   help="minimisation mode of mrsynth.controller.minimize (default keep-progress)")
     p.add_argument("--no-minimize", action="store_true",
                    help="simulate the strategies as extracted (sizes are reported either way)")
     p.add_argument("--period", type=float, default=0.5,
@@ -452,12 +452,12 @@ def controllers_of(bitgame, solver: str, replies: Sequence[str], *, minimized: b
                    mode: str = "keep-progress") -> dict[str, Controller | str]:
     """One fixpoint, then a minimised, verified strategy per reply rule (or why there is none)."""
     from mrsynth.errors import MrsynthError
-    from mrsynth.minimize import minimize
+    from mrsynth.controller.minimize import minimize
     from mrsynth.solvers import get_backend
     from mrsynth.solvers.extract import extract_strategy
     from mrsynth.solvers.fixpoint import winning_region
     from mrsynth.solvers.synthesis import is_realizable
-    from mrsynth.verify import verify
+    from mrsynth.verifier import verify
 
     start = time.perf_counter()
     try:

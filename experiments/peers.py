@@ -4,7 +4,7 @@ Peers:
 
 ``omega``
     TuLiP's symbolic GR(1) solver (BDDs on ``dd``; ``pip install 'mrsynth[peers]'``), given the
-    very bit-level game mrsynth solves (:mod:`mrsynth.compare.omega_peer`), with Mealy turn
+    very bit-level game mrsynth solves (:mod:`mrsynth.comparison.omega_peer`), with Mealy turn
     order (``moore = False``), the controllable step ``rho_e -> (rho_s & target')``
     (``plus_one = False``) and slugs' forall-exists initial condition (``qinit = '\\A \\E'``).
 ``slugs``
@@ -37,9 +37,9 @@ seconds are each solver's own time (for omega: translation to BDDs, fixpoint and
 for slugs: its whole process).  Ratios are mrsynth's time over the peer's, per instance.
 
 Instances: the named ones below, or any ``patrol-<K>r-<R>x<C>`` (K robots on an R x C grid);
-solvers: any of :data:`mrsynth.compare.backends.BACKENDS` (mrsynth's back ends from the registry
+solvers: any of :data:`mrsynth.comparison.backends.BACKENDS` (mrsynth's back ends from the registry
 :data:`mrsynth.solvers.SOLVERS`, their variants, the peers).  The runs are a sweep
-(:mod:`mrsynth.compare.sweep`): on a local Dask cluster (``--workers``), a running one
+(:mod:`mrsynth.comparison.sweep`): on a local Dask cluster (``--workers``), a running one
 (``--scheduler``) or one at a time (``--workers 0``, the fair way to time); every row is appended
 to ``peers.csv`` as it arrives, and ``--resume`` carries on an interrupted sweep.
 
@@ -62,14 +62,14 @@ from typing import Sequence
 
 import _common
 
-from mrsynth.compare import Limits, Spec, disagreements, to_markdown
-from mrsynth.compare import backends as compare_backends
-from mrsynth.compare.families import patrol
-from mrsynth.compare.rows import OUT_OF_MEMORY, TIMEOUT, TOO_LARGE, Row
-from mrsynth.compare.specs import Run
-from mrsynth.compare.sweep import Job, give_up_after
+from mrsynth.comparison import Limits, Spec, disagreements, to_markdown
+from mrsynth.comparison import backends as compare_backends
+from mrsynth.comparison.families import patrol
+from mrsynth.comparison.rows import OUT_OF_MEMORY, TIMEOUT, TOO_LARGE, Row
+from mrsynth.comparison.specs import Run
+from mrsynth.comparison.sweep import Job, give_up_after
 from mrsynth.encodings import FAIRNESS
-from mrsynth.loading import LoadOptions
+from mrsynth.spec.loading import LoadOptions
 from mrsynth.solvers import SOLVERS
 
 PEERS = ("omega", "slugs")

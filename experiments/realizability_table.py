@@ -9,7 +9,7 @@ own, with a time limit), verifies every strategy and counterstrategy, and writes
 
 * ``experiments/results/realizability.md``: the table, and sentences computed from its rows;
 * ``experiments/results/realizability.csv``: every row with all its figures and its provenance,
-  appended as the runs finish (a sweep, :mod:`mrsynth.compare.sweep`: ``--workers``,
+  appended as the runs finish (a sweep, :mod:`mrsynth.comparison.sweep`: ``--workers``,
   ``--scheduler``, ``--resume``).
 
 Run ``python experiments/realizability_table.py`` (``--help`` for the options).  Exit status 3
@@ -25,10 +25,10 @@ from typing import Sequence
 
 import _common
 
-from mrsynth.compare import Limits, Spec, disagreements, plan, to_markdown
-from mrsynth.compare.backends import BACKENDS
-from mrsynth.compare.rows import Row, verification_failures
-from mrsynth.compare.sweep import Job
+from mrsynth.comparison import Limits, Spec, disagreements, plan, to_markdown
+from mrsynth.comparison.backends import BACKENDS
+from mrsynth.comparison.rows import Row, verification_failures
+from mrsynth.comparison.sweep import Job
 from mrsynth.encodings import MOTIONS
 from mrsynth.solvers import SOLVERS
 

@@ -93,7 +93,7 @@ COUNTS = ("sat_calls", "losing_cubes", "answered_cubes")
 
 
 def _spec(text: str):
-    from mrsynth.compare.specs import Spec
+    from mrsynth.comparison.specs import Spec
 
     return Spec.parse(text) if text.startswith("patrol:") else Spec.from_path(
         EXAMPLES / f"{text}.yaml")
@@ -102,13 +102,13 @@ def _spec(text: str):
 def _run(conn, spec_text: str, motion: str, solver: str, options: dict) -> None:
     """A run's process: fixpoint, strategy, minimisation, verification, each timed."""
     try:
-        from mrsynth.loading import LoadOptions
-        from mrsynth.minimize import minimize_result
+        from mrsynth.spec.loading import LoadOptions
+        from mrsynth.controller.minimize import minimize_result
         from mrsynth.solvers.extract import extract_counterstrategy, extract_strategy
         from mrsynth.solvers.fixpoint import env_winning_region
         from mrsynth.solvers.registry import get_backend
         from mrsynth.solvers.synthesis import SynthesisResult, is_realizable, solve_fixpoint
-        from mrsynth.verify import verify
+        from mrsynth.verifier import verify
 
         bitgame = _spec(spec_text).bitgame(motion, "binary", LoadOptions())
         t0 = time.perf_counter()

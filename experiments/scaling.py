@@ -2,14 +2,14 @@
 
 The paper's Section IV-B asks what the interleaved abstraction (activation and completion as
 separate events, twice the region variables) costs over motion one robot at a time.  This script
-answers with numbers on the patrol family (:func:`mrsynth.compare.families.patrol`: robot i
+answers with numbers on the patrol family (:func:`mrsynth.comparison.families.patrol`: robot i
 patrols two opposite corners, no two robots in one cell; optionally an alarm sensor and a beacon
 per robot): k = 2..4 robots (any number with ``--max-robots``) on grids from 2x2 up to 6x6
 (up to 8x8 with ``--max-grid``), both motion encodings, both region encodings, every back end
 of the registry, each run in a process of its own under a time limit (default 60 s).  Once a back
 end times out (or is too large, or runs out of memory) on an instance, the larger grids for the
 same number of robots, motion and region encoding are skipped for that back end.  The runs are a
-sweep (:mod:`mrsynth.compare.sweep`): on a local Dask cluster (``--workers``), a running one
+sweep (:mod:`mrsynth.comparison.sweep`): on a local Dask cluster (``--workers``), a running one
 (``--scheduler``) or one at a time (``--workers 0``); every row is appended to ``scaling.csv``
 as it arrives, and ``--resume`` carries on an interrupted sweep.
 
@@ -41,14 +41,14 @@ from typing import Sequence
 
 import _common
 
-from mrsynth.compare import Limits, Spec, disagreements, to_markdown
-from mrsynth.compare.backends import BACKENDS
-from mrsynth.compare.families import patrol
-from mrsynth.compare.rows import OUT_OF_MEMORY, TIMEOUT, TOO_LARGE, Row, from_csv
-from mrsynth.compare.specs import Run
-from mrsynth.compare.sweep import Job, give_up_after
+from mrsynth.comparison import Limits, Spec, disagreements, to_markdown
+from mrsynth.comparison.backends import BACKENDS
+from mrsynth.comparison.families import patrol
+from mrsynth.comparison.rows import OUT_OF_MEMORY, TIMEOUT, TOO_LARGE, Row, from_csv
+from mrsynth.comparison.specs import Run
+from mrsynth.comparison.sweep import Job, give_up_after
 from mrsynth.encodings import FAIRNESS, MOTIONS
-from mrsynth.loading import LoadOptions
+from mrsynth.spec.loading import LoadOptions
 from mrsynth.solvers import SOLVERS
 from mrsynth.game.bits import ENCODINGS
 
@@ -381,7 +381,7 @@ def write(results: dict[tuple, Row], out: Path, timeout: float, head: str,
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    from mrsynth.compare import backends
+    from mrsynth.comparison import backends
 
     out = _common.out_dir(args.out)
     name = "scaling" + (f"_{args.fairness}" if args.fairness != "per-robot" else "")

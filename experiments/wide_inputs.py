@@ -1,6 +1,6 @@
 """SAT and SMT against BDDs on a family whose BDDs blow up: a robot in a crowded ring corridor.
 
-The family is :func:`mrsynth.compare.wide.crowd`: a robot drives one way round a ring corridor of
+The family is :func:`mrsynth.comparison.wide.crowd`: a robot drives one way round a ring corridor of
 ``cells`` cells to two stations, never into a person's cell; ``people`` people walk the corridor,
 never share a cell, never swap cells, never step into the robot's cell, and infinitely often
 leave the cell ahead of the robot free.  Every instance is realizable.  The assumption that no
@@ -15,7 +15,7 @@ under a time limit (default 60 s) and a memory limit, from the game written as
 ``.structuredslugs`` in ``results/wide_inputs/`` (slugs' binary integers, so every solver gets
 the same bits).  Each instance is timed ``--repeats`` times (median; a run over 10 s is timed
 once); once a solver gives no answer (time-out, memory) on a corridor, it skips the larger
-numbers of people in that corridor.  The runs are a sweep (:mod:`mrsynth.compare.sweep`):
+numbers of people in that corridor.  The runs are a sweep (:mod:`mrsynth.comparison.sweep`):
 ``--workers 0`` runs them one at a time (the fair way to time on a shared machine); every run is
 appended to ``wide_inputs.csv`` as it finishes, and ``--resume`` carries on an interrupted sweep.
 ``--rerender`` rewrites ``wide_inputs.md`` from the CSV without running anything.
@@ -41,13 +41,13 @@ from typing import Sequence
 
 import _common
 
-from mrsynth.compare import Limits, Spec, disagreements, to_markdown
-from mrsynth.compare import backends as compare_backends
-from mrsynth.compare.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row, from_csv_record
-from mrsynth.compare.specs import Run
-from mrsynth.compare.sweep import Job
-from mrsynth.compare.wide import write_crowd
-from mrsynth.loading import LoadOptions
+from mrsynth.comparison import Limits, Spec, disagreements, to_markdown
+from mrsynth.comparison import backends as compare_backends
+from mrsynth.comparison.rows import OUT_OF_MEMORY, SKIPPED, TIMEOUT, TOO_LARGE, Row, from_csv_record
+from mrsynth.comparison.specs import Run
+from mrsynth.comparison.sweep import Job
+from mrsynth.comparison.wide import write_crowd
+from mrsynth.spec.loading import LoadOptions
 
 NAME = "wide_inputs"
 SOLVERS = ("pysat", "z3", "bdd", "omega")
@@ -306,7 +306,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "SAT and SMT against BDDs: a robot in a crowded ring corridor",
             _common.command_line(f"{NAME}.py", argv),
             [f"Solvers: {', '.join(solvers)}.  " + " ".join(skipped), "",
-             f"Family: `mrsynth.compare.wide.crowd(people, cells)`, written to "
+             f"Family: `mrsynth.comparison.wide.crowd(people, cells)`, written to "
              f"`{NAME}/crowd-<people>p-<cells>.structuredslugs`, binary integers.  "
              f"Realizability only (no strategy); each run in a process of its own, "
              f"{_common.sweep_words(args)}, time limit {args.timeout:g} s, memory limit "

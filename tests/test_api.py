@@ -16,7 +16,7 @@ import mrsynth
 from mrsynth.cli import main
 from mrsynth.errors import OptionsConflictError, StrategyError, SynthesisTimeout
 from mrsynth.solvers.progress import Monitor, Progress
-from mrsynth.statusline import StatusLine
+from mrsynth.cli.statusline import StatusLine
 
 ROOT = Path(__file__).resolve().parent.parent
 EX1 = str(ROOT / "examples" / "example1.yaml")
@@ -62,27 +62,27 @@ def test_readme_example_runs_verbatim(tmp_path, monkeypatch, capsys):
 def test_public_names():
     for name in mrsynth.__all__:
         assert hasattr(mrsynth, name), name
-    # the functions keep their names although submodules of the same names exist
+    # the functions keep their names once the packages behind them are imported
     import importlib
 
     from mrsynth.solvers import DEFAULT_SOLVER
 
-    importlib.import_module("mrsynth.verify")
-    importlib.import_module("mrsynth.compare.runner")
+    importlib.import_module("mrsynth.verifier")
+    importlib.import_module("mrsynth.comparison.runner")
     assert callable(mrsynth.verify) and callable(mrsynth.compare)
     # ... and stay the modules, so that dotted paths reach inside them
-    from mrsynth.verify import format_report  # noqa: F401
+    from mrsynth.verifier import format_report  # noqa: F401
 
-    assert mrsynth.compare.runner.run_all is importlib.import_module(
-        "mrsynth.compare.runner").run_all
+    assert mrsynth.comparison.runner.run_all is importlib.import_module(
+        "mrsynth.comparison.runner").run_all
     assert mrsynth.DEFAULT_SOLVER == DEFAULT_SOLVER
 
 
 def test_doctests():
-    import mrsynth.controller_graph
+    import mrsynth.controller.graph
     import mrsynth.solvers.progress
 
-    for module in (mrsynth.controller_graph, mrsynth.solvers.progress):
+    for module in (mrsynth.controller.graph, mrsynth.solvers.progress):
         assert doctest.testmod(module).failed == 0
 
 
@@ -99,17 +99,17 @@ def test_result_fields(ex2):
 @pytest.mark.parametrize("which", ["ex2", "ex2_counter"])
 def test_networkx_round_trip_and_verifier_takes_both(request, which):
     result = request.getfixturevalue(which)
-    graph = result.controller.to_networkx()
+    graph = mrsynth.to_networkx(result.controller)
     assert isinstance(graph, nx.DiGraph) and graph.number_of_nodes() == len(result.controller)
     some = next(iter(graph.nodes))
     assert set(graph.nodes[some]["inputs"]) == {v.name for v in result.game.source.inputs}
     assert set(graph.nodes[some]["outputs"]) == {v.name for v in result.game.source.outputs}
     for a, b, d in graph.edges(data=True):
         assert d["move"] == graph.nodes[b]["inputs"]
-    back = mrsynth.Strategy.from_networkx(graph, result.game)
+    back = mrsynth.from_networkx(graph, result.game)
     assert back == result.controller
     assert mrsynth.verify(result.game, graph).ok and mrsynth.verify(result.game, back).ok
-    from mrsynth.verify import verify
+    from mrsynth.verifier import verify
 
     assert verify(result.game, graph).ok
 
@@ -151,7 +151,7 @@ def test_strategy_file_records_options(capsys, tmp_path):
     assert meta["options"] == {"motion": "interleaved", "region_encoding": "onehot",
                                "fairness": "per-region", "at_most_one_completion": True,
                                "init_semantics": "forall-exists"}
-    assert meta["spec_sha256"] == mrsynth.loading.file_sha256(EX2)
+    assert meta["spec_sha256"] == mrsynth.spec.loading.file_sha256(EX2)
     code, out, err = run(capsys, "verify", EX2, str(target))
     assert (code, out.splitlines()[0], err) == (0, "VERIFIED", "")
     code, out, _ = run(capsys, "verify", EX2, str(target), "--region-encoding", "onehot")
@@ -205,20 +205,20 @@ def test_changed_spec_is_warned_about(capsys, tmp_path, caplog):
     target = tmp_path / "s.json"
     run(capsys, "synth", str(spec), "--solver", "explicit", "-o", str(target))
     spec.write_text(Path(EX2).read_text() + "\n# edited\n")
-    with caplog.at_level(logging.WARNING, logger="mrsynth.provenance"):
+    with caplog.at_level(logging.WARNING, logger="mrsynth.spec.provenance"):
         code, _, _ = run(capsys, "verify", str(spec), str(target))
     assert code == 0 and "another version" in caplog.text
 
 
 def test_merge_rules():
-    from mrsynth.provenance import merge
+    from mrsynth.spec.provenance import merge
 
     recorded = {"region_encoding": "onehot", "motion": "interleaved"}
     assert merge({}, recorded).region_encoding == "onehot"
     assert merge({"fairness": "per-region"}, recorded).fairness == "per-region"
     with pytest.raises(OptionsConflictError):
         merge({"region_encoding": "binary"}, recorded)
-    assert merge({}, None) == mrsynth.loading.LoadOptions()
+    assert merge({}, None) == mrsynth.spec.loading.LoadOptions()
 
 
 @pytest.mark.slow
@@ -324,8 +324,12 @@ def test_controller_dot_and_labels(ex2, tmp_path):
 
 
 def test_repr_png(ex2, ex2_counter):
-    for obj in (ex2, ex2.controller, ex2_counter):
+    from mrsynth.pictures.controller import controller_png
+
+    for obj in (ex2, ex2_counter):
         assert obj._repr_png_()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the controller type knows nothing of its pictures: the view draws it
+    assert controller_png(ex2.controller)[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 @pytest.mark.parametrize("argv,message", [

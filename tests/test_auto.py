@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from mrsynth.compare.specs import Spec
-from mrsynth.loading import LoadOptions
+from mrsynth.comparison.specs import Spec
+from mrsynth.spec.loading import LoadOptions
 from mrsynth.solvers import auto, synthesize
-from mrsynth.verify import verify
+from mrsynth.verifier import verify
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -19,7 +19,7 @@ from mrsynth.solvers import SOLVERS, synthesize
 from mrsynth.logic import ast
 from mrsynth.game.bits import bit_blast
 from mrsynth.solvers.extract import REPLY_RULES
-from mrsynth.verify import verify
+from mrsynth.verifier import verify
 
 #: every back end, the z3 back end's second cpre method, and the BDD back end's partitioned
 #: relations with dynamic reordering
@@ -132,7 +132,7 @@ def test_paper_examples(spec, motion, expected, region_encoding, config):
     """The paper's result: Example 2 needs interleaving, Example 1 is realizable either way."""
     from pathlib import Path
 
-    from mrsynth.loading import LoadOptions, load_bitgame
+    from mrsynth.spec.loading import LoadOptions, load_bitgame
 
     name, options = config
     path = Path(__file__).resolve().parent.parent / "examples" / spec
@@ -154,7 +154,7 @@ def test_example2_interleaved_both_replies(config, reply):
     """Example 2 interleaved under both reply rules, minimised, on every back end."""
     from pathlib import Path
 
-    from mrsynth.loading import LoadOptions, load_bitgame
+    from mrsynth.spec.loading import LoadOptions, load_bitgame
 
     name, options = config
     path = Path(__file__).resolve().parent.parent / "examples" / "example2.yaml"
@@ -283,7 +283,7 @@ def test_example1_interleaved_both_replies(name, reply):
     paper's 204 states."""
     from pathlib import Path
 
-    from mrsynth.loading import LoadOptions, load_bitgame
+    from mrsynth.spec.loading import LoadOptions, load_bitgame
 
     path = Path(__file__).resolve().parent.parent / "examples" / "example1.yaml"
     bitgame = load_bitgame(path, LoadOptions(motion="interleaved"))
@@ -299,7 +299,7 @@ def test_example1_interleaved_both_replies(name, reply):
 def test_default_reply_rule_by_motion_and_back_end():
     from pathlib import Path
 
-    from mrsynth.loading import LoadOptions, load_bitgame
+    from mrsynth.spec.loading import LoadOptions, load_bitgame
     from mrsynth.solvers.synthesis import default_reply
 
     path = Path(__file__).resolve().parent.parent / "examples" / "example2.yaml"

@@ -1,6 +1,6 @@
 """Bounded synthesis (:mod:`mrsynth.bounded`): smallest controllers, checked independently.
 
-Every controller is checked by :func:`mrsynth.verify.verify`; minimality is checked against an
+Every controller is checked by :func:`mrsynth.verifier.verify`; minimality is checked against an
 exhaustive search and, on 1-bit games, against a brute force over every memoryless machine that
 shares nothing with the library but the verifier.
 """
@@ -20,14 +20,14 @@ from mrsynth.bounded.graph import winning_graph
 from mrsynth.bounded.sat_search import SatSearch
 from mrsynth.bounded.search import ExhaustiveSearch
 from mrsynth.errors import SolverError
-from mrsynth.loading import LoadOptions, load_bitgame
+from mrsynth.spec.loading import LoadOptions, load_bitgame
 from mrsynth.solvers import get_backend, synthesize
 from mrsynth.solvers.fixpoint import winning_region
 from mrsynth.logic import ast
 from mrsynth.game.bits import bit_blast, int_variable
 from mrsynth.game.game import Game, InitSemantics, Variable
-from mrsynth.strategy import Strategy, StrategyNode
-from mrsynth.verify import verify
+from mrsynth.controller.strategy import Strategy, StrategyNode
+from mrsynth.verifier import verify
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

@@ -1,4 +1,4 @@
-"""mrsynth.compare: planning, result rows and tables, runs in child processes, the CLI."""
+"""mrsynth.comparison: planning, result rows and tables, runs in child processes, the CLI."""
 
 from __future__ import annotations
 
@@ -12,12 +12,12 @@ import time
 import pytest
 
 from mrsynth.cli import main
-from mrsynth.compare import (Limits, Row, Spec, disagreements, plan, run_all, run_one, to_csv,
+from mrsynth.comparison import (Limits, Row, Spec, disagreements, plan, run_all, run_one, to_csv,
                              to_json, to_markdown, verification_failures)
-from mrsynth.compare import cli as compare_cli
-from mrsynth.compare import rows as rows_mod
-from mrsynth.compare.backends import BACKENDS, DEFAULT_BACKENDS, get, unavailable_reason
-from mrsynth.compare.specs import NO_MOTION, Run
+from mrsynth.cli import compare as compare_cli
+from mrsynth.comparison import rows as rows_mod
+from mrsynth.comparison.backends import BACKENDS, DEFAULT_BACKENDS, get, unavailable_reason
+from mrsynth.comparison.specs import NO_MOTION, Run
 from mrsynth.errors import MrsynthError, SpecError
 from mrsynth.solvers import SOLVERS
 
@@ -56,7 +56,7 @@ def test_plan_every_combination_and_slugs_without_motion(tmp_path):
 
 
 def test_spec_bitgame_of_task_matches_file():
-    from mrsynth.compare.families import patrol
+    from mrsynth.comparison.families import patrol
 
     spec = Spec.from_task(patrol(2, 2, 3))
     bg = spec.bitgame("interleaved", "onehot")
@@ -174,7 +174,7 @@ def test_limits_reject_nonsense():
 
 
 def test_slugs_peer_with_stand_in_binary(tmp_path, monkeypatch):
-    from mrsynth.compare import slugs_peer
+    from mrsynth.comparison import slugs_peer
 
     fake = tmp_path / "slugs"
     fake.write_text("#!/bin/sh\ngrep -q '^\\[SYS_LIVENESS\\]' \"$2\" && "
@@ -194,7 +194,7 @@ def test_slugs_peer_with_stand_in_binary(tmp_path, monkeypatch):
 
 def test_slugs_is_killed_with_its_run_at_the_time_limit(tmp_path, monkeypatch):
     """A slugs that never answers ends with its run: a timeout row, and no slugs left running."""
-    from mrsynth.compare import slugs_peer
+    from mrsynth.comparison import slugs_peer
 
     pid_file = tmp_path / "pid"
     fake = tmp_path / "slugs"
@@ -260,7 +260,7 @@ def test_cli_compare_markdown_to_stdout(capsys):
 def test_cli_compare_disagreement_exits_3(monkeypatch, capsys):
     rows = [Row(EXAMPLE2, "interleaved", "binary", "pysat", status="realizable", verified=True),
             Row(EXAMPLE2, "interleaved", "binary", "z3", status="unrealizable", verified=True)]
-    monkeypatch.setattr("mrsynth.compare.sweep.run_sweep", lambda *a, **k: rows)
+    monkeypatch.setattr("mrsynth.comparison.sweep.run_sweep", lambda *a, **k: rows)
     code = main(["compare", EXAMPLE2, "--solvers", "pysat", "z3", "--no-progress",
                  "--workers", "0"])
     assert code == compare_cli.EXIT_DISAGREEMENT == 3
@@ -270,7 +270,7 @@ def test_cli_compare_disagreement_exits_3(monkeypatch, capsys):
 def test_cli_compare_failed_verification_exits_4(monkeypatch, capsys):
     rows = [Row(EXAMPLE2, "interleaved", "binary", "pysat", status="realizable", verified=False,
                 message="verification failed: edge")]
-    monkeypatch.setattr("mrsynth.compare.sweep.run_sweep", lambda *a, **k: rows)
+    monkeypatch.setattr("mrsynth.comparison.sweep.run_sweep", lambda *a, **k: rows)
     assert main(["compare", EXAMPLE2, "--solvers", "pysat", "--no-progress", "--workers", "0"]) == 4
     assert "VERIFICATION FAILED" in capsys.readouterr().err
 

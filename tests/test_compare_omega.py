@@ -14,8 +14,8 @@ pytest.importorskip("omega.games.gr1")
 
 import gamegen  # noqa: E402
 import hand_solved  # noqa: E402
-from mrsynth.compare import omega_peer  # noqa: E402
-from mrsynth.compare.specs import Spec  # noqa: E402
+from mrsynth.comparison import omega_peer  # noqa: E402
+from mrsynth.comparison.specs import Spec  # noqa: E402
 from mrsynth.solvers import synthesize  # noqa: E402
 from mrsynth.logic import ast  # noqa: E402
 from mrsynth.game.bits import bit_blast  # noqa: E402

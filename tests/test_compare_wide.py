@@ -1,4 +1,4 @@
-"""The crowded-corridor family (mrsynth.compare.wide) and its experiment script."""
+"""The crowded-corridor family (mrsynth.comparison.wide) and its experiment script."""
 
 from __future__ import annotations
 
@@ -8,12 +8,12 @@ from pathlib import Path
 
 import pytest
 
-from mrsynth.compare.wide import crowd, starts, write_crowd
+from mrsynth.comparison.wide import crowd, starts, write_crowd
 from mrsynth.errors import SpecError
 from mrsynth.game.bits import bit_blast
-from mrsynth.loading import LoadOptions, load_bitgame
+from mrsynth.spec.loading import LoadOptions, load_bitgame
 from mrsynth.solvers.synthesis import synthesize
-from mrsynth.verify import verify
+from mrsynth.verifier import verify
 
 EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
 

@@ -50,7 +50,7 @@ def test_realizability_table_smallest(tmp_path, capsys):
 
 
 def test_realizability_summary_from_rows():
-    from mrsynth.compare.rows import Row
+    from mrsynth.comparison.rows import Row
 
     mod = _script("realizability_table")
     rows = [Row("examples/example1.yaml", "interleaved", "binary", b, status="realizable",
@@ -75,7 +75,7 @@ def test_scaling_smallest(tmp_path):
 
 
 def test_scaling_skips_after_timeout(tmp_path, monkeypatch):
-    from mrsynth.compare.rows import Row
+    from mrsynth.comparison.rows import Row
 
     mod = _script("scaling")
     calls = []
@@ -85,7 +85,7 @@ def test_scaling_skips_after_timeout(tmp_path, monkeypatch):
         return Row(run.spec.label, run.motion, run.region_encoding, run.backend,
                    status="timeout")
 
-    monkeypatch.setattr("mrsynth.compare.sweep.run_one", fake_run_one)
+    monkeypatch.setattr("mrsynth.comparison.sweep.run_one", fake_run_one)
     mod.main(["--max-robots", "2", "--max-grid", "3x3", "--solvers", "pysat", "--encodings",
               "interleaved", "--region-encodings", "binary", "--out", str(tmp_path),
               "--no-progress", "--workers", "0"])
@@ -101,7 +101,7 @@ def test_peers_smallest(tmp_path, capsys):
                      "--timeout", "60", "--out", str(tmp_path), "--no-progress", "--workers", "0"])
     assert code == 0
     out = capsys.readouterr().out
-    from mrsynth.compare.slugs_peer import slugs_binary
+    from mrsynth.comparison.slugs_peer import slugs_binary
 
     if slugs_binary() is None:
         assert "slugs: not found on PATH, skipped" in out
@@ -114,7 +114,7 @@ def test_peers_smallest(tmp_path, capsys):
 
 
 def test_peers_disagreement_is_loud(tmp_path, monkeypatch, capsys):
-    from mrsynth.compare.rows import Row
+    from mrsynth.comparison.rows import Row
 
     mod = _script("peers")
 
@@ -123,7 +123,7 @@ def test_peers_disagreement_is_loud(tmp_path, monkeypatch, capsys):
         return Row(run.spec.label, run.motion, run.region_encoding, run.backend, status=status,
                    seconds=0.1, state_bits=7)
 
-    monkeypatch.setattr("mrsynth.compare.sweep.run_one", fake_run_one)
+    monkeypatch.setattr("mrsynth.comparison.sweep.run_one", fake_run_one)
     monkeypatch.setattr(mod.compare_backends, "unavailable_reason", lambda name: None)
     code = mod.main(["--instances", "example2", "--solvers", "explicit", "omega",
                      "--encodings", "one-at-a-time", "--region-encodings", "binary",

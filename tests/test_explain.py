@@ -8,10 +8,10 @@ from pathlib import Path
 import pytest
 
 from mrsynth.cli import main
-from mrsynth.explain.candidates import candidates, restrict
-from mrsynth.explain.core import decide
-from mrsynth.explain.report import explain
-from mrsynth.loading import LoadOptions, load_bitgame
+from mrsynth.explanation.candidates import candidates, restrict
+from mrsynth.explanation.core import decide
+from mrsynth.explanation.report import explain
+from mrsynth.spec.loading import LoadOptions, load_bitgame
 from mrsynth.solvers import available
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -7,9 +7,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from gamegen import games
-from mrsynth.explain.core import decide
-from mrsynth.explain.candidates import restrict
-from mrsynth.explain.report import explain
+from mrsynth.explanation.core import decide
+from mrsynth.explanation.candidates import restrict
+from mrsynth.explanation.report import explain
 from mrsynth.game.bits import bit_blast
 
 SOLVERS = ["explicit", "pysat"]
@@ -48,7 +48,7 @@ def test_early_loss_gives_the_same_answer(game, solver):
                          max_size=4))))
 def test_minimisers_give_a_1_minimal_set(case):
     """ddmin and deletion on a monotone property "contains one of these sets"."""
-    from mrsynth.explain.core import MonotoneOracle, ddmin, deletion
+    from mrsynth.explanation.core import MonotoneOracle, ddmin, deletion
 
     n, targets = case
     for minimise in (ddmin, deletion):

@@ -7,7 +7,8 @@ from pathlib import Path
 import pytest
 
 from mrsynth.cli import main
-from mrsynth.interop import read_game_file, read_slugsin, read_structuredslugs
+from mrsynth.interop import read_slugsin, read_structuredslugs
+from mrsynth.spec.formats import read_game_file
 from mrsynth.game.bits import bit_blast
 
 DATA = Path(__file__).parent / "data" / "slugs"

@@ -16,7 +16,8 @@ import pytest
 
 from mrsynth import errors
 from mrsynth.errors import SpecError, UnsupportedError
-from mrsynth.interop import read_game_file, read_slugsin, read_structuredslugs
+from mrsynth.interop import read_slugsin, read_structuredslugs
+from mrsynth.spec.formats import read_game_file
 from mrsynth.logic import ast
 from mrsynth.logic.ast import (And, Add, Compare, Const, Iff, Implies, IntConst, IntVar, Not, Or,
                               Var, Xor)

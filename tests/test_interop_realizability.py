@@ -14,13 +14,13 @@ from pathlib import Path
 
 import pytest
 
-from mrsynth.interop import (read_game_file, read_slugsin, read_strategy_json,
-                             read_structuredslugs, write_slugsin, write_strategy_json,
-                             write_structuredslugs)
+from mrsynth.interop import (read_slugsin, read_structuredslugs, write_slugsin, write_structuredslugs)
+from mrsynth.spec.formats import read_game_file
+from mrsynth.controller.strategy_json import read_strategy_json, write_strategy_json
 from mrsynth.solvers import available, synthesize
 from mrsynth.game.bits import bit_blast
 from mrsynth.game.game import Domain, InitSemantics, Variable
-from mrsynth.verify import verify
+from mrsynth.verifier import verify
 
 DATA = Path(__file__).parent / "data" / "slugs"
 SPEC_FILES = sorted(p for p in DATA.iterdir() if p.suffix in (".structuredslugs", ".slugsin"))

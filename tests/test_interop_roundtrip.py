@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 
 import gamegen
 from mrsynth.interop import read_slugsin, read_structuredslugs, write_slugsin, write_structuredslugs
-from mrsynth.loading import LoadOptions, load_bitgame
+from mrsynth.spec.loading import LoadOptions, load_bitgame
 from mrsynth.solvers import SOLVERS, synthesize
 from mrsynth.game.bits import bit_blast
 

@@ -9,9 +9,10 @@ import pytest
 
 from mrsynth import __version__
 from mrsynth.errors import StrategyError
-from mrsynth.interop import read_slugsin, read_strategy_json, write_strategy_json
+from mrsynth.interop import read_slugsin
+from mrsynth.controller.strategy_json import read_strategy_json, write_strategy_json
 from mrsynth.game.bits import bit_blast
-from mrsynth.strategy import Strategy, StrategyNode
+from mrsynth.controller.strategy import Strategy, StrategyNode
 
 DATA = Path(__file__).parent / "data" / "slugs"
 
@@ -94,7 +95,7 @@ def test_slugs_file_is_read_in_the_games_order_with_its_initial_nodes():
 
 
 def test_slugs_file_is_a_winning_strategy():
-    verify = pytest.importorskip("mrsynth.verify").verify
+    verify = pytest.importorskip("mrsynth.verifier").verify
     bitgame = copy_bitgame()
     report = verify(bitgame, read_strategy_json(DATA / "copy_strategy_from_slugs.json", bitgame))
     assert report.ok, report.problems

@@ -17,8 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mrsynth.errors import SpecError, UnsupportedError
-from mrsynth.interop import (read_slugsin, read_structuredslugs, to_slugsin, to_structuredslugs,
-                             write_slugsin, write_structuredslugs)
+from mrsynth.interop import (read_slugsin, read_structuredslugs, to_slugsin, to_structuredslugs, write_slugsin, write_structuredslugs)
 from mrsynth.interop.sections import SECTIONS
 from mrsynth.logic import ast
 from mrsynth.logic.ast import (Add, And, AtMostOne, Compare, Const, ExactlyOne, Iff, Implies,
@@ -310,7 +309,7 @@ def assert_agree_on_samples(f: ast.Formula, g: ast.Formula, rng, samples: int = 
 def test_encoded_examples_round_trip(path):
     import random
 
-    from mrsynth.loading import load_bitgame
+    from mrsynth.spec.loading import load_bitgame
 
     bitgame = load_bitgame(path)
     game = bitgame.source

@@ -10,13 +10,13 @@ from hypothesis import strategies as st
 
 import gamegen
 import hand_solved
-from mrsynth import minimize as minimize_module
-from mrsynth.minimize import minimize, refine
+from mrsynth.controller import minimize as minimize_module
+from mrsynth.controller.minimize import minimize, refine
 from mrsynth.solvers import synthesize
 from mrsynth.solvers.extract import REPLY_RULES
 from mrsynth.game.bits import bit_blast
-from mrsynth.strategy import Strategy, StrategyNode
-from mrsynth.verify import verify
+from mrsynth.controller.strategy import Strategy, StrategyNode
+from mrsynth.verifier import verify
 
 
 def _doubled(strategy: Strategy) -> Strategy:
@@ -128,7 +128,7 @@ def test_counterstrategy_unchanged():
 def test_bounded_controller_minimised():
     """Bounded synthesis' controllers are minimised too and still verify."""
     from mrsynth.bounded import bounded_synthesize
-    from mrsynth.minimize import minimize_result
+    from mrsynth.controller.minimize import minimize_result
 
     bitgame = bit_blast(hand_solved.two_goals_need_memory())
     result = bounded_synthesize(bitgame, solver="explicit")

@@ -16,7 +16,7 @@ from mrsynth.sim.environment import ScriptedEnvironment, SensorEvent
 from mrsynth.sim.executor import Executor, ExecutorOptions
 from mrsynth.sim.world import WorldOptions
 from mrsynth.task.taskfile import parse_task
-from mrsynth.strategy import Strategy, StrategyNode
+from mrsynth.controller.strategy import Strategy, StrategyNode
 
 EXACT = WorldOptions(start_jitter=0.0)
 

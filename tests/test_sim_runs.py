@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from mrsynth.compare.families import patrol
+from mrsynth.comparison.families import patrol
 from mrsynth.encodings import encode_bits
 from mrsynth.errors import SimulationError
-from mrsynth.loading import LoadOptions, load_bitgame
+from mrsynth.spec.loading import LoadOptions, load_bitgame
 from mrsynth.sim.abstraction import DiscreteModel
 from mrsynth.sim.environment import RandomEnvironment, ScriptedEnvironment, SensorEvent
 from mrsynth.sim.executor import Executor, ExecutorOptions, generators, simulate

@@ -13,12 +13,12 @@ from pathlib import Path
 import pytest
 
 from mrsynth.cli import main
-from mrsynth.compare import Limits, Spec, plan
-from mrsynth.compare.cluster import connect, describe, local_cluster
-from mrsynth.compare.results_file import ResultsFile
-from mrsynth.compare.rows import Row
-from mrsynth.compare.specs import Run
-from mrsynth.compare.sweep import Job, give_up_after, run_sweep
+from mrsynth.comparison import Limits, Spec, plan
+from mrsynth.comparison.cluster import connect, describe, local_cluster
+from mrsynth.comparison.results_file import ResultsFile
+from mrsynth.comparison.rows import Row
+from mrsynth.comparison.specs import Run
+from mrsynth.comparison.sweep import Job, give_up_after, run_sweep
 from mrsynth.errors import MrsynthError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -235,7 +235,7 @@ def test_bad_sweep_options_are_errors(capsys):
 def test_an_interrupted_compare_says_where_the_rows_are(tmp_path, monkeypatch, capsys):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
-    monkeypatch.setattr("mrsynth.compare.sweep.run_sweep", interrupted)
+    monkeypatch.setattr("mrsynth.comparison.sweep.run_sweep", interrupted)
     results = tmp_path / "runs.csv"
     assert main(["compare", EXAMPLE2, "--workers", "0", "--results", str(results)]) == 130
     assert f"in {results} (--resume goes on from there)" in capsys.readouterr().err

@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parent.parent
 def scheduler():
     from distributed import Client
 
-    from mrsynth.compare.cluster import local_cluster
+    from mrsynth.comparison.cluster import local_cluster
 
     with local_cluster(2) as cluster, Client(cluster) as client:
         client.wait_for_workers(2, timeout=60)

@@ -1,4 +1,4 @@
-"""Tests of the independent strategy checker (mrsynth.verify).
+"""Tests of the independent strategy checker (mrsynth.verifier).
 
 Tiny Boolean games are built by hand, with hand-built (or brute-force explored) strategies: a
 correct strategy passes, and each kind of defect is caught with its own problem.
@@ -19,8 +19,8 @@ from mrsynth.logic.ast import (FALSE, TRUE, And, AtMostOne, Const, ExactlyOne, I
                               Or, Var, Xor)
 from mrsynth.game.bits import BitGame, bit_blast, int_variable
 from mrsynth.game.game import Game, InitSemantics, boolean_inputs, boolean_outputs
-from mrsynth.strategy import Strategy, StrategyNode
-from mrsynth.verify import (Report, allowed_assignments, evaluate3, format_report, restrict,
+from mrsynth.controller.strategy import Strategy, StrategyNode
+from mrsynth.verifier import (Report, allowed_assignments, evaluate3, format_report, restrict,
                             verify, verify_counterstrategy, verify_strategy)
 
 # ============================================================================ helpers

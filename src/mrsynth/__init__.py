@@ -8,48 +8,53 @@ The Python interface (:mod:`mrsynth.api`)::
     import mrsynth
     result = mrsynth.synthesize("examples/example2.yaml", motion="interleaved")
     result.answer, result.verified, len(result.controller)
-    graph = result.controller.to_networkx()
+    graph = mrsynth.to_networkx(result.controller)
+
+The names below are looked up when first used (PEP 562), so that ``import mrsynth`` and the
+import of any submodule cost nothing beyond this file.  The functions ``verify`` and ``compare``
+are :func:`mrsynth.api.verify` and :func:`mrsynth.api.compare`; their packages are
+:mod:`mrsynth.verifier` and :mod:`mrsynth.comparison` (``from mrsynth.verifier import verify_strategy``).
 """
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
 
 __version__ = "0.1.0"
 
-import types as _types
+#: public name -> the module that defines it
+_EXPORTS = {
+    "Result": "mrsynth.api",
+    "compare": "mrsynth.api",
+    "game_summary": "mrsynth.api",
+    "load": "mrsynth.api",
+    "load_with_strategy": "mrsynth.api",
+    "simulate": "mrsynth.api",
+    "synthesize": "mrsynth.api",
+    "verify": "mrsynth.api",
+    "Strategy": "mrsynth.controller.strategy",
+    "from_networkx": "mrsynth.controller.graph",
+    "to_networkx": "mrsynth.controller.graph",
+    "MrsynthError": "mrsynth.errors",
+    "OptionsConflictError": "mrsynth.errors",
+    "SpecError": "mrsynth.errors",
+    "StrategyError": "mrsynth.errors",
+    "SynthesisTimeout": "mrsynth.errors",
+    "DEFAULT_SOLVER": "mrsynth.solvers.registry",
+    "SOLVERS": "mrsynth.solvers.registry",
+}
 
-from . import api as _api  # noqa: E402
-from . import compare, verify  # noqa: E402
-from .api import (Result, game_summary, load, load_with_strategy, simulate,  # noqa: E402
-                  synthesize)
+__all__ = sorted([*_EXPORTS, "__version__"])
 
 
-class _CallableModule(_types.ModuleType):
-    """A submodule that is also the interface's function of the same name.
-
-    ``mrsynth.verify`` and ``mrsynth.compare`` stay the modules they are (so that
-    ``mrsynth.compare.runner``, ``from mrsynth.verify import verify`` and patching by dotted path
-    keep working), and calling one calls :func:`mrsynth.api.verify` or
-    :func:`mrsynth.api.compare`.
-    """
-
-    def __call__(self, *args, **kwargs):
-        return getattr(_api, self.__name__.rpartition(".")[2])(*args, **kwargs)
+def __getattr__(name: str) -> Any:
+    """Import the module that defines ``name`` on first use (PEP 562)."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'mrsynth' has no attribute {name!r}")
+    return getattr(importlib.import_module(module), name)
 
 
-for _module in (compare, verify):
-    _module.__class__ = _CallableModule
-del _module
-
-from .controller_graph import from_networkx, to_networkx  # noqa: E402
-from .errors import (MrsynthError, OptionsConflictError, SpecError, StrategyError,  # noqa: E402
-                     SynthesisTimeout)
-from .solvers.registry import DEFAULT_SOLVER, SOLVERS  # noqa: E402
-from .strategy import Strategy  # noqa: E402
-
-# ``explain`` (why a specification is unrealizable) joins the interface as ``mrsynth.explain``;
-# if that is a module holding a function ``explain``, add it to the loop above (and to api.py).
-
-__all__ = [
-    "DEFAULT_SOLVER", "MrsynthError", "OptionsConflictError", "Result", "SOLVERS", "SpecError",
-    "Strategy", "StrategyError", "SynthesisTimeout", "__version__", "compare", "from_networkx",
-    "game_summary", "load", "load_with_strategy", "simulate", "synthesize", "to_networkx",
-    "verify",
-]
+def __dir__() -> list[str]:
+    return __all__

@@ -20,18 +20,32 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Sequence, Union
 
+from .bounded import bounded_synthesize
+from .comparison import Limits, Spec, plan, run_all
+from .controller.graph import from_networkx, to_networkx
+from .controller.minimize import minimize_result
+from .controller.strategy import Strategy
+from .controller.strategy_json import read_strategy_json, write_strategy_json
 from .errors import MrsynthError, StrategyError
-from .solvers.registry import DEFAULT_SOLVER
 from .game.bits import BitGame
-from .strategy import Strategy
+from .pictures.controller import controller_png
+from .sim.abstraction import DiscreteModel
+from .sim.environment import RandomEnvironment, load_events
+from .sim.executor import ExecutorOptions, generators, simulate as run
+from .solvers import synthesize as solve
+from .solvers.progress import Monitor
+from .solvers.registry import DEFAULT_SOLVER
+from .spec.loading import load_bitgame
+from .spec.provenance import check_spec_hash, merge, read_record, stamp
+from .verifier import verify as check
 
 if TYPE_CHECKING:
     import networkx as nx
 
-    from .compare.rows import Row
+    from .comparison.rows import Row
     from .sim.trace import Trace
     from .solvers.progress import Progress
-    from .verify import Report
+    from .verifier import Report
 
 log = logging.getLogger(__name__)
 
@@ -80,11 +94,9 @@ def load(path: PathLike, *, motion: str | None = None, region_encoding: str | No
     OSError
         The file cannot be read.
     """
-    from .provenance import merge
 
     options = merge(_given(motion, region_encoding, fairness, at_most_one_completion,
                            robotics_semantics), None)
-    from .loading import load_bitgame
 
     return load_bitgame(path, options)
 
@@ -136,7 +148,7 @@ class Result:
     verified
         The independent verifier's verdict on the controller, ``None`` when not checked.
     report
-        The verifier's :class:`~mrsynth.verify.Report`, when checked.
+        The verifier's :class:`~mrsynth.verifier.Report`, when checked.
     """
 
     realizable: bool
@@ -174,7 +186,7 @@ class Result:
         return None if self.realizable else self.controller
 
     def to_networkx(self) -> "nx.DiGraph":
-        """The controller as a :class:`networkx.DiGraph` (see :mod:`mrsynth.controller_graph`).
+        """The controller as a :class:`networkx.DiGraph` (see :mod:`mrsynth.controller.graph`).
 
         Raises
         ------
@@ -183,7 +195,7 @@ class Result:
         """
         if self.controller is None:
             raise StrategyError("the result has no controller")
-        return self.controller.to_networkx(self.game)
+        return to_networkx(self.controller, self.game)
 
     def write(self, path: PathLike) -> None:
         """Write the controller as slugs-style JSON (with the options it was made with).
@@ -195,14 +207,12 @@ class Result:
         """
         if self.controller is None:
             raise StrategyError("the result has no controller to write")
-        from .interop.strategy_json import write_strategy_json
 
         Path(path).write_text(write_strategy_json(self.controller), encoding="utf-8")
 
     def _repr_png_(self) -> bytes | None:
         if self.controller is None:
             return None
-        from .pictures.controller import controller_png
 
         return controller_png(self.controller, self.game)
 
@@ -247,7 +257,7 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
         :func:`mrsynth.solvers.synthesis.default_reply` picks (``progress`` for interleaved
         motion on the explicit, bdd and auto back ends); not with ``bounded``.
     minimize
-        Minimise the controller (:mod:`mrsynth.minimize`): ``True`` (``keep-progress``), a mode,
+        Minimise the controller (:mod:`mrsynth.controller.minimize`): ``True`` (``keep-progress``), a mode,
         or ``False``.
 
     Returns
@@ -263,7 +273,6 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     MrsynthError
         Bad arguments.
     """
-    from .solvers.progress import Monitor
 
     if timeout is not None and not timeout > 0:
         raise MrsynthError(f"the timeout must be a positive number of seconds, not {timeout}")
@@ -277,19 +286,16 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     if bounded:
         if solver_options:
             raise MrsynthError("back-end options do not apply to bounded synthesis")
-        from .bounded import bounded_synthesize
 
         if reply is not None:
             raise MrsynthError("the reply rule (--reply) does not apply to bounded synthesis")
         solved = bounded_synthesize(game, solver=solver, max_states=max_states, timeout=timeout)
         if minimize:
-            from .minimize import minimize_result
 
             minimize_result(game, solved, **({} if minimize is True else {"mode": minimize}))
     else:
         if max_states is not None:
             raise MrsynthError("max_states applies to bounded synthesis only")
-        from .solvers import synthesize as solve
 
         solved = solve(game, solver, strategy=strategy, counterstrategy=strategy,
                        options=solver_options, monitor=monitor, reply=reply,
@@ -299,7 +305,6 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     result = Result(realizable=solved.realizable, solver=solved.solver, game=game,
                     controller=controller, timings=timings, stats=solved.stats)
     if controller is not None:
-        from .provenance import stamp
 
         controller.bitgame = game
         stamp(controller, game)
@@ -332,9 +337,6 @@ def load_with_strategy(spec: PathLike, strategy: PathLike, *, motion: str | None
     SpecError
         The specification file is malformed.
     """
-    from .interop.strategy_json import read_strategy_json
-    from .loading import load_bitgame
-    from .provenance import check_spec_hash, merge, read_record
 
     if not Path(strategy).exists():
         raise StrategyError(f"{strategy}: no such file")
@@ -356,8 +358,8 @@ def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -
     game_or_path
         A game, or the specification file.
     controller
-        A :class:`~mrsynth.strategy.Strategy`, a :class:`networkx.DiGraph` of one
-        (:mod:`mrsynth.controller_graph`), or a strategy JSON file (whose recorded options build
+        A :class:`~mrsynth.controller.strategy.Strategy`, a :class:`networkx.DiGraph` of one
+        (:mod:`mrsynth.controller.graph`), or a strategy JSON file (whose recorded options build
         the game when ``game_or_path`` is a file).
     **options
         Load options, as for :func:`load`.
@@ -372,11 +374,9 @@ def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -
     StrategyError, SpecError, OptionsConflictError
         Bad input.
     """
-    from .verify import verify as check
 
     if isinstance(controller, (str, os.PathLike)):
         if isinstance(game_or_path, BitGame):
-            from .interop.strategy_json import read_strategy_json
 
             if any(v is not None for v in options.values()):
                 raise MrsynthError("load options apply to a file, not to a game already built")
@@ -418,10 +418,6 @@ def simulate(game_or_path: GameLike, controller: ControllerLike | None = None, *
     SimulationError
         A check of the run failed, or the game has no workspace.
     """
-    from .sim.abstraction import DiscreteModel
-    from .sim.environment import RandomEnvironment, load_events
-    from .sim.executor import ExecutorOptions, generators
-    from .sim.executor import simulate as run
 
     if isinstance(controller, (str, os.PathLike)) and not isinstance(game_or_path, BitGame):
         game, strategy = load_with_strategy(game_or_path, controller, **options)
@@ -433,11 +429,9 @@ def simulate(game_or_path: GameLike, controller: ControllerLike | None = None, *
         elif isinstance(controller, Strategy):
             strategy = controller
         elif isinstance(controller, (str, os.PathLike)):
-            from .interop.strategy_json import read_strategy_json
 
             strategy = read_strategy_json(controller, game)
         else:
-            from .controller_graph import from_networkx
 
             strategy = from_networkx(controller, game)
     model = DiscreteModel(game)
@@ -482,10 +476,8 @@ def compare(specs: Sequence[PathLike], *, motions: Sequence[str] = ("interleaved
     Returns
     -------
     list of Row
-        One row per run (``mrsynth.compare.to_markdown(rows)`` for a table).
+        One row per run (``mrsynth.comparison.to_markdown(rows)`` for a table).
     """
-    from .compare import Limits, Spec, plan, run_all
-    from .provenance import merge
 
     parsed = [Spec.parse(str(s)) for s in specs]
     for s in parsed:

@@ -18,7 +18,7 @@ states ``m < k`` and game states ``s = (x, y)``, and an initial choice, per init
 a state and a memory state (``FORALL_EXISTS``: for every ``x0`` with theta_e, an ``y0`` with
 theta_s and ``m0``; ``ROBOTICS``: ``m0`` for every state with theta_e and theta_s).  Choosing
 ``m0`` with the initial state is the Mealy reading of the first step, in which the machine leaves
-its initial state on reading ``x0``; it is also how :class:`~mrsynth.strategy.Strategy` starts
+its initial state on reading ``x0``; it is also how :class:`~mrsynth.controller.strategy.Strategy` starts
 (initial nodes are ``(state, memory)`` pairs).  ``k`` counts memory states; the explicit strategy
 of a controller has one node per reachable ``(state, memory)`` pair, reported separately as
 ``strategy_states``.  The fixpoint strategy of :mod:`mrsynth.solvers.extract` is such a machine

@@ -21,13 +21,12 @@ from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from ..errors import GameTooLargeError, SolverError
+from ..game.game import InitSemantics
 from ..solvers.base import Backend, State
 from ..solvers.explicit_backend import evaluate_array
-from ..game.game import InitSemantics
 from .timeout import Timeout
+
 
 log = logging.getLogger(__name__)
 
@@ -132,6 +131,8 @@ def winning_graph(backend: Backend, z: Any, *, max_states: int = 50_000,
     GameTooLargeError
         Over a size limit.
     """
+    import numpy as np
+
     bitgame = backend.bitgame
     game = backend.game
     groups_states = initial_groups(backend, z)

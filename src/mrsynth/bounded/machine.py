@@ -23,11 +23,10 @@ from collections import deque
 from dataclasses import dataclass, field
 from typing import Iterable, Iterator, Mapping
 
-import networkx as nx
-
+from ..controller.strategy import Strategy, StrategyNode
 from ..game.bits import BitGame
-from ..strategy import Strategy, StrategyNode
 from .graph import WinningGraph
+
 
 Node = tuple[int, int]
 """A run-graph node ``(memory, state index)``."""
@@ -91,6 +90,8 @@ def bad_components(graph: WinningGraph, edges: Iterable[Edge]
     ``edges`` may be those of a partial run graph: a bad component found there stays bad in every
     extension (edges are only ever added), which is what the exhaustive search prunes with.
     """
+    import networkx as nx
+
     edges = list(edges)
     full = (1 << graph.n_env) - 1
     for j in range(graph.n_sys):
@@ -118,7 +119,7 @@ def bad_component(graph: WinningGraph, edges: Iterable[Edge]) -> tuple[int, set[
 
 def to_strategy(bitgame: BitGame, graph: WinningGraph, machine: Machine, *,
                 meta: dict | None = None) -> Strategy:
-    """The explicit :class:`~mrsynth.strategy.Strategy` of the machine's run graph.
+    """The explicit :class:`~mrsynth.controller.strategy.Strategy` of the machine's run graph.
 
     Nodes are the reachable ``(state, memory)`` pairs; a node's ``goal`` is its memory state.
     ``meta['memory_states']`` is ``k``.

@@ -55,20 +55,21 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
-from typing import Iterator
-
-import networkx as nx
-from pysat.card import CardEnc, EncType
-from pysat.formula import IDPool
+from typing import TYPE_CHECKING, Iterator
 
 from .graph import WinningGraph
 from .machine import Machine
+
+if TYPE_CHECKING:
+    from pysat.formula import IDPool
 
 log = logging.getLogger(__name__)
 
 
 def dangerous_components(graph: WinningGraph) -> list[dict[int, int]]:
     """Per system goal ``j``: state -> id of its dangerous component of ``H_j`` (see above)."""
+    import networkx as nx
+
     full = (1 << graph.n_env) - 1
     out = []
     for j in range(graph.n_sys):
@@ -105,6 +106,13 @@ def ranks_needed(dangerous: list[dict[int, int]], k: int) -> list[int]:
     return out
 
 
+def new_pool() -> "IDPool":
+    """A fresh variable pool (python-sat's :class:`~pysat.formula.IDPool`)."""
+    from pysat.formula import IDPool
+
+    return IDPool()
+
+
 @dataclass
 class MachineEncoding:
     """The clauses of "a controller with ``k`` memory states wins ``graph``" over one pool.
@@ -114,7 +122,7 @@ class MachineEncoding:
 
     graph: WinningGraph
     k: int
-    pool: IDPool = field(default_factory=IDPool)
+    pool: IDPool = field(default_factory=lambda: new_pool())
     dangerous: list[dict[int, int]] | None = None
     rank_values: int | None = None
 
@@ -152,6 +160,8 @@ class MachineEncoding:
 
     def _one_of(self, lits: list[int], guard: int | None = None) -> list[list[int]]:
         """At least one of ``lits`` (under ``guard``) and at most one (CardEnc)."""
+        from pysat.card import CardEnc, EncType
+
         clauses = [([-guard] if guard else []) + lits]
         if len(lits) > 1:
             clauses += CardEnc.atmost(lits, bound=1, vpool=self.pool,

@@ -18,15 +18,16 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import dataclass, field
-
-from pysat.card import ITotalizer
-from pysat.solvers import Solver
+from typing import TYPE_CHECKING
 
 from ..errors import SolverError
 from .graph import WinningGraph
 from .machine import Machine, bad_components, run_graph
 from .sat_encoding import MachineEncoding
 from .timeout import Timeout
+
+if TYPE_CHECKING:
+    from pysat.solvers import Solver
 
 log = logging.getLogger(__name__)
 
@@ -77,6 +78,9 @@ class SatSearch:
     stats: dict = field(default_factory=lambda: {"sat_calls": 0, "ranking_rounds": 0})
 
     def __post_init__(self) -> None:
+        from pysat.card import ITotalizer
+        from pysat.solvers import Solver
+
         self.enc = MachineEncoding(self.graph, self.k, dangerous=self.dangerous,
                                    rank_values=self.rank_values)
         try:
@@ -134,6 +138,8 @@ class SatSearch:
         when the deadline passed first).  An incomplete encoding (:attr:`MachineEncoding.complete`)
         proves minimality only among the machines its ranks can certify.
         """
+        from pysat.card import ITotalizer
+
         nodes = len(run_graph(self.graph, machine)[0])
         lits = self.enc.reach_literals()
         if self.totalizer is None:

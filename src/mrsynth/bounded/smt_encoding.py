@@ -41,17 +41,18 @@ from __future__ import annotations
 
 import logging
 import time
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
-import z3
-
+from ..controller.strategy import NodeNumbering, Strategy
 from ..errors import SolverError
-from ..solvers.base import Backend
-from ..solvers.z3_terms import to_z3
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
-from ..strategy import NodeNumbering, Strategy
+from ..solvers.base import Backend
+from ..solvers.z3_terms import to_z3
 from .timeout import Timeout
+
+if TYPE_CHECKING:
+    import z3
 
 log = logging.getLogger(__name__)
 
@@ -77,6 +78,8 @@ class SmtEncoding:
 
     def __init__(self, bitgame: BitGame, k: int, *, z: Any = None, ctx: z3.Context | None = None,
                  cur: dict[str, Any] | None = None) -> None:
+        import z3
+
         self.bitgame, self.game, self.k = bitgame, bitgame.game, k
         if z is None:
             ctx = z3.Context()
@@ -111,14 +114,20 @@ class SmtEncoding:
 
     # ------------------------------------------------------------------ terms
     def _mval(self, m: int):
+        import z3
+
         return z3.BitVecVal(m, self.mem_width, self.ctx)
 
     def _in_range(self, mterm):
+        import z3
+
         if self.k == 1 << self.mem_width:
             return z3.BoolVal(True, self.ctx)
         return z3.ULT(mterm, self._mval(self.k))
 
     def _z_at(self, state: list) -> Any:
+        import z3
+
         return z3.substitute(self.z, *zip(self.cur, state))
 
     def _step_env(self, y_terms: list) -> Callable[[str, bool], Any]:
@@ -128,10 +137,14 @@ class SmtEncoding:
         return lambda name, primed: (nxt if primed else now)[name]
 
     def _forall(self, variables, body):
+        import z3
+
         return z3.ForAll(variables, body) if variables else body
 
     def constraints(self) -> list[Any]:
         """The formulas whose conjunction is satisfiable iff a ``k``-state controller wins."""
+        import z3
+
         game, ctx, k = self.game, self.ctx, self.k
         out = []
         state_now = dict(zip(self.names, self.cur))
@@ -180,9 +193,13 @@ class SmtEncoding:
 
     # ------------------------------------------------------------------ models
     def _bools(self, values) -> list:
+        import z3
+
         return [z3.BoolVal(bool(v), self.ctx) for v in values]
 
     def _eval_bits(self, model, fs, args) -> tuple[int, ...]:
+        import z3
+
         return tuple(1 if z3.is_true(model.eval(_app(f, args), model_completion=True)) else 0
                      for f in fs)
 
@@ -236,6 +253,8 @@ def solve_smt(encoding: SmtEncoding, deadline: float | None, stats: dict) -> Any
     SolverError
         When z3 answers ``unknown`` for another reason.
     """
+    import z3
+
     # z3's UFBV logic (quantified uninterpreted functions over bit-vectors) is ten times faster
     # than the default solver on Example 2
     solver = z3.SolverFor("UFBV", ctx=encoding.ctx)

@@ -10,17 +10,18 @@ import time
 from typing import Any
 
 from ..errors import GameTooLargeError, SolverError
+from ..game.bits import BitGame
 from ..solvers.extract import extract_counterstrategy, extract_strategy
 from ..solvers.fixpoint import env_winning_region, winning_region
 from ..solvers.registry import get_backend
 from ..solvers.synthesis import SynthesisResult, is_realizable
-from ..game.bits import BitGame
 from .graph import initial_groups, winning_graph
 from .machine import Machine, fixpoint_machine_size, to_strategy
 from .sat_encoding import dangerous_components, rank_schedule, ranks_needed
 from .sat_search import SatSearch
-from .timeout import Timeout
 from .search import ExhaustiveSearch
+from .smt_encoding import SmtEncoding, solve_smt
+from .timeout import Timeout
 
 log = logging.getLogger(__name__)
 
@@ -291,7 +292,6 @@ def _run_exhaustive(graph, limit, minimize, deadline, stats) -> tuple[Machine | 
 
 def _run_z3(bitgame, backend, fp, prune, limit, upper, max_states, deadline, stats, result,
             meta) -> SynthesisResult:
-    from .smt_encoding import SmtEncoding, solve_smt
 
     stats["pruned_by_winning_region"] = prune
     prune = {"z": fp.z, "ctx": backend.ctx, "cur": backend.cur} if prune else {}

@@ -14,7 +14,7 @@ JCSS 78(3), 2012.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Iterable, Literal
 
 from ..errors import SpecError, TemporalFormError, UnknownNameError
@@ -140,7 +140,6 @@ class Game:
         return self.sys_liveness or (ast.TRUE,)
 
     def with_semantics(self, semantics: InitSemantics) -> "Game":
-        from dataclasses import replace
 
         return replace(self, init_semantics=semantics)
 

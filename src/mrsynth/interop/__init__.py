@@ -1,4 +1,4 @@
-"""slugs' formats in and out: ``.structuredslugs``, ``.slugsin`` and explicit JSON strategies.
+"""slugs' game formats in and out: ``.structuredslugs`` and ``.slugsin``.
 
 Readers give the project's finite-domain :class:`~mrsynth.game.game.Game` with slugs' default
 forall-exists initial semantics; writers produce files slugs reads.  Conventions follow slugs
@@ -15,26 +15,25 @@ Choices, where slugs leaves room:
   ``tools/StructuredSlugsParser/compiler.py``).  So ``y' = x' + 1`` with ``x, y: 0...3`` forbids
   ``x' = 3``.
 * ``rank`` in a JSON strategy is the index of the system goal being pursued (slugs'
-  ``current.second``), which is :attr:`mrsynth.strategy.StrategyNode.goal`.
+  ``current.second``), which is :attr:`mrsynth.controller.strategy.StrategyNode.goal`.
 * Binary operators of structuredslugs associate to the left and ``^`` ranks below ``|``, as in
   slugs' grammar; the writer parenthesizes every nested operator.
+
+slugs' explicit JSON strategies are a form of the controller
+(:mod:`mrsynth.controller.strategy_json`); which reader a file gets by its suffix is
+:mod:`mrsynth.spec.formats`.
 """
 
-from .files import read_game_file
 from .slugsin import read_slugsin
 from .slugsin_writer import to_slugsin, write_slugsin
-from .strategy_json import read_strategy_json, write_strategy_json
 from .structuredslugs import read_structuredslugs
 from .structuredslugs_writer import to_structuredslugs, write_structuredslugs
 
 __all__ = [
-    "read_game_file",
     "read_slugsin",
-    "read_strategy_json",
     "read_structuredslugs",
     "to_slugsin",
     "to_structuredslugs",
     "write_slugsin",
-    "write_strategy_json",
     "write_structuredslugs",
 ]

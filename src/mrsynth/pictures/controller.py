@@ -17,14 +17,17 @@ who have Graphviz.
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-
+from ..controller.graph import to_networkx
+from ..controller.strategy import Strategy
+from ..encodings import names
 from ..game.bits import BitGame
-from ..strategy import Strategy
+from ..task.task import Task
 from .png import figure_png
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: goal-counter colours (colour-blind-safe, Okabe-Ito)
 GOAL_COLOURS = ("#e69f00", "#56b4e9", "#009e73", "#f0e442", "#0072b2", "#d55e00", "#cc79a7",
@@ -52,7 +55,6 @@ class Labeller:
         self.motion = None
         if bitgame is not None:
             meta = bitgame.source.meta
-            from ..task.task import Task
 
             if isinstance(meta.get("task"), Task):
                 self.task, self.motion = meta["task"], meta.get("motion")
@@ -60,7 +62,6 @@ class Labeller:
     def node(self, inputs: dict[str, Any], outputs: dict[str, Any]) -> str:
         if self.task is None:
             return "\n".join(f"{k}={_short(v)}" for k, v in outputs.items())
-        from ..encodings import names
 
         lines = []
         for robot in self.task.robots:
@@ -79,7 +80,6 @@ class Labeller:
         return "\n".join(lines)
 
     def edge(self, before: dict[str, Any], move: dict[str, Any]) -> str:
-        from ..encodings import names
 
         parts = []
         robots = {names.sensed(r.name): r.name for r in self.task.robots} if self.task else {}
@@ -99,7 +99,7 @@ class Labeller:
 
 def _graph(strategy: Strategy, bitgame: BitGame | None):
     bitgame = bitgame if bitgame is not None else strategy.bitgame
-    graph = strategy.to_networkx(bitgame)
+    graph = to_networkx(strategy, bitgame)
     labels = Labeller(bitgame)
     for n, d in graph.nodes(data=True):
         d["label"] = labels.node(d["inputs"], d["outputs"])
@@ -124,6 +124,8 @@ def controller_figure(strategy: Strategy, bitgame: BitGame | None = None, *,
         Draw edge labels; default: when there are at most 150 edges.
     """
     import networkx as nx
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
     graph = _graph(strategy, bitgame)
     n = graph.number_of_nodes()

@@ -4,13 +4,17 @@ from __future__ import annotations
 
 import io
 import os
+from typing import TYPE_CHECKING
 
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 
 
 def figure_png(fig: Figure, path: str | os.PathLike | None = None, *, dpi: int) -> bytes:
     """The PNG bytes of ``fig`` (on the Agg canvas); also written to ``path`` when given."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     FigureCanvasAgg(fig)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)

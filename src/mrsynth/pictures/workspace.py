@@ -10,13 +10,15 @@ region; a region a system goal names (``robotK.in(r)`` or ``robotK.heading(r)`` 
 from __future__ import annotations
 
 import os
-
-from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
+from typing import TYPE_CHECKING
 
 from ..logic import ast
+from ..sim.render import draw_regions, style
 from ..task.task import Task
 from .png import figure_png
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 ADJACENCY = "#6f8fb5"
 
@@ -33,7 +35,8 @@ def goal_places(task: Task) -> list[tuple[int, str, str]]:
 
 def draw_task(ax, task: Task) -> None:
     """Draw ``task``'s workspace, adjacency, starts and goals on ``ax``."""
-    from ..sim.render import draw_regions, style
+    from matplotlib.lines import Line2D
+
 
     ws = task.workspace
     draw_regions(ax, {r.name: r.polygon for r in ws.regions})
@@ -93,6 +96,8 @@ def _ring(centre, radius, colour):
 
 def workspace_figure(task: Task) -> Figure:
     """A figure of ``task``'s workspace with the goals listed underneath."""
+    from matplotlib.figure import Figure
+
     ws = task.workspace
     xmin, ymin, xmax, ymax = ws.bounds()
     aspect = (ymax - ymin) / max(xmax - xmin, 1e-9)

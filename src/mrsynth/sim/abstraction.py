@@ -15,14 +15,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
-import networkx as nx
-
+from ..controller.strategy import Strategy, StrategyNode
 from ..encodings import names
 from ..errors import SimulationError
-from ..logic import ast
 from ..game.bits import BitGame
+from ..logic import ast
 from ..task.task import Task
-from ..strategy import Strategy, StrategyNode
+
 
 INTERLEAVED, ONE_AT_A_TIME = "interleaved", "one-at-a-time"
 
@@ -49,7 +48,7 @@ class DiscreteModel:
     ----------
     bitgame
         A game made by :func:`mrsynth.encodings.encode_bits` or
-        :func:`mrsynth.loading.load_bitgame` from a task file.
+        :func:`mrsynth.spec.loading.load_bitgame` from a task file.
 
     Raises
     ------
@@ -58,6 +57,8 @@ class DiscreteModel:
     """
 
     def __init__(self, bitgame: BitGame) -> None:
+        import networkx as nx
+
         meta = bitgame.source.meta
         task = meta.get("task")
         if not isinstance(task, Task) or meta.get("motion") not in (INTERLEAVED, ONE_AT_A_TIME):

@@ -37,14 +37,12 @@ import logging
 import math
 from collections import deque
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
-import numpy as np
-
+from ..controller.strategy import Strategy, StrategyNode
 from ..encodings import names
 from ..errors import SimulationError
 from ..game.bits import BitGame
-from ..strategy import Strategy, StrategyNode
 from ..workspace import geometry
 from .abstraction import DiscreteModel, NodeView
 from .environment import Environment, ScriptedEnvironment
@@ -52,6 +50,9 @@ from .goals import GoalMonitor
 from .motion import GateController, MotionController
 from .trace import RobotSnapshot, Trace, TraceStep
 from .world import World, WorldOptions
+
+if TYPE_CHECKING:
+    import numpy as np
 
 log = logging.getLogger(__name__)
 
@@ -540,6 +541,8 @@ def generators(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
     Runs with one seed under different motion models see the same environment (its generator
     is not shared with the start positions or the system's choices).
     """
+    import numpy as np
+
     run, env = np.random.SeedSequence(seed).spawn(2)
     return np.random.default_rng(run), np.random.default_rng(env)
 

@@ -16,14 +16,15 @@ import math
 import os
 import textwrap
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
-import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-from matplotlib.patches import Circle, Polygon
-
+from ..workspace import Region, Workspace
 from .trace import Trace, TraceStep
+from .world import outer_walls
+
+if TYPE_CHECKING:
+    import numpy as np
+    from matplotlib.figure import Figure
 
 log = logging.getLogger(__name__)
 
@@ -91,6 +92,8 @@ def _sensor_owner(trace: Trace, sensor: str) -> tuple[str, str]:
 
 def _positions(trace: Trace) -> tuple[np.ndarray, np.ndarray]:
     """Sample times and positions (time x robot x 2), steps merged in."""
+    import numpy as np
+
     rows = [(t, ps) for t, ps in trace.samples]
     rows += [(s.time, tuple(s.robots[r].position for r in trace.robots)) for s in trace.steps]
     rows.sort(key=lambda row: row[0])
@@ -116,6 +119,8 @@ def draw_regions(ax, regions: Mapping[str, Sequence[Sequence[float]]], *,
     label_size
         Font size of the region names.
     """
+    from matplotlib.patches import Polygon
+
     for name, poly in regions.items():
         ax.add_patch(Polygon(poly, closed=True, facecolor=REGION_FILL, edgecolor=REGION_EDGE,
                              linewidth=0.8, zorder=0))
@@ -140,6 +145,8 @@ def draw_regions(ax, regions: Mapping[str, Sequence[Sequence[float]]], *,
 
 def _label_point(poly) -> tuple[float, float]:
     """Where a region's name goes: inside the region, near its top-left corner."""
+    import numpy as np
+
     pts = np.asarray(poly, dtype=float)
     xmin, ymin = pts.min(axis=0)
     xmax, ymax = pts.max(axis=0)
@@ -151,8 +158,6 @@ def _label_point(poly) -> tuple[float, float]:
 def _outline(regions: Mapping[str, Sequence[Sequence[float]]]
              ) -> list[tuple[tuple[float, float], tuple[float, float]]]:
     """The outer walls, recomputed from the polygons (edges no other region shares)."""
-    from ..workspace import Region, Workspace
-    from .world import outer_walls
 
     ws = Workspace(tuple(Region(n, p) for n, p in regions.items()))
     return outer_walls(ws)
@@ -170,6 +175,9 @@ def draw_run(ax, trace: Trace, t0: float, t1: float, *, marks: Sequence[Mark],
     colour with small markers every ``marker_every`` seconds, the state changes in the window
     with large markers, and the robots where they are at ``t1`` with their true size.
     """
+    import numpy as np
+    from matplotlib.patches import Circle
+
     _draw_workspace(ax, trace)
     times, pos = _positions(trace)
     scale = max(trace.radius, 1e-6)
@@ -372,6 +380,9 @@ def render_png(trace: Trace, path: str | os.PathLike, *, panels: int | None = No
     dpi
         Resolution.
     """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
     if windows is None:
         if panels is None:
             panels = 6 if len(trace.steps) > 12 else 1
@@ -428,7 +439,11 @@ def render_gif(trace: Trace, path: str | os.PathLike, *, frames: int = 60, fps: 
     (default: a tenth of the run, at least 3 s), each robot's activated region tinted in its
     colour, and the time, step and sensor values.
     """
+    import numpy as np
     from PIL import Image
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Circle, Polygon
 
     times, pos = _positions(trace)
     end = trace.duration

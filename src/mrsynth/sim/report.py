@@ -11,8 +11,8 @@ from __future__ import annotations
 from collections import deque
 from typing import Sequence
 
+from ..controller.strategy import Strategy
 from ..logic import ast
-from ..strategy import Strategy
 from .abstraction import DiscreteModel
 from .trace import Trace
 

@@ -15,13 +15,14 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass
-from typing import Mapping, Sequence
-
-import numpy as np
-import pymunk
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 from ..errors import SimulationError
 from ..workspace import Workspace, geometry
+
+if TYPE_CHECKING:
+    import numpy as np
+    import pymunk
 
 log = logging.getLogger(__name__)
 
@@ -134,6 +135,8 @@ class World:
 
     def __init__(self, workspace: Workspace, starts: Mapping[str, str],
                  rng: np.random.Generator, options: WorldOptions = WorldOptions()) -> None:
+        import pymunk
+
         self.workspace = workspace
         self.options = options
         self.size = region_size(workspace)

@@ -24,6 +24,8 @@ from typing import Any
 from ..errors import GameTooLargeError
 from ..game.bits import BitGame
 from .base import Backend
+from .explicit_backend import ExplicitBackend
+from .registry import get_backend
 
 log = logging.getLogger(__name__)
 
@@ -62,7 +64,6 @@ def _choose(bitgame: BitGame) -> tuple[Choice, Backend | None]:
     """The choice, and the explicit back end when the choice listed the game already."""
     bits = len(bitgame.state_bits)
     if _cudd_available():
-        from .explicit_backend import ExplicitBackend
 
         try:
             listed = ExplicitBackend(bitgame, max_transitions=EXPLICIT_TRANSITIONS,
@@ -105,7 +106,6 @@ def build(bitgame: BitGame, solver: str,
     ``auto`` listed the game to decide, that listing is the back end returned (unless
     ``options`` ask for another configuration).
     """
-    from .registry import get_backend
 
     choice, built = (None, None)
     if solver == AUTO:

@@ -17,14 +17,15 @@ from __future__ import annotations
 import functools
 import logging
 import os
-from typing import Any, Iterator
-
-import numpy as np
+from typing import TYPE_CHECKING, Any, Iterator
 
 from ..errors import GameTooLargeError
-from ..logic import ast
 from ..game.bits import BitGame
+from ..logic import ast
 from .base import Backend, InSet, State
+
+if TYPE_CHECKING:
+    import numpy as np
 
 log = logging.getLogger(__name__)
 
@@ -45,6 +46,8 @@ def default_memory_budget() -> int:
 
 def evaluate_array(f: ast.Formula, leaf, size: int) -> np.ndarray:
     """Evaluate ``f`` elementwise; ``leaf(node)`` gives the array of a :class:`Var` or :class:`InSet`."""
+    import numpy as np
+
     memo: dict[int, np.ndarray] = {}
 
     def ev(g) -> np.ndarray:
@@ -110,6 +113,8 @@ class ExplicitBackend(Backend):
     def __init__(self, bitgame: BitGame, *, max_states: int = 400_000,
                  max_transitions: int = 8_000_000, memory_budget: int | None = None,
                  max_listing_work: int | None = None) -> None:
+        import numpy as np
+
         super().__init__(bitgame)
         self.max_listing_work = max_listing_work
         self.listing_work = 0
@@ -133,6 +138,8 @@ class ExplicitBackend(Backend):
 
         Returns the extended table and, for each result row, the index of the row it extends.
         """
+        import numpy as np
+
         position = {key: t for t, key in enumerate(free)}
         schedule: dict[int, list[ast.Formula]] = {}
         for c in conjuncts:
@@ -179,6 +186,8 @@ class ExplicitBackend(Backend):
         return table, origin
 
     def _pack(self, table: dict[Key, np.ndarray], keys: list[Key], offset: int, n: int) -> np.ndarray:
+        import numpy as np
+
         out = np.zeros(n, dtype=np.int64)
         for k, key in enumerate(keys):
             out |= table[key].astype(np.int64) << (offset + k)
@@ -188,6 +197,8 @@ class ExplicitBackend(Backend):
         return {(name, primed): ((states >> k) & 1).astype(bool) for k, name in enumerate(self.names)}
 
     def _explore(self) -> None:
+        import numpy as np
+
         g = self.game
         inputs = [(n, False) for n in self.bitgame.input_bits]
         outputs = [(n, False) for n in self.bitgame.output_bits]
@@ -278,6 +289,8 @@ class ExplicitBackend(Backend):
 
     def _eval_transitions(self, target: ast.Formula, idx: np.ndarray | None) -> np.ndarray:
         """Evaluate a target on the transitions ``idx`` (all when None)."""
+        import numpy as np
+
         src = self.triple_src if idx is None else self.triple_src[idx]
         dst = self.triple_dst if idx is None else self.triple_dst[idx]
         size = len(src)
@@ -328,9 +341,13 @@ class ExplicitBackend(Backend):
 
     # ------------------------------------------------------------------ algebra
     def true(self):
+        import numpy as np
+
         return np.ones(self.n, dtype=bool)
 
     def false(self):
+        import numpy as np
+
         return np.zeros(self.n, dtype=bool)
 
     def from_formula(self, formula):
@@ -349,6 +366,8 @@ class ExplicitBackend(Backend):
         return not a.any()
 
     def equal(self, a, b) -> bool:
+        import numpy as np
+
         return bool(np.array_equal(a, b))
 
     def subset(self, a, b) -> bool:
@@ -359,6 +378,8 @@ class ExplicitBackend(Backend):
 
     def _controllable(self, val: np.ndarray, within) -> np.ndarray:
         """The states all of whose moves have a reply with ``val`` (``within``, if given)."""
+        import numpy as np
+
         answered = np.zeros(len(self.pair_src), dtype=bool)
         if len(val):
             answered[self._moves_with_replies] = np.logical_or.reduceat(val, self._reply_starts)
@@ -397,6 +418,8 @@ class ExplicitBackend(Backend):
 
     # ------------------------------------------------------------------ explicit queries
     def states(self, a, *, inputs=None) -> Iterator[State]:
+        import numpy as np
+
         width = self.n_inputs + self.n_outputs
         mask = (1 << self.n_inputs) - 1
         want = None if inputs is None else self._to_int(inputs)
@@ -410,6 +433,8 @@ class ExplicitBackend(Backend):
         return k is not None and bool(a[k])
 
     def _pairs(self, state) -> range:
+        import numpy as np
+
         k = self.index[self._to_int(state)]
         lo = int(np.searchsorted(self.pair_src, k, "left"))
         hi = int(np.searchsorted(self.pair_src, k, "right"))
@@ -423,6 +448,8 @@ class ExplicitBackend(Backend):
         return None
 
     def _triples(self, p: int) -> np.ndarray:
+        import numpy as np
+
         lo = int(np.searchsorted(self.triple_pair, p, "left"))
         hi = int(np.searchsorted(self.triple_pair, p, "right"))
         return np.arange(lo, hi)
@@ -439,6 +466,8 @@ class ExplicitBackend(Backend):
             yield self._tuple(int(self.S[self.triple_dst[t]]), self.n_inputs, self.n_outputs)
 
     def sys_reply(self, state, x_next, target):
+        import numpy as np
+
         p = self._pair(state, x_next)
         if p is None:
             return None
@@ -453,6 +482,8 @@ class ExplicitBackend(Backend):
     def answer_moves_refined(self, state, options):
         """Every move of ``state`` answered at once on its transitions, each option's replies
         narrowed group by group (one evaluation per option and formula tried)."""
+        import numpy as np
+
         pairs = self._pairs(state)
         n = len(pairs)
         if not n:
@@ -522,6 +553,8 @@ class ExplicitBackend(Backend):
 
 def _groups(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """For a sorted key array: the distinct keys and the index where each one's run starts."""
+    import numpy as np
+
     if not len(keys):
         return keys, keys
     starts = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])

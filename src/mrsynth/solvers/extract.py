@@ -44,10 +44,10 @@ from __future__ import annotations
 import logging
 from typing import Any
 
+from ..controller.strategy import NodeNumbering, Strategy
 from ..errors import SolverError
-from ..logic import ast
 from ..game.game import InitSemantics
-from ..strategy import NodeNumbering, Strategy
+from ..logic import ast
 from .base import Backend, InSet, State
 from .fixpoint import EnvFixpoint, Fixpoint
 from .progress import Monitor, unlimited
@@ -80,7 +80,7 @@ def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
 #: the reply rules of :func:`extract_strategy`
 REPLY_RULES = ("canonical", "progress")
 #: ``Strategy.meta`` key of each node's ranks: node id -> the rank of its state for every system
-#: goal (:data:`_UNRANKED` outside the care set); read by :mod:`mrsynth.minimize`
+#: goal (:data:`_UNRANKED` outside the care set); read by :mod:`mrsynth.controller.minimize`
 RANKS = "ranks"
 _UNRANKED = 1 << 30
 

@@ -7,13 +7,13 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..controller.minimize import minimize_result
+from ..controller.strategy import Strategy
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
-from ..minimize import minimize_result
-from ..strategy import Strategy
+from .auto import build
 from .extract import RANKS, extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
-from .auto import build
 from .progress import Monitor
 from .registry import DEFAULT_SOLVER
 
@@ -105,8 +105,8 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         The strategy's reply rule (:data:`mrsynth.solvers.extract.REPLY_RULES`); default
         :func:`default_reply`.
     minimize
-        Minimise the strategy (:func:`mrsynth.minimize.minimize_result`): ``True`` or a mode of
-        :data:`mrsynth.minimize.MODES` (``True`` is ``keep-progress``), ``False`` to keep it as
+        Minimise the strategy (:func:`mrsynth.controller.minimize.minimize_result`): ``True`` or a mode of
+        :data:`mrsynth.controller.minimize.MODES` (``True`` is ``keep-progress``), ``False`` to keep it as
         extracted; the size before is kept in ``stats['strategy_states_unminimized']``.
     """
     start = time.perf_counter()

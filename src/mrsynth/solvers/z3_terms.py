@@ -15,12 +15,13 @@ Implies(a, b')
 
 from __future__ import annotations
 
-from typing import Any, Callable
-
-import z3
+from typing import TYPE_CHECKING, Any, Callable
 
 from ..errors import SolverError
 from ..logic import ast
+
+if TYPE_CHECKING:
+    import z3
 
 
 def to_z3(f: Any, var: Callable[[str, bool], Any], ctx: z3.Context, *,
@@ -56,6 +57,8 @@ def to_z3(f: Any, var: Callable[[str, bool], Any], ctx: z3.Context, *,
     SolverError
         On a node that is neither a bit-level formula nor a leaf ``leaf`` knows.
     """
+    import z3
+
     if memo is None:
         memo = {}
 
@@ -107,6 +110,8 @@ def to_z3(f: Any, var: Callable[[str, bool], Any], ctx: z3.Context, *,
 
 
 def _compare(op: str, a, b):
+    import z3
+
     if z3.is_bv(a):
         fn = {"=": lambda: a == b, "!=": lambda: a != b, "<": lambda: z3.ULT(a, b),
               "<=": lambda: z3.ULE(a, b), ">": lambda: z3.UGT(a, b), ">=": lambda: z3.UGE(a, b)}

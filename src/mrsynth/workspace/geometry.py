@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from typing import Sequence
 
-import numpy as np
 
 Point = tuple[float, float]
 Segment = tuple[Point, Point]
@@ -19,6 +18,8 @@ Segment = tuple[Point, Point]
 
 def signed_area(poly: Sequence[Point]) -> float:
     """The shoelace area of ``poly``: positive when its vertices run counter-clockwise."""
+    import numpy as np
+
     pts = np.asarray(poly, dtype=float)
     x, y = pts[:, 0], pts[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
@@ -26,6 +27,8 @@ def signed_area(poly: Sequence[Point]) -> float:
 
 def centroid(poly: Sequence[Point]) -> Point:
     """The area centroid of a simple polygon (it may lie outside a non-convex one)."""
+    import numpy as np
+
     pts = np.asarray(poly, dtype=float)
     x, y = pts[:, 0], pts[:, 1]
     xn, yn = np.roll(x, -1), np.roll(y, -1)
@@ -42,6 +45,8 @@ def cross(o: Point, a: Point, b: Point) -> float:
 
 
 def _dist(a: Point, b: Point) -> float:
+    import numpy as np
+
     return float(np.hypot(a[0] - b[0], a[1] - b[1]))
 
 

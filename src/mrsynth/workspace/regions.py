@@ -24,12 +24,13 @@ import math
 import re
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Iterable, Sequence
-
-import networkx as nx
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 from ..errors import WorkspaceError
 from . import geometry
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 log = logging.getLogger(__name__)
 
@@ -162,6 +163,8 @@ class Workspace:
 
         Each edge carries ``length``, the total length of the shared boundary.
         """
+        import networkx as nx
+
         graph = nx.Graph()
         graph.add_nodes_from(self.names)
         names = self.names
@@ -233,6 +236,8 @@ class Workspace:
         WorkspaceError
             The first problem found, naming the region(s) concerned.
         """
+        import networkx as nx
+
         if not self.regions:
             raise WorkspaceError("the workspace has no regions", expected="at least one region")
         seen: set[str] = set()

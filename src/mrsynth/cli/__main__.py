@@ -1,0 +1,7 @@
+"""``python -m mrsynth.cli``: the ``mrsynth`` command."""
+
+import sys
+
+from .app import main
+
+sys.exit(main())

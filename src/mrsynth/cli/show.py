@@ -1,0 +1,68 @@
+"""``mrsynth show``: the workspace of a task, or a controller, as a picture or as DOT."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+from pathlib import Path
+
+from ..errors import MrsynthError, SpecError
+from ..pictures.controller import controller_dot, controller_png
+from ..pictures.workspace import workspace_png
+from ..spec.loading import is_task_file
+from ..task.taskfile import load_task
+from .options import add_spec_options, load_options, load_with_strategy
+
+log = logging.getLogger(__name__)
+
+EPILOG = """\
+examples:
+  mrsynth show examples/example1.yaml --png ex1-workspace.png
+  mrsynth synth examples/example2.yaml -o ex2.json
+  mrsynth show examples/example2.yaml ex2.json --png ex2-controller.png --dot ex2.dot"""
+
+
+def add_parser(sub) -> None:
+    """Add the ``show`` subcommand to the subparsers object ``sub``."""
+    p = sub.add_parser(
+        "show", help="draw a task's workspace or a controller (PNG, DOT)",
+        description="Without STRATEGY: draw SPEC's workspace (regions with their names, "
+                    "adjacency, the robots' starts, the regions the goals name), to check a "
+                    "task file before synthesis. With STRATEGY: draw the controller as a graph "
+                    "(nodes labelled with the robots' regions and activations, edges with the "
+                    "sensed inputs, the goal counter as colour) or write it as Graphviz DOT. "
+                    "The options a strategy file records are used unless given. Exit 0, or 2 "
+                    "on bad input.",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_spec_options(p)
+    p.add_argument("strategy", metavar="STRATEGY", nargs="?",
+                   help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs)")
+    p.add_argument("--png", metavar="FILE.png", help="write the picture")
+    p.add_argument("--dot", metavar="FILE.dot", help="write the controller as Graphviz DOT")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Write the requested files; return the exit status (0)."""
+    if not args.png and not args.dot:
+        raise MrsynthError("nothing to write: give --png FILE and/or --dot FILE")
+    if args.strategy is None:
+        if args.dot:
+            raise MrsynthError("--dot writes a controller: give a STRATEGY file")
+        if not is_task_file(args.spec):
+            raise SpecError("only a task file has a workspace to draw", file=str(args.spec),
+                            expected="a .yaml task file, or a STRATEGY to draw")
+        load_options(args)  # reject bad option values as the other commands do
+        workspace_png(load_task(args.spec), args.png)
+        print(f"workspace written to {args.png}")
+        return 0
+    bitgame, strategy = load_with_strategy(args, args.strategy)
+    title = f"{Path(args.spec).name}: {strategy.kind}, {len(strategy)} nodes"
+    if args.png:
+        controller_png(strategy, bitgame, args.png, title=title)
+        print(f"{strategy.kind} picture written to {args.png}")
+    if args.dot:
+        Path(args.dot).write_text(controller_dot(strategy, bitgame, name=Path(args.spec).stem),
+                                  encoding="utf-8")
+        print(f"{strategy.kind} DOT written to {args.dot}")
+    return 0

@@ -1,0 +1,36 @@
+"""``mrsynth verify``: check a strategy or counterstrategy file against a specification."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from ..api import verify
+from ..verifier import format_report
+from .options import add_spec_options, load_with_strategy
+
+
+def add_parser(sub) -> None:
+    """Add the ``verify`` subcommand to the subparsers object ``sub``."""
+    p = sub.add_parser(
+        "verify", help="check a strategy or counterstrategy against a specification",
+        description="Check STRATEGY (slugs-style JSON, from mrsynth or slugs) against SPEC with "
+                    "the independent verifier. Exit 0 when it holds, 1 when it does not.")
+    add_spec_options(p)
+    p.add_argument("strategy", metavar="STRATEGY", help="strategy JSON file")
+    p.add_argument("--json", action="store_true", help="print the report as one JSON object")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``mrsynth verify``: 0 when the strategy holds, 1 when it does not."""
+    bitgame, strategy = load_with_strategy(args, args.strategy)
+    report = verify(bitgame, strategy)
+    if args.json:
+        print(json.dumps({"ok": report.ok, "kind": strategy.kind, "states": len(strategy),
+                          "problems": list(report.problems), "checked": report.checked},
+                         sort_keys=True, default=str))
+    else:
+        print("VERIFIED" if report.ok else "NOT VERIFIED")
+        print(format_report(report))
+    return 0 if report.ok else 1

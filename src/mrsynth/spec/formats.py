@@ -1,0 +1,35 @@
+"""Reading a game file by its suffix."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from ..errors import UnsupportedError
+from ..game.game import Game
+from ..interop.slugsin import read_slugsin
+from ..interop.structuredslugs import read_structuredslugs
+
+#: File suffix -> reader.
+READERS = {
+    ".structuredslugs": read_structuredslugs,
+    ".slugsin": read_slugsin,
+}
+
+
+def read_game_file(path: str | os.PathLike) -> Game:
+    """Read a ``.structuredslugs`` or ``.slugsin`` file, chosen by the file's suffix.
+
+    Raises
+    ------
+    UnsupportedError
+        Any other suffix.
+    SpecError
+        Whatever the reader finds wrong in the file.
+    """
+    path = Path(path)
+    reader = READERS.get(path.suffix.lower())
+    if reader is None:
+        raise UnsupportedError(f"cannot tell the format of {path.name}", file=str(path),
+                               expected="a file ending in " + " or ".join(READERS))
+    return reader(path)

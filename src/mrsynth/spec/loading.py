@@ -1,0 +1,88 @@
+"""Load a specification file of any supported kind into a bit-level game.
+
+Task files (``.yaml``/``.yml``) go through a motion encoding; slugs files (``.structuredslugs``,
+``.slugsin``) are games already.  Shared by the command line, :mod:`mrsynth.comparison` and
+:mod:`mrsynth.sim`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from ..encodings import EncodingOptions, encode
+from ..errors import SpecError
+from ..game.bits import BitGame, bit_blast
+from ..game.game import InitSemantics
+from ..task.taskfile import load_task
+from .formats import read_game_file
+
+TASK_SUFFIXES = (".yaml", ".yml")
+SLUGS_SUFFIXES = (".structuredslugs", ".slugsin")
+
+
+@dataclass(frozen=True)
+class LoadOptions:
+    """How to turn a file into a bit-level game.
+
+    ``motion`` and the encoding options apply to task files; ``region_encoding`` is also the
+    encoding of a slugs file's integer variables; ``robotics_semantics`` switches any game to
+    slugs' ``--sysInitRoboticsSemantics``.
+    """
+
+    motion: str = "interleaved"
+    region_encoding: str = "binary"
+    at_most_one_completion: bool = True
+    fairness: str = "per-robot"
+    robotics_semantics: bool = False
+
+
+def file_sha256(path: str | os.PathLike) -> str:
+    """The SHA-256 (hex) of a file's bytes: the content hash strategies record of their spec."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def is_task_file(path: str | os.PathLike) -> bool:
+    return Path(path).suffix.lower() in TASK_SUFFIXES
+
+
+def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) -> BitGame:
+    """Read ``path`` and build its bit-level game.
+
+    The game's ``meta`` records the file (``spec_file``), its SHA-256 (``spec_sha256``) and
+    ``options`` (``load_options``), which strategies made from it carry into their files
+    (:mod:`mrsynth.spec.provenance`).
+
+    Raises
+    ------
+    SpecError
+        For an unknown file kind or anything wrong inside the file (with its location).
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix in TASK_SUFFIXES:
+
+        task = load_task(path)
+        enc = EncodingOptions(region_encoding=options.region_encoding,
+                              at_most_one_completion=options.at_most_one_completion,
+                              fairness=options.fairness)
+        try:
+            game = encode(task, options.motion, enc)
+        except SpecError as err:
+            raise err.located(file=str(path))
+    elif suffix in SLUGS_SUFFIXES:
+
+        game = read_game_file(path)
+    else:
+        raise SpecError(f"unknown kind of specification file {Path(path).name!r}", file=str(path),
+                        expected="a task file (.yaml) or a slugs file (.structuredslugs, .slugsin)")
+    if options.robotics_semantics:
+        game = replace(game, init_semantics=InitSemantics.ROBOTICS)
+    try:
+        bitgame = bit_blast(game, options.region_encoding)
+    except SpecError as err:
+        raise err.located(file=str(path))
+    bitgame.meta.update({"spec_file": str(path), "load_options": options,
+                         "spec_sha256": file_sha256(path)})
+    return bitgame
