@@ -8,8 +8,8 @@ phases' seconds, the solver calls (in the fixpoint and in all), the cubes learne
 (losing, answered) and the strategy's size, and each variant's total time over the ``bdd`` back
 end's on the same instance (measured side by side in one run: read the ratios, not the seconds).
 
-Run ``python experiments/sat_methods.py --name sat_methods_variants`` (every variant, about 12
-minutes); ``--variants`` and ``--instances`` choose a part (``--variants bdd pysat-per-move pysat
+Run ``python experiments/sat_methods.py --name sat_methods_variants`` (every variant);
+``--variants`` and ``--instances`` choose a part (``--variants bdd pysat-per-move pysat
 z3-per-move z3`` for the defaults before and after).  Writes
 ``experiments/results/NAME_table.md`` and ``NAME.csv`` (``--name``, default ``sat_methods``);
 the notes on the attempts are ``experiments/results/sat_methods.md``.
@@ -28,7 +28,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _common import EXAMPLES, RESULTS, command_line, fmt_seconds, header  # noqa: E402
 
-#: name -> (back end, options, what it tries)
+#: name -> (back end, options, what it tries); the variants of the options since removed are in
+#: ``experiments/results/sat_methods.md`` ("Removed options")
 VARIANTS = {
     "bdd": ("bdd", {}, "the yardstick"),
     "pysat-per-move": ("pysat", {"answer_cubes": False},
@@ -36,47 +37,13 @@ VARIANTS = {
                        "preferred-reply search), as before"),
     "pysat": ("pysat", {}, "pysat defaults: strategy moves of a state answered at once by reply "
                            "templates"),
-    "pysat-expand": ("pysat", {"expand_moves": True},
-                     "+ quantifier expansion in the fixpoint: a reply found is checked against "
-                     "every move of the state; if it answers all, a cube of states is blocked"),
-    "pysat-relative": ("pysat", {"reply_form": "relative"},
-                       "+ reply templates in the fixpoint: integer and Boolean outputs as copies "
-                       "(a' = c', a' = a, carrying' = sensed')"),
-    "pysat-booleans": ("pysat", {"reply_form": "booleans"},
-                       "+ reply templates in the fixpoint, Boolean outputs only"),
-    "pysat-frames": ("pysat", {"answer_frames": True},
-                     "+ answered pairs generalised with the move as frame literals (c' <-> c)"),
-    "pysat-care": ("pysat", {"dont_care": "care"},
-                   "+ don't-cares: cubes generalised against the care set (the reachable "
-                   "over-approximation of the fixpoint)"),
-    "pysat-vars": ("pysat", {"cube_terms": "variables"},
-                   "+ cubes over source variables: the cores choose among whole variables "
-                   "(v = its value) instead of bits"),
-    "pysat-relations": ("pysat", {"cube_terms": "relations"},
-                        "+ cubes over variables and (dis)equalities between integer variables "
-                        "of one domain (a1 = a2, c1 != a2)"),
-    "pysat-vars-bits": ("pysat", {"cube_terms": "variables", "refine_bits": True},
-                        "+ cubes over source variables, then the kept variables' bits dropped "
-                        "one by one"),
-    "pysat-relations-bits": ("pysat", {"cube_terms": "relations", "refine_bits": True},
-                             "+ cubes over variables and (dis)equalities, then bits"),
+    "pysat-answer-relative": ("pysat", {"answer_form": "relative"},
+                              "+ extraction templates with integer outputs as copies too"),
+    "pysat-answer-constant": ("pysat", {"answer_form": "constant"},
+                              "+ extraction templates of constants (ties only)"),
     "z3-per-move": ("z3", {"answer_cubes": False}, "z3, strategy moves answered one by one"),
     "z3": ("z3", {}, "z3 defaults (the same methods as pysat)"),
-    "z3-vars": ("z3", {"cube_terms": "variables"}, "z3, cubes over source variables"),
-    "z3-relations": ("z3", {"cube_terms": "relations"},
-                     "z3, cubes over variables and (dis)equalities between them"),
-    "z3-vars-bits": ("z3", {"cube_terms": "variables", "refine_bits": True},
-                     "z3, cubes over source variables, then bits"),
-    "z3-core-min": ("z3", {"z3_core_minimize": True},
-                    "z3 with core.minimize (smaller unsatisfiable cores)"),
-    "z3-ints": ("z3", {"z3_ints": True},
-                "z3, binary integer variables as bit-vectors (bits as extracts), rho_e, rho_s "
-                "and goals compiled from the source game's comparisons"),
-    "z3-ints-vars": ("z3", {"z3_ints": True, "cube_terms": "variables"},
-                     "z3 ints, cubes over variables as bit-vector equalities"),
-    "z3-ints-vars-bits": ("z3", {"z3_ints": True, "cube_terms": "variables",
-                                 "refine_bits": True},
-                          "z3 ints, cubes over variables as equalities, then bits"),
+    "z3-sat": ("z3", {"z3_solver": "sat"}, "z3 with its incremental SAT solver (QF_FD)"),
 }
 #: variants run on the large instances too (the others only on the small ones)
 LARGE_VARIANTS = ("bdd", "pysat-per-move", "pysat", "z3")

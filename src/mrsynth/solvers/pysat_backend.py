@@ -14,7 +14,8 @@ complement is a sign flip and a union one gate, and the solver sees CNF anyway.
 
 Three incremental solvers are kept for the life of the back end: the environment solver
 (candidates and rho_e), the system solver (rho_s and targets) and a set solver (emptiness,
-membership, enumeration).  :mod:`mrsynth.solvers.cegar` holds the algorithm.
+membership, enumeration).  :mod:`mrsynth.solvers.cegar` holds the algorithm; this module
+implements its literal-level interface.
 """
 
 from __future__ import annotations
@@ -145,7 +146,7 @@ class PysatBackend(CegarBackend):
     sat_solver
         A python-sat solver name (default ``cadical153``; ``glucose4``, ``minisat22`` ...).
     **cegar_options
-        See :class:`~mrsynth.solvers.cegar.CegarBackend`.
+        See :class:`~mrsynth.solvers.cegar.backend.CegarBackend`.
     """
 
     name = "pysat"
@@ -257,10 +258,10 @@ class PysatBackend(CegarBackend):
         return a == b or super().subset(a, b)
 
     # ------------------------------------------------------------------ hooks
-    def _bit(self, name, primed):
+    def bit_literal(self, name, primed):
         return (self.nxt if primed else self.cur)[name]
 
-    def _negate(self, lit):
+    def negate(self, lit):
         return -lit
 
     def _term(self, node) -> int:
@@ -268,27 +269,27 @@ class PysatBackend(CegarBackend):
             return node
         if isinstance(node, tuple):
             return self.c.AND([self._term(n) for n in node])
-        return self._compile_once(node)
+        return self.compile_once(node)
 
-    def _indicator(self, role, node, primed=False):
+    def indicator(self, role, node, primed=False):
         lit = self._term(node)
         if primed:
             lit = self.c.rename(lit, self._prime_map)
         self._ensure(role, lit)
         return lit
 
-    def _add_clause(self, role, lits):
+    def add_clause(self, role, lits):
         for l in lits:
             self._ensure(role, l)
         self.solvers[role].add_clause(list(lits))
 
-    def _fresh(self, role):
+    def fresh(self, role):
         return self.c.var(("act", next(self._acts)))
 
-    def _solve_raw(self, role, assumptions):
+    def solve_raw(self, role, assumptions):
         return self.solvers[role].solve(assumptions=list(assumptions))
 
-    def _values(self, role, keys):
+    def values(self, role, keys):
         model = self.solvers[role].get_model()
         out = []
         for name, primed in keys:
@@ -296,18 +297,18 @@ class PysatBackend(CegarBackend):
             out.append(1 if v <= len(model) and model[v - 1] > 0 else 0)
         return tuple(out)
 
-    def _model_holds(self, role, lits):
+    def model_holds(self, role, lits):
         model = self.solvers[role].get_model()
         return [abs(l) <= len(model) and (model[abs(l) - 1] > 0) == (l > 0) for l in lits]
 
-    def _core(self, role, assumptions):
+    def core(self, role, assumptions):
         core = set(self.solvers[role].get_core() or ())
         return {k for k, lit in enumerate(assumptions) if lit in core}
 
-    def _remove_cubes(self, base, cubes):
+    def remove_cubes(self, base, cubes):
         c = self.c
-        clauses = [c.OR([(-(self.cur[e[0]]) if e[1] else self.cur[e[0]]) if isinstance(e, tuple)
-                         else -self._compile_once(e) for e in cube]) for cube in cubes]
+        clauses = [c.OR([-(self.cur[name]) if value else self.cur[name] for name, value in cube])
+                   for cube in cubes]
         return c.AND([base] + clauses)
 
     def stats(self):

@@ -1,4 +1,4 @@
-"""Replies described relative to the state: the reply templates of the CEGAR ``cpre``.
+"""Replies described relative to the state: the reply templates of the CEGAR back ends.
 
 A reply ``y'`` that the system solver finds for a pair ``(s, x')`` is generalised (by the
 unsatisfiable core of "this reply fails here") to a cube of pairs it answers.  How the reply is
@@ -13,10 +13,15 @@ itself, so at every pair it names one reply:
 * ``y' <-> b`` for a bit ``b`` that rho_s ties the output to (every reply satisfies it);
 * for the bits of a binary-encoded integer output ``v``: ``v'[k] <-> w[k]`` for every bit ``k``,
   with ``w`` the current value of ``v`` itself (keep) or the next value of an input variable of
-  the same domain (copy), when the reply's value equals it (``reply_form="relative"``); likewise
+  the same domain (copy), when the reply's value equals it (form ``relative``); likewise
   a Boolean output copies its own current value or the Boolean input whose name it shares the
   longest suffix with (``carrying_glass`` copies ``glass``: "carry what is sensed");
 * otherwise the bit's value, ``y'`` or ``!y'``.
+
+The fixpoint describes replies in the ``constant`` form (ties, else values: relative forms gave
+more cubes, ``experiments/results/sat_methods.md``); strategy extraction
+(:mod:`~mrsynth.solvers.cegar.answers`) in ``booleans`` by default, checking one template
+against every move of a state at once.
 
 The candidates of an output are tried in a fixed order: the input variable of the same domain
 whose name shares the longest suffix with the output's (``c_robot2`` for ``a_robot2``: "stay
@@ -61,7 +66,7 @@ class ReplyTemplates:
         The game.
     partners
         Per output bit, the tie ``y' <-> b`` rho_s implies (see
-        :meth:`~mrsynth.solvers.cegar.CegarBackend._output_partners`).
+        :class:`~mrsynth.solvers.cegar.backend.CegarBackend`, which finds them once).
     relative
         Describe outputs relative to the pair where the reply allows.
     integers
