@@ -66,7 +66,7 @@ class ReplyTemplates:
         The game.
     partners
         Per output bit, the tie ``y' <-> b`` rho_s implies (see
-        :class:`~mrsynth.solvers.cegar.backend.CegarBackend`, which finds them once).
+        :class:`~mrsynth.solvers.cegar.queries.ExplicitQueries`, which finds them once).
     relative
         Describe outputs relative to the pair where the reply allows.
     integers

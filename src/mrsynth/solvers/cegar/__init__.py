@@ -1,11 +1,20 @@
 """The CEGAR back-end core shared by the SAT (pysat) and SMT (z3) back ends.
 
-:mod:`~mrsynth.solvers.cegar.backend` holds :class:`CegarBackend` (the set algebra over an
-abstract literal-level interface, ``cpre`` by counterexample-guided cube learning, the inner
-``nu`` fixpoint in one solver session, the explicit queries);
-:mod:`~mrsynth.solvers.cegar.answers` answers all moves of a state at once during strategy
-extraction, through the back end's public interface; :mod:`~mrsynth.solvers.cegar.roles` names
-the three solvers (:data:`ENV`, :data:`SYS`, :data:`SETS`).
+Modules, each building on the one before through public names only:
+
+:mod:`~mrsynth.solvers.cegar.roles`
+    The three solvers (:data:`ENV`, :data:`SYS`, :data:`SETS`).
+:mod:`~mrsynth.solvers.cegar.literals`
+    :class:`~mrsynth.solvers.cegar.literals.LiteralBackend`: the literal-level interface the
+    back ends implement, and emptiness and inclusion of sets over it.
+:mod:`~mrsynth.solvers.cegar.answers`
+    All moves of a state answered at once by reply templates, during strategy extraction.
+:mod:`~mrsynth.solvers.cegar.queries`
+    :class:`~mrsynth.solvers.cegar.queries.ExplicitQueries`: states, moves, replies, the
+    answers of :mod:`~mrsynth.solvers.cegar.answers` or move by move.
+:mod:`~mrsynth.solvers.cegar.backend`
+    :class:`CegarBackend`: ``cpre`` by counterexample-guided cube learning and the inner ``nu``
+    fixpoint in one solver session.
 """
 
 from __future__ import annotations

@@ -5,8 +5,8 @@ option (target) that has one.  Asking the system solver once per move and option
 more times for the preferred reply) costs tens of calls per state.  Instead, per option:
 
 1. the first move still unanswered gets the preferred reply
-   (:meth:`~mrsynth.solvers.cegar.backend.CegarBackend.sys_reply`'s choice), or, when it has none, the
-   cube of moves that have none either (the core) is set aside for this option;
+   (:meth:`~mrsynth.solvers.cegar.queries.ExplicitQueries.sys_reply`'s choice), or, when it has
+   none, the cube of moves that have none either (the core) is set aside for this option;
 2. the reply is described by its template (:mod:`~mrsynth.solvers.reply_templates`), and one
    query asks for a move of ``s`` allowed by rho_e, still unanswered, on which the template
    fails the option (the universal over the moves, checked at once); each such move is set aside
@@ -17,7 +17,7 @@ still) costs a handful of calls however many moves it has.  Moves set aside are 
 clauses under activation literals of this state, retired when it is done.
 
 The back end is passed in and asked only through its public literal-level interface
-(:class:`~mrsynth.solvers.cegar.backend.CegarBackend`: ``indicator``, ``solve``, ``core``,
+(:class:`~mrsynth.solvers.cegar.literals.LiteralBackend`: ``indicator``, ``solve``, ``core``,
 ``values``, ``add_clause`` ...), so this module imports nothing of it but the solver roles.
 """
 
