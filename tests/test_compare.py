@@ -260,7 +260,7 @@ def test_cli_compare_markdown_to_stdout(capsys):
 def test_cli_compare_disagreement_exits_3(monkeypatch, capsys):
     rows = [Row(EXAMPLE2, "interleaved", "binary", "pysat", status="realizable", verified=True),
             Row(EXAMPLE2, "interleaved", "binary", "z3", status="unrealizable", verified=True)]
-    monkeypatch.setattr("mrsynth.comparison.sweep.run_sweep", lambda *a, **k: rows)
+    monkeypatch.setattr("mrsynth.cli.compare.run_sweep", lambda *a, **k: rows)
     code = main(["compare", EXAMPLE2, "--solvers", "pysat", "z3", "--no-progress",
                  "--workers", "0"])
     assert code == compare_cli.EXIT_DISAGREEMENT == 3
@@ -270,7 +270,7 @@ def test_cli_compare_disagreement_exits_3(monkeypatch, capsys):
 def test_cli_compare_failed_verification_exits_4(monkeypatch, capsys):
     rows = [Row(EXAMPLE2, "interleaved", "binary", "pysat", status="realizable", verified=False,
                 message="verification failed: edge")]
-    monkeypatch.setattr("mrsynth.comparison.sweep.run_sweep", lambda *a, **k: rows)
+    monkeypatch.setattr("mrsynth.cli.compare.run_sweep", lambda *a, **k: rows)
     assert main(["compare", EXAMPLE2, "--solvers", "pysat", "--no-progress", "--workers", "0"]) == 4
     assert "VERIFICATION FAILED" in capsys.readouterr().err
 

@@ -235,7 +235,7 @@ def test_bad_sweep_options_are_errors(capsys):
 def test_an_interrupted_compare_says_where_the_rows_are(tmp_path, monkeypatch, capsys):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
-    monkeypatch.setattr("mrsynth.comparison.sweep.run_sweep", interrupted)
+    monkeypatch.setattr("mrsynth.cli.compare.run_sweep", interrupted)
     results = tmp_path / "runs.csv"
     assert main(["compare", EXAMPLE2, "--workers", "0", "--results", str(results)]) == 130
     assert f"in {results} (--resume goes on from there)" in capsys.readouterr().err
