@@ -27,7 +27,7 @@ Synthesize correct-by-construction controllers for robot teams from GR(1) tasks
 (Raman & Kress-Gazit, ICRA 2014), or prove that none exists.
 
 SPEC is a task file (.yaml: workspace, robots, GR(1) formulas over robot propositions)
-or a slugs file (.structuredslugs, .slugsin)."""
+or a slugs file (.structuredslugs, .slugsin) or a gr1c file (.spc)."""
 
 EPILOG = """\
 exit status: 10 realizable, 20 unrealizable (SYNTCOMP), 2 bad input, 0/1 for verify,

@@ -1,8 +1,8 @@
 """Load a specification file of any supported kind into a bit-level game.
 
 Task files (``.yaml``/``.yml``) go through a motion encoding; slugs files (``.structuredslugs``,
-``.slugsin``) are games already.  Shared by the command line, :mod:`mrsynth.compare` and
-:mod:`mrsynth.sim`.
+``.slugsin``) and gr1c files (``.spc``) are games already.  Shared by the command line,
+:mod:`mrsynth.compare` and :mod:`mrsynth.sim`.
 """
 
 from __future__ import annotations
@@ -18,6 +18,8 @@ from .game.game import InitSemantics
 
 TASK_SUFFIXES = (".yaml", ".yml")
 SLUGS_SUFFIXES = (".structuredslugs", ".slugsin")
+#: Files that hold a game already: slugs' two formats and gr1c's ``.spc``.
+GAME_SUFFIXES = SLUGS_SUFFIXES + (".spc",)
 
 
 @dataclass(frozen=True)
@@ -70,13 +72,14 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
             game = encode(task, options.motion, enc)
         except SpecError as err:
             raise err.located(file=str(path))
-    elif suffix in SLUGS_SUFFIXES:
+    elif suffix in GAME_SUFFIXES:
         from .interop import read_game_file
 
         game = read_game_file(path)
     else:
         raise SpecError(f"unknown kind of specification file {Path(path).name!r}", file=str(path),
-                        expected="a task file (.yaml) or a slugs file (.structuredslugs, .slugsin)")
+                        expected="a task file (.yaml), a slugs file (.structuredslugs, .slugsin) "
+                                 "or a gr1c file (.spc)")
     if options.robotics_semantics:
         game = replace(game, init_semantics=InitSemantics.ROBOTICS)
     try:

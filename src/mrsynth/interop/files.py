@@ -8,17 +8,19 @@ from pathlib import Path
 from ..errors import UnsupportedError
 from ..game.game import Game
 from .slugsin import read_slugsin
+from .spc import read_spc
 from .structuredslugs import read_structuredslugs
 
 #: File suffix -> reader.
 READERS = {
     ".structuredslugs": read_structuredslugs,
     ".slugsin": read_slugsin,
+    ".spc": read_spc,
 }
 
 
 def read_game_file(path: str | os.PathLike) -> Game:
-    """Read a ``.structuredslugs`` or ``.slugsin`` file, chosen by the file's suffix.
+    """Read a ``.structuredslugs``, ``.slugsin`` or gr1c ``.spc`` file, chosen by its suffix.
 
     Raises
     ------
