@@ -196,7 +196,13 @@ def _groups(part: str, formulas, offset: int, task: Task | None) -> list[Candida
 
 
 def _file_lines(src: Game, task: Task | None) -> dict[str, list[tuple[int, str]]]:
-    """Per part, the 1-based line and text of each line of the file the game came from."""
+    """Per part, the 1-based line and text of each line of the file the game came from.
+
+    A reader that records them itself (``meta["lines"]``, as gr1c's ``.spc`` reader does, whose
+    sections are not lines) is taken at its word.
+    """
+    if task is None and isinstance(src.meta.get("lines"), dict):
+        return src.meta["lines"]
     path = task.source if task is not None else src.meta.get("file")
     if not path or not os.path.isfile(path):
         return {}

@@ -58,6 +58,9 @@ HEADERS = {
     "env_trans": "ENVTRANS", "sys_trans": "SYSTRANS", "env_goal": "ENVGOAL", "sys_goal": "SYSGOAL",
 }
 
+#: Part of a :class:`Game` -> gr1c's section header.
+_PART_HEADERS = {part: HEADERS[kind] for kind, part in PARTS.items()}
+
 # terminal -> how an error message names it, in the order messages list them
 _READABLE = {
     "NAME": "a variable", "NUMBER": "a number", "TRUE": "'True'", "FALSE": "'False'",
@@ -123,11 +126,11 @@ class _ToAst(Transformer):
             "[]<> at the start of each ENVGOAL/SYSGOAL conjunct")
 
     # ---------------------------------------------------------------- sections
-    def safety(self, _first, *rest):
-        return list(rest[0::2])  # f1, '& []', f2, ...
+    def safety(self, *children):
+        # '[]', f1, '& []', f2, ...: each conjunct with the line of its operator
+        return [(f, op.line) for op, f in zip(children[0::2], children[1::2])]
 
-    def liveness(self, _first, *rest):
-        return list(rest[0::2])
+    liveness = safety
 
     def boolean(self, name):
         return (name, None)
@@ -142,7 +145,11 @@ class _ToAst(Transformer):
 def _section(kind: str):
     def method(self, head, *children):
         body = children[:-1]
-        return (kind, head, list(body[0]) if body and isinstance(body[0], list) else list(body))
+        if kind.endswith("_vars"):
+            return (kind, head, list(body))
+        if body and isinstance(body[0], list):  # [] / []<> conjuncts
+            return (kind, head, body[0])
+        return (kind, head, [(f, head.line) for f in body])
     method.__name__ = kind
     return method
 
@@ -179,6 +186,8 @@ def _syntax_error(err: UnexpectedInput, text: str, filename: str | None) -> Spec
 
 def _expected(names) -> str | None:
     names = set(names or ())
+    if "NAME" in names:  # a formula may start here; [] and []<> only start a conjunct
+        names -= {"ALWAYS", "ALWAYS_EVENTUALLY"}
     if names & _HEADS:
         names = (names - _HEADS) | {"ENV_HEAD"}
     shown = [_READABLE[n] for n in _READABLE if n in names]
@@ -245,6 +254,7 @@ def _build(sections, filename: str | None, init: str) -> Game:
     outputs: list[Variable] = []
     declared: dict[str, Token] = {}
     parts: dict[str, list[ast.Formula]] = {part: [] for part in PARTS.values()}
+    lines: dict[str, list[tuple[int, str]]] = {part: [] for part in PARTS.values()}
     init_heads: dict[str, Token] = {}
     for kind, head, items in sections:
         if kind in ("env_vars", "sys_vars"):
@@ -266,20 +276,27 @@ def _build(sections, filename: str | None, init: str) -> Game:
                                 f"{init_heads[kind].line})", line=head.line,
                                 column=head.column, expected="one " + header + " section")
             init_heads[kind] = head
-        if kind in ("env_init", "sys_init", "env_goal", "sys_goal"):
-            for f in items:
+        for f, line in items:
+            if kind in ("env_init", "sys_init", "env_goal", "sys_goal"):
                 _check_state_formula(f, header)
-        parts[PARTS[kind]].extend(items)
+            parts[PARTS[kind]].append(f)
+            lines[PARTS[kind]].append((line, ast.to_text(f)))
     if not declared:
         raise SpecError("no variables declared", line=1, column=1,
                         expected="an ENV: or SYS: section with at least one variable")
-    semantics = _initial_conditions(parts, inputs, outputs, init, init_heads)
+    semantics = _initial_conditions(parts, lines, inputs, outputs, init, init_heads)
     name = Path(filename).stem if filename else "game"
     game = Game(inputs=tuple(inputs), outputs=tuple(outputs),
                 **{part: tuple(fs) for part, fs in parts.items()},
                 init_semantics=semantics, name=name or "game",
-                meta={"format": "spc", "file": filename, "gr1c_init": init})
-    game.validate()
+                meta={"format": "spc", "file": filename, "gr1c_init": init, "lines": lines})
+    try:
+        game.validate()
+    except SpecError as err:
+        # the game's part names, in gr1c's words
+        for part, header in _PART_HEADERS.items():
+            err.message = err.message.replace(f" in {part}", f" in {header}")
+        raise
     return game
 
 
@@ -293,7 +310,7 @@ def _domain(name: Token, bounds) -> Domain | None:
     return Domain(0, int(hi.value))
 
 
-def _initial_conditions(parts, inputs, outputs, init: str, heads) -> InitSemantics:
+def _initial_conditions(parts, lines, inputs, outputs, init: str, heads) -> InitSemantics:
     """Apply gr1c's interpretation ``init`` to the initial parts; return mrsynth's semantics."""
     names = {"env_init": {v.name for v in inputs}, "sys_init": {v.name for v in outputs}}
     if init == "ALL_ENV_EXIST_SYS_INIT":
@@ -303,12 +320,13 @@ def _initial_conditions(parts, inputs, outputs, init: str, heads) -> InitSemanti
                     if atom.name not in names[part] and atom.name in (names["env_init"]
                                                                       | names["sys_init"]):
                         line, column = atom.pos or (None, None)
+                        article = "an" if owner == "ENV" else "a"
                         raise TemporalFormError(
-                            f"{atom.name} is not an {owner} variable, and gr1c's default "
-                            f"interpretation ALL_ENV_EXIST_SYS_INIT allows only {owner} "
-                            f"variables in {HEADERS[part]}", line=line, column=column,
-                            expected="init='ALL_INIT' to read every state satisfying both "
-                                     "initial conditions as initial")
+                            f"{atom.name} is not {article} {owner} variable: gr1c's default "
+                            f"interpretation of initial conditions, ALL_ENV_EXIST_SYS_INIT, "
+                            f"allows only {owner} variables in {HEADERS[part]}", line=line,
+                            column=column, expected=f"{owner} variables only (read_spc's "
+                            "init='ALL_INIT' takes any variable in either)")
         return InitSemantics.FORALL_EXISTS
     if init == "ONE_SIDE_INIT":
         if "env_init" in heads and "sys_init" in heads and parts["env_init"] \
@@ -327,6 +345,7 @@ def _initial_conditions(parts, inputs, outputs, init: str, heads) -> InitSemanti
     # SYS variables is read as part of theta_s (mrsynth's theta_e reads inputs only).
     env_names = names["env_init"]
     if any(atom.name not in env_names for f in parts["env_init"] for atom in ast.atoms(f)):
-        parts["sys_init"] = parts["env_init"] + parts["sys_init"]
-        parts["env_init"] = []
+        for where in (parts, lines):
+            where["sys_init"] = where["env_init"] + where["sys_init"]
+            where["env_init"] = []
     return InitSemantics.ROBOTICS

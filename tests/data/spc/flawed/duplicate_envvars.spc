@@ -1,0 +1,11 @@
+ENV: x x;
+SYS: y;
+
+ENVINIT: !x;
+ENVTRANS: [](x <-> !x');
+ENVGOAL: []<>x;
+
+SYSINIT: y;
+SYSGOAL:
+  []<>(y&x)
+& []<>(!y);

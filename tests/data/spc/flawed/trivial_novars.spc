@@ -1,0 +1,8 @@
+ENVINIT:x;
+ENVTRANS:;
+ENVGOAL:[]<>x;
+
+SYSINIT:y;
+SYSTRANS:;
+SYSGOAL:[]<>(y&x)
+& []<>(!y);

@@ -1,0 +1,7 @@
+ENV: x;
+SYS: y;
+
+ENVGOAL: []<> x & !y
+& []<> x & y;
+
+SYSGOAL: []<> False;
