@@ -13,6 +13,7 @@ log = logging.getLogger(__name__)
 EPILOG = """\
 examples:
   mrsynth show examples/example1.yaml --png ex1-workspace.png
+  mrsynth show floorplan.regions --png floorplan.png      (an LTLMoP map)
   mrsynth synth examples/example2.yaml -o ex2.json
   mrsynth show examples/example2.yaml ex2.json --png ex2-controller.png --dot ex2.dot"""
 
@@ -23,7 +24,7 @@ def add_parser(sub) -> None:
 
     p = sub.add_parser(
         "show", help="draw a task's workspace or a controller (PNG, DOT)",
-        description="Without STRATEGY: draw SPEC's workspace (regions with their names, "
+        description="Without STRATEGY: draw SPEC's workspace, or the LTLMoP map SPEC.regions (regions with their names, "
                     "adjacency, the robots' starts, the regions the goals name), to check a "
                     "task file before synthesis. With STRATEGY: draw the controller as a graph "
                     "(nodes labelled with the robots' regions and activations, edges with the "
@@ -51,9 +52,20 @@ def run_show(args: argparse.Namespace) -> int:
         from ..task.taskfile import load_task
         from .workspace import workspace_png
 
+        if Path(args.spec).suffix.lower() == ".regions":
+            from ..workspace.ltlmop_regions import read_ltlmop_regions
+            from .regions_map import map_png
+
+            load_options(args)
+            ltlmop_map = read_ltlmop_regions(args.spec)
+            map_png(ltlmop_map, args.png, title=f"{Path(args.spec).name}: "
+                    f"{len(ltlmop_map.workspace.regions)} regions")
+            print(f"map written to {args.png}")
+            return 0
         if not is_task_file(args.spec):
-            raise SpecError("only a task file has a workspace to draw", file=str(args.spec),
-                            expected="a .yaml task file, or a STRATEGY to draw")
+            raise SpecError("only a task file or a map has a workspace to draw",
+                            file=str(args.spec), expected="a .yaml task file, an LTLMoP "
+                            ".regions map, or a STRATEGY to draw")
         load_options(args)  # reject bad option values as the other commands do
         workspace_png(load_task(args.spec), args.png)
         print(f"workspace written to {args.png}")

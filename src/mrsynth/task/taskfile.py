@@ -10,6 +10,8 @@ A task file is a mapping with these keys (``workspace`` and ``robots`` are requi
         r2: [[1, 1], [2, 1], [2, 2], [1, 2]]
     #  ... or a grid of unit squares r1..rN, row by row from the top-left:
     #  grid: {rows: 2, cols: 3}        # optional size: 1.0
+    #  ... or an LTLMoP map, relative to the task file (mrsynth.workspace.ltlmop_regions):
+    #  regions_file: floorplan.regions
     robots:
       - name: robot1
         start: r1
@@ -41,6 +43,7 @@ import yaml.constructor
 from ..encodings import names as variable_names
 from ..errors import SpecError, UnknownNameError, WorkspaceError
 from ..workspace import Region, Workspace, check_polygon, find_overlap, grid_workspace
+from ..workspace.ltlmop_regions import read_ltlmop_regions
 from ..workspace.regions import RELATIVE_TOLERANCE
 from ..logic import ast
 from ..logic.formula import Locator, parse_formula
@@ -245,12 +248,15 @@ class _Reader:
         return task
 
     def workspace(self, node: yaml.Node) -> Workspace:
-        entries = self.mapping(node, "workspace", ("regions", "grid"))
+        entries = self.mapping(node, "workspace", ("regions", "grid", "regions_file"))
         if len(entries) != 1:
-            message = ("give either regions or grid in workspace, not both" if entries
-                       else "missing key 'regions' or 'grid' in workspace")
+            message = ("give one of regions, grid and regions_file in workspace" if entries
+                       else "missing key 'regions', 'grid' or 'regions_file' in workspace")
             raise self.error(SpecError, message, node,
-                             "regions: {r1: [[x, y], ...], ...} or grid: {rows: R, cols: C}")
+                             "regions: {r1: [[x, y], ...], ...}, grid: {rows: R, cols: C} or "
+                             "regions_file: map.regions")
+        if "regions_file" in entries:
+            return self.regions_file(entries["regions_file"][1])
         if "grid" in entries:
             key, grid = entries["grid"]
             spec = self.mapping(grid, "grid", ("rows", "cols", "size"), ("rows", "cols"))
@@ -309,6 +315,18 @@ class _Reader:
             return Workspace(tuple(regions))
         except WorkspaceError as err:
             raise self.relocate(err, key) from None
+
+    def regions_file(self, node: yaml.Node) -> Workspace:
+        """The workspace of an LTLMoP ``.regions`` file named relative to the task file."""
+        name = self.string(node, "the regions file")
+        path = Path(name)
+        if not path.is_absolute() and self.filename != "<task>":
+            path = Path(self.filename).parent / path
+        if not path.is_file():
+            raise self.error(SpecError, f"no regions file {str(path)!r}", node,
+                             "an LTLMoP .regions file, relative to the task file")
+        # errors inside the map name the map's file, line and column
+        return read_ltlmop_regions(path).workspace
 
     def robots(self, node: yaml.Node, workspace: Workspace, proximity: bool
                ) -> tuple[Robot, ...]:
