@@ -1,0 +1,1 @@
+"""Controllers: a strategy as a machine a robot runs, in the task's names."""
