@@ -284,3 +284,22 @@ def test_a_game_file_keeps_its_variable_names(robotics, tmp_path):
 
 
 DATA_SPC = Path(__file__).parent / "data" / "spc"
+
+
+def test_readme_loop_runs(tmp_path, monkeypatch):
+    """The README's loop, on the controller export-controller writes for Example 2."""
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = readme.split("<!-- controller-example -->\n```python\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(tmp_path)
+    assert main(["synth", str(EX2), "-o", "ex2.json"]) == 10
+    assert main(["export-controller", "ex2.json", "-o", "ex2_controller.py"]) == 0
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "ex2_controller", raising=False)
+    state = random.getstate()
+    try:
+        for seed in range(3):  # the block draws from the random module: a few seeds
+            random.seed(seed)
+            exec(compile(block, "README.md", "exec"), {})
+    finally:
+        random.setstate(state)
+        monkeypatch.delitem(sys.modules, "ex2_controller", raising=False)
