@@ -245,7 +245,8 @@ def test_gr1c_flawed_specs_are_rejected_where_gr1c_rejects_them(name, error, lin
     ("ENV: x;\nSYS: y;\nSYSINIT: x & y;\n", TemporalFormError, 3, 10, "not a SYS variable"),
     ("ENV: x;\nSYS: y;\nENVINIT: y;\n", TemporalFormError, 3, 10, "not an ENV variable"),
     ("ENV: x;\nSYS: y;\nSYSINIT: []y;\n", UnsupportedError, 3, 10, "temporal operator []"),
-    ("ENV: x;\nSYS: y;\nSYSTRANS: [](x)\n& []<>y;\n", FormulaSyntaxError, 4, 1, "unexpected '& []<>'"),
+    ("ENV: x;\nSYS: y;\nSYSTRANS: [](x)\n& []<>y;\n", FormulaSyntaxError, 4, 1,
+     "unexpected '& []<>'"),
     ("ENV: x;\nSYS: y;\nSYSGOAL: <>y;\n", UnsupportedError, 3, 10, "reachability"),
     ("SYS: y;\nSYSINIT: y;\nSYSINIT: !y;\n", SpecError, 3, 1, "SYSINIT appears twice"),
 ])

@@ -1,4 +1,5 @@
-"""slugs' formats in and out: ``.structuredslugs``, ``.slugsin`` and explicit JSON strategies.
+"""slugs' formats in and out: ``.structuredslugs``, ``.slugsin`` and explicit JSON strategies;
+gr1c's ``.spc`` in (:mod:`mrsynth.interop.spc`, docs/formats.md).
 
 Readers give the project's finite-domain :class:`~mrsynth.game.game.Game` with slugs' default
 forall-exists initial semantics; writers produce files slugs reads.  Conventions follow slugs
@@ -23,6 +24,7 @@ Choices, where slugs leaves room:
 from .files import read_game_file
 from .slugsin import read_slugsin
 from .slugsin_writer import to_slugsin, write_slugsin
+from .spc import read_spc
 from .strategy_json import read_strategy_json, write_strategy_json
 from .structuredslugs import read_structuredslugs
 from .structuredslugs_writer import to_structuredslugs, write_structuredslugs
@@ -30,6 +32,7 @@ from .structuredslugs_writer import to_structuredslugs, write_structuredslugs
 __all__ = [
     "read_game_file",
     "read_slugsin",
+    "read_spc",
     "read_strategy_json",
     "read_structuredslugs",
     "to_slugsin",

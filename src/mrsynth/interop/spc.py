@@ -229,7 +229,8 @@ def read_spc(path_or_text: str | os.PathLike, *, filename: str | None = None,
 
     Examples
     --------
-    >>> g = read_spc("ENV: x;\\nSYS: y [0,2];\\nSYSTRANS: [](x' -> y' = 2);\\nSYSGOAL: []<>y = 0;\\n")
+    >>> g = read_spc("ENV: x;\\nSYS: y [0,2];\\n"
+    ...              "SYSTRANS: [](x' -> y' = 2);\\nSYSGOAL: []<>y = 0;\\n")
     >>> ast.to_text(g.sys_safety[0]), ast.to_text(g.sys_liveness[0])
     ("x' -> (y' = 2)", 'y = 0')
     """

@@ -24,13 +24,13 @@ def add_parser(sub) -> None:
 
     p = sub.add_parser(
         "show", help="draw a task's workspace or a controller (PNG, DOT)",
-        description="Without STRATEGY: draw SPEC's workspace, or the LTLMoP map SPEC.regions (regions with their names, "
-                    "adjacency, the robots' starts, the regions the goals name), to check a "
-                    "task file before synthesis. With STRATEGY: draw the controller as a graph "
-                    "(nodes labelled with the robots' regions and activations, edges with the "
-                    "sensed inputs, the goal counter as colour) or write it as Graphviz DOT. "
-                    "The options a strategy file records are used unless given. Exit 0, or 2 "
-                    "on bad input.",
+        description="Without STRATEGY: draw SPEC's workspace (regions with their names, "
+                    "adjacency, the robots' starts, the regions the goals name) or the LTLMoP "
+                    "map SPEC.regions, to check a task file before synthesis. With STRATEGY: "
+                    "draw the controller as a graph (nodes labelled with the robots' regions "
+                    "and activations, edges with the sensed inputs, the goal counter as "
+                    "colour) or write it as Graphviz DOT. The options a strategy file records "
+                    "are used unless given. Exit 0, or 2 on bad input.",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_spec_options(p)
     p.add_argument("strategy", metavar="STRATEGY", nargs="?",
