@@ -235,8 +235,8 @@ ERRORS = [
      "t.yaml:11:5: unknown key 'sensor' in a robot (expected one of name, start, sensors, "
      "actions)"),
     (SpecError, "workspace:\n  grid: {rows: 1, cols: 1}\n  regions: {}\nrobots: []\n",
-     "t.yaml:2:3: give either regions or grid in workspace, not both (expected regions: "
-     "{r1: [[x, y], ...], ...} or grid: {rows: R, cols: C})"),
+     "t.yaml:2:3: give one of regions, grid and regions_file in workspace (expected regions: "
+     "{r1: [[x, y], ...], ...}, grid: {rows: R, cols: C} or regions_file: map.regions)"),
     # types
     (SpecError, BASE + "proximity: maybe\n",
      "t.yaml:11:12: proximity must be true or false, not a string (expected true or false)"),
