@@ -78,6 +78,20 @@ def _pos(token: Token) -> tuple[int, int]:
     return (token.line, token.column)
 
 
+def _section(kind: str):
+    """The transformer method of one kind of section: ``(kind, header token, items)``, where an
+    item is a declaration ``(name, bounds)`` or a formula ``(formula, line)``."""
+    def method(self, head, *children):
+        body = children[:-1]  # the last child is the ';'
+        if kind.endswith("_vars"):
+            return (kind, head, list(body))
+        if body and isinstance(body[0], list):  # [] / []<> conjuncts
+            return (kind, head, body[0])
+        return (kind, head, [(f, head.line) for f in body])
+    method.__name__ = kind
+    return method
+
+
 @v_args(inline=True)
 class _ToAst(Transformer):
     """Parse tree -> :mod:`mrsynth.logic.ast` formulas and the list of sections (stateless)."""
@@ -141,21 +155,10 @@ class _ToAst(Transformer):
     def start(self, *sections):
         return list(sections)
 
-
-def _section(kind: str):
-    def method(self, head, *children):
-        body = children[:-1]
-        if kind.endswith("_vars"):
-            return (kind, head, list(body))
-        if body and isinstance(body[0], list):  # [] / []<> conjuncts
-            return (kind, head, body[0])
-        return (kind, head, [(f, head.line) for f in body])
-    method.__name__ = kind
-    return method
-
-
-for _kind in HEADERS:
-    setattr(_ToAst, _kind, v_args(inline=True)(_section(_kind)))
+    env_vars, sys_vars = _section("env_vars"), _section("sys_vars")
+    env_init, sys_init = _section("env_init"), _section("sys_init")
+    env_trans, sys_trans = _section("env_trans"), _section("sys_trans")
+    env_goal, sys_goal = _section("env_goal"), _section("sys_goal")
 
 
 @functools.lru_cache(maxsize=None)
