@@ -50,7 +50,7 @@ def _given(motion, region_encoding, fairness, at_most_one_completion, robotics_s
 def load(path: PathLike, *, motion: str | None = None, region_encoding: str | None = None,
          fairness: str | None = None, at_most_one_completion: bool | None = None,
          robotics_semantics: bool | None = None) -> BitGame:
-    """Read a task file (``.yaml``) or a slugs file and build its bit-level game.
+    """Read a task file (``.yaml``), a slugs file or a gr1c ``.spc`` file; build its bit-level game.
 
     Parameters
     ----------

@@ -56,7 +56,9 @@ def _add_spec_options(p: argparse.ArgumentParser) -> None:
     from .encodings import FAIRNESS, MOTIONS
     from .game.bits import ENCODINGS
 
-    p.add_argument("spec", metavar="SPEC", help="task file (.yaml) or slugs file")
+    p.add_argument("spec", metavar="SPEC",
+                   help="task file (.yaml), slugs file (.structuredslugs, .slugsin) or gr1c "
+                        "file (.spc)")
     # defaults None: "not given", so that a strategy file's recorded options can fill them in
     p.add_argument("--encoding", choices=MOTIONS, default=None,
                    help="motion model of a task file: activation and completion as separate "
