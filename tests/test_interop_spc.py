@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -191,7 +192,7 @@ def _slugs() -> str | None:
 
 
 @pytest.mark.skipif(_slugs() is None, reason="slugs not available: set SLUGS to its binary "
-                    "(/work/shared/tools/build-slugs or slugs' own build)")
+                    "(and SLUGS_COMPILER to its structuredslugs translator for that route too)")
 @pytest.mark.parametrize("name", sorted(SLUGS_ANSWERS))
 def test_slugs_gives_the_recorded_answers(name, tmp_path):
     slugsin = tmp_path / f"{name}.slugsin"
@@ -208,6 +209,18 @@ def test_slugs_gives_the_recorded_answers(name, tmp_path):
         else:
             pytest.fail(f"slugs gave no verdict: {proc.stderr[-500:]}")
     assert tuple(verdicts) == SLUGS_ANSWERS[name]
+    compiler = os.environ.get("SLUGS_COMPILER")
+    if compiler:  # the finite-domain route too: mrsynth's structuredslugs, slugs' translator
+        structured = tmp_path / f"{name}.structuredslugs"
+        assert main(["export", str(DATA / f"{name}.spc"), "-o", str(structured)]) == 0
+        compiled = subprocess.run([sys.executable, compiler, str(structured)],
+                                  capture_output=True, text=True, timeout=120, check=True)
+        translated = tmp_path / f"{name}.translated.slugsin"
+        translated.write_text(compiled.stdout)
+        proc = subprocess.run([_slugs(), "--fixedPointRecycling", str(translated)],
+                              capture_output=True, text=True, timeout=120, check=False)
+        assert ("Specification is realizable" in proc.stderr) is SLUGS_ANSWERS[name][0]
+        assert "RESULT: Specification is" in proc.stderr
 
 
 # ----------------------------------------------------------------------------- bad input
