@@ -18,8 +18,6 @@ from .game.game import InitSemantics
 
 TASK_SUFFIXES = (".yaml", ".yml")
 SLUGS_SUFFIXES = (".structuredslugs", ".slugsin")
-#: Files that hold a game already: slugs' two formats and gr1c's ``.spc``.
-GAME_SUFFIXES = SLUGS_SUFFIXES + (".spc",)
 
 
 @dataclass(frozen=True)
@@ -72,14 +70,14 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
             game = encode(task, options.motion, enc)
         except SpecError as err:
             raise err.located(file=str(path))
-    elif suffix in GAME_SUFFIXES:
-        from .interop import read_game_file
-
-        game = read_game_file(path)
     else:
-        raise SpecError(f"unknown kind of specification file {Path(path).name!r}", file=str(path),
-                        expected="a task file (.yaml), a slugs file (.structuredslugs, .slugsin) "
-                                 "or a gr1c file (.spc)")
+        from .interop.files import READERS, read_game_file
+
+        if suffix not in READERS:
+            raise SpecError(f"unknown kind of specification file {Path(path).name!r}",
+                            file=str(path), expected="a task file (.yaml), a slugs file "
+                            "(.structuredslugs, .slugsin) or a gr1c file (.spc)")
+        game = read_game_file(path)
     if options.robotics_semantics:
         game = replace(game, init_semantics=InitSemantics.ROBOTICS)
     try:
