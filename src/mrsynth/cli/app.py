@@ -14,7 +14,7 @@ from typing import Sequence
 
 from .. import __version__
 from ..errors import MrsynthError, SpecError
-from . import compare, explain, export, show, simulate, synth, verify
+from . import compare, explain, export, export_controller, show, simulate, synth, verify
 from .options import EXIT_ERROR
 
 log = logging.getLogger(__name__)
@@ -24,7 +24,7 @@ Synthesize correct-by-construction controllers for robot teams from GR(1) tasks
 (Raman & Kress-Gazit, ICRA 2014), or prove that none exists.
 
 SPEC is a task file (.yaml: workspace, robots, GR(1) formulas over robot propositions)
-or a slugs file (.structuredslugs, .slugsin)."""
+or a slugs file (.structuredslugs, .slugsin) or a gr1c file (.spc)."""
 
 EPILOG = """\
 exit status: 10 realizable, 20 unrealizable (SYNTCOMP), 2 bad input, 0/1 for verify,
@@ -37,7 +37,7 @@ examples:
 
 
 #: the subcommands, in the order of ``--help``: each module adds its parser (and sets ``run``)
-COMMANDS = (synth, verify, export, compare, simulate, show, explain)
+COMMANDS = (synth, verify, export, compare, simulate, show, explain, export_controller)
 
 
 def build_parser() -> argparse.ArgumentParser:

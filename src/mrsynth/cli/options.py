@@ -33,7 +33,9 @@ def add_reply_option(p: argparse.ArgumentParser, what: str = "of the strategy") 
 
 def add_spec_options(p: argparse.ArgumentParser) -> None:
     """SPEC and the options that turn it into a game (:class:`~mrsynth.spec.loading.LoadOptions`)."""
-    p.add_argument("spec", metavar="SPEC", help="task file (.yaml) or slugs file")
+    p.add_argument("spec", metavar="SPEC",
+                   help="task file (.yaml), slugs file (.structuredslugs, .slugsin) or gr1c "
+                        "file (.spc)")
     # defaults None: "not given", so that a strategy file's recorded options can fill them in
     p.add_argument("--encoding", choices=MOTIONS, default=None,
                    help="motion model of a task file: activation and completion as separate "

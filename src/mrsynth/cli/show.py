@@ -8,9 +8,11 @@ from pathlib import Path
 
 from ..errors import MrsynthError, SpecError
 from ..pictures.controller import controller_dot, controller_png
+from ..pictures.regions_map import map_png
 from ..pictures.workspace import workspace_png
 from ..spec.loading import is_task_file
 from ..task.taskfile import load_task
+from ..workspace.ltlmop_regions import read_ltlmop_regions
 from .options import add_spec_options, load_options, load_with_strategy
 
 log = logging.getLogger(__name__)
@@ -18,6 +20,7 @@ log = logging.getLogger(__name__)
 EPILOG = """\
 examples:
   mrsynth show examples/example1.yaml --png ex1-workspace.png
+  mrsynth show floorplan.regions --png floorplan.png      (an LTLMoP map)
   mrsynth synth examples/example2.yaml -o ex2.json
   mrsynth show examples/example2.yaml ex2.json --png ex2-controller.png --dot ex2.dot"""
 
@@ -27,12 +30,12 @@ def add_parser(sub) -> None:
     p = sub.add_parser(
         "show", help="draw a task's workspace or a controller (PNG, DOT)",
         description="Without STRATEGY: draw SPEC's workspace (regions with their names, "
-                    "adjacency, the robots' starts, the regions the goals name), to check a "
-                    "task file before synthesis. With STRATEGY: draw the controller as a graph "
-                    "(nodes labelled with the robots' regions and activations, edges with the "
-                    "sensed inputs, the goal counter as colour) or write it as Graphviz DOT. "
-                    "The options a strategy file records are used unless given. Exit 0, or 2 "
-                    "on bad input.",
+                    "adjacency, the robots' starts, the regions the goals name) or the LTLMoP "
+                    "map SPEC.regions, to check a task file before synthesis. With STRATEGY: "
+                    "draw the controller as a graph (nodes labelled with the robots' regions "
+                    "and activations, edges with the sensed inputs, the goal counter as "
+                    "colour) or write it as Graphviz DOT. The options a strategy file records "
+                    "are used unless given. Exit 0, or 2 on bad input.",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_spec_options(p)
     p.add_argument("strategy", metavar="STRATEGY", nargs="?",
@@ -49,9 +52,17 @@ def run(args: argparse.Namespace) -> int:
     if args.strategy is None:
         if args.dot:
             raise MrsynthError("--dot writes a controller: give a STRATEGY file")
+        if Path(args.spec).suffix.lower() == ".regions":
+            load_options(args)
+            ltlmop_map = read_ltlmop_regions(args.spec)
+            map_png(ltlmop_map, args.png, title=f"{Path(args.spec).name}: "
+                    f"{len(ltlmop_map.workspace.regions)} regions")
+            print(f"map written to {args.png}")
+            return 0
         if not is_task_file(args.spec):
-            raise SpecError("only a task file has a workspace to draw", file=str(args.spec),
-                            expected="a .yaml task file, or a STRATEGY to draw")
+            raise SpecError("only a task file or a map has a workspace to draw",
+                            file=str(args.spec), expected="a .yaml task file, an LTLMoP "
+                            ".regions map, or a STRATEGY to draw")
         load_options(args)  # reject bad option values as the other commands do
         workspace_png(load_task(args.spec), args.png)
         print(f"workspace written to {args.png}")

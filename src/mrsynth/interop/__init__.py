@@ -1,4 +1,5 @@
-"""slugs' game formats in and out: ``.structuredslugs`` and ``.slugsin``.
+"""slugs' game formats in and out: ``.structuredslugs`` and ``.slugsin``; gr1c's ``.spc`` in
+(:mod:`mrsynth.interop.spc`, docs/formats.md).
 
 Readers give the project's finite-domain :class:`~mrsynth.game.game.Game` with slugs' default
 forall-exists initial semantics; writers produce files slugs reads.  Conventions follow slugs
@@ -26,11 +27,13 @@ slugs' explicit JSON strategies are a form of the controller
 
 from .slugsin import read_slugsin
 from .slugsin_writer import to_slugsin, write_slugsin
+from .spc import read_spc
 from .structuredslugs import read_structuredslugs
 from .structuredslugs_writer import to_structuredslugs, write_structuredslugs
 
 __all__ = [
     "read_slugsin",
+    "read_spc",
     "read_structuredslugs",
     "to_slugsin",
     "to_structuredslugs",

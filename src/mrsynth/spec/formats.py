@@ -9,16 +9,18 @@ from ..errors import UnsupportedError
 from ..game.game import Game
 from ..interop.slugsin import read_slugsin
 from ..interop.structuredslugs import read_structuredslugs
+from ..interop.spc import read_spc
 
 #: File suffix -> reader.
 READERS = {
     ".structuredslugs": read_structuredslugs,
     ".slugsin": read_slugsin,
+    ".spc": read_spc,
 }
 
 
 def read_game_file(path: str | os.PathLike) -> Game:
-    """Read a ``.structuredslugs`` or ``.slugsin`` file, chosen by the file's suffix.
+    """Read a ``.structuredslugs``, ``.slugsin`` or gr1c ``.spc`` file, chosen by its suffix.
 
     Raises
     ------

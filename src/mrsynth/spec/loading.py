@@ -1,8 +1,8 @@
 """Load a specification file of any supported kind into a bit-level game.
 
 Task files (``.yaml``/``.yml``) go through a motion encoding; slugs files (``.structuredslugs``,
-``.slugsin``) are games already.  Shared by the command line, :mod:`mrsynth.comparison` and
-:mod:`mrsynth.sim`.
+``.slugsin``) and gr1c files (``.spc``) are games already.  Shared by the command line,
+:mod:`mrsynth.comparison` and :mod:`mrsynth.sim`.
 """
 
 from __future__ import annotations
@@ -17,10 +17,9 @@ from ..errors import SpecError
 from ..game.bits import BitGame, bit_blast
 from ..game.game import InitSemantics
 from ..task.taskfile import load_task
-from .formats import read_game_file
+from .formats import READERS, read_game_file
 
 TASK_SUFFIXES = (".yaml", ".yml")
-SLUGS_SUFFIXES = (".structuredslugs", ".slugsin")
 
 
 @dataclass(frozen=True)
@@ -62,7 +61,6 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
     """
     suffix = Path(path).suffix.lower()
     if suffix in TASK_SUFFIXES:
-
         task = load_task(path)
         enc = EncodingOptions(region_encoding=options.region_encoding,
                               at_most_one_completion=options.at_most_one_completion,
@@ -71,12 +69,12 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
             game = encode(task, options.motion, enc)
         except SpecError as err:
             raise err.located(file=str(path))
-    elif suffix in SLUGS_SUFFIXES:
-
-        game = read_game_file(path)
     else:
-        raise SpecError(f"unknown kind of specification file {Path(path).name!r}", file=str(path),
-                        expected="a task file (.yaml) or a slugs file (.structuredslugs, .slugsin)")
+        if suffix not in READERS:
+            raise SpecError(f"unknown kind of specification file {Path(path).name!r}",
+                            file=str(path), expected="a task file (.yaml), a slugs file "
+                            "(.structuredslugs, .slugsin) or a gr1c file (.spc)")
+        game = read_game_file(path)
     if options.robotics_semantics:
         game = replace(game, init_semantics=InitSemantics.ROBOTICS)
     try:
