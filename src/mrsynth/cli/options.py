@@ -73,7 +73,3 @@ def load_with_strategy(args: argparse.Namespace, strategy_file: str):
     """The game of ``args.spec`` with the options ``strategy_file`` records, and its strategy."""
     return api.load_with_strategy(args.spec, strategy_file, **given_options(args))
 
-
-def game_summary(bitgame) -> dict[str, Any]:
-    """Variable and bit counts of a game, for reports."""
-    return api.game_summary(bitgame)

@@ -13,12 +13,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..api import synthesize
+from ..api import game_summary, synthesize
 from ..controller.strategy_json import write_strategy_json
 from ..errors import MrsynthError, SynthesisTimeout
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
 from .options import (EXIT_ERROR, EXIT_REALIZABLE, EXIT_TIMEOUT, EXIT_UNREALIZABLE,
-                      add_reply_option, add_spec_options, game_summary, given_options, load_options)
+                      add_reply_option, add_spec_options, given_options, load_options)
 from .statusline import StatusLine
 
 log = logging.getLogger(__name__)
