@@ -318,6 +318,7 @@ COMMANDS: list[str] = [
     "mrsynth.sim.cli:add_parser",
     "mrsynth.pictures.cli:add_parser",
     "mrsynth.explain.cli:add_parser",
+    "mrsynth.play.cli:add_parser",
 ]
 
 

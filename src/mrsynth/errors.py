@@ -115,3 +115,27 @@ class SynthesisTimeout(SolverError):
 
 class OptionsConflictError(MrsynthError):
     """An option given by the caller contradicts the one a strategy file was made with."""
+
+
+class PlayError(MrsynthError):
+    """A move of an interactive play (``mrsynth play``) is malformed: an unknown name, a value
+    outside the variable's domain, a request without the state it was made in."""
+
+
+class IllegalMoveError(PlayError):
+    """A move of an interactive play that the task does not allow at this step.
+
+    Attributes
+    ----------
+    broken
+        The lines (as :meth:`mrsynth.explain.candidates.Candidate.to_json` gives them) the move
+        breaks; empty when it breaks none but the controller lists no such step.
+    """
+
+    def __init__(self, message: str, broken: tuple = ()) -> None:
+        super().__init__(message)
+        self.broken = tuple(broken)
+
+
+class StaleStateError(PlayError):
+    """A move of an interactive play chosen in a state that is no longer the current one."""
