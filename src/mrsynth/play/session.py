@@ -301,11 +301,13 @@ class Session:
         """The current node."""
         return self.controller.nodes[self.path[-1]]
 
-    def _goals_met(self, state: Sequence[int], nxt: Sequence[int]) -> list[bool]:
+    def goals_met(self, state: Sequence[int], nxt: Sequence[int]) -> list[bool]:
+        """Which system goals the transition ``state -> nxt`` meets."""
         env = _bit_env(self._bits, state, nxt)
         return [bool(ast.evaluate(g, env)) for g in self.bitgame.game.sys_goals]
 
-    def _env_goals_met(self, state: Sequence[int], nxt: Sequence[int]) -> list[bool]:
+    def env_goals_met(self, state: Sequence[int], nxt: Sequence[int]) -> list[bool]:
+        """Which environment goals (assumed liveness) the transition ``state -> nxt`` meets."""
         env = _bit_env(self._bits, state, nxt)
         return [bool(ast.evaluate(g, env)) for g in self.bitgame.game.env_goals]
 
@@ -549,15 +551,22 @@ class Session:
         self.state_id += 1
 
     # ------------------------------------------------------------------ goals and verdicts
-    def _rank_table(self, j: int) -> dict[int, int] | None:
-        """Per node: the GR(1) rank of goal ``j`` over the strategy graph (None: too big)."""
+    def rank_table(self, j: int) -> dict[int, int] | None:
+        """Per node: the rank of goal ``j`` over the strategy graph (``None``: too big).
+
+        The rank is the stage of the least fixpoint ``Y`` of the GR(1) game (Piterman, Pnueli,
+        Sa'ar, VMCAI 2006) computed over the strategy's own moves: ``Y_k`` holds the nodes from
+        which every successor meets the goal, or lies in ``Y_{k-1}``, or (for one environment
+        goal ``i``) stays among such nodes while ``i`` is not met.  Rank 1: the goal is met on
+        the next step or the environment must break its assumptions to avoid it.
+        """
         if j in self._ranks:
             return self._ranks[j]
         nodes = self.controller.nodes
         if len(nodes) > MAX_RANKED_NODES:
             return None
-        edges = {n: [(s, self._goals_met(nodes[n].state, nodes[s].state)[j],
-                      self._env_goals_met(nodes[n].state, nodes[s].state))
+        edges = {n: [(s, self.goals_met(nodes[n].state, nodes[s].state)[j],
+                      self.env_goals_met(nodes[n].state, nodes[s].state))
                      for s in nodes[n].successors] for n in nodes}
         n_env = len(self.bitgame.game.env_goals)
         rank: dict[int, int] = {}
@@ -591,7 +600,7 @@ class Session:
         while queue:
             n = queue.popleft()
             for s in nodes[n].successors:
-                if self._goals_met(nodes[n].state, nodes[s].state)[j]:
+                if self.goals_met(nodes[n].state, nodes[s].state)[j]:
                     return seen[n] + 1
                 if s not in seen:
                     seen[s] = seen[n] + 1
@@ -608,7 +617,7 @@ class Session:
             while queue:
                 n = queue.popleft()
                 for s in nodes[n].successors:
-                    for g, m in enumerate(self._goals_met(nodes[n].state, nodes[s].state)):
+                    for g, m in enumerate(self.goals_met(nodes[n].state, nodes[s].state)):
                         met[g] = met[g] or m
                     if s not in seen:
                         seen.add(s)
@@ -616,13 +625,29 @@ class Session:
             self._unmet_from[nid] = tuple(g for g, m in enumerate(met) if not m)
         return self._unmet_from[nid]
 
+    def goals_holding(self) -> list[int]:
+        """The system goals that hold now: in the current state, or for a goal that speaks of
+        the next step (a primed variable) on the last step."""
+        node = self.node
+        prev = self.controller.nodes[self.path[-2]] if len(self.path) > 1 else None
+        out = []
+        for g, formula in enumerate(self.bitgame.game.sys_goals):
+            primed = any(a.primed for a in ast.atoms(formula))
+            if primed and prev is None:
+                continue
+            env = _bit_env(self._bits, prev.state, node.state) if primed else \
+                _bit_env(self._bits, node.state, node.state)
+            if ast.evaluate(formula, env):
+                out.append(g)
+        return out
+
     def pursued(self) -> dict[str, Any] | None:
         """Strategy: the goal the current node pursues, its rank and the fewest steps to it."""
         if self.counter:
             return None
         node = self.node
         j = node.goal if 0 <= node.goal < len(self._goal_lines) else 0
-        table = self._rank_table(j)
+        table = self.rank_table(j)
         return {"index": j, "goal": self._goal_lines[j],
                 "rank": None if table is None else table.get(node.id),
                 "fewest_steps": self._fewest_steps(node.id, j)}
@@ -651,7 +676,7 @@ class Session:
                                "cannot be met.")
         elif loop is not None:
             states = [self.controller.nodes[n] for n in self.path[loop:]]
-            met = [any(self._goals_met(a.state, b.state)[g] for a, b in zip(states, states[1:]))
+            met = [any(self.goals_met(a.state, b.state)[g] for a, b in zip(states, states[1:]))
                    for g in range(len(self._goal_lines))]
             unmet = [self._goal_lines[g]["short"] for g, m in enumerate(met) if not m]
             out["message"] = (f"The play is back at step {loop}; on this loop "
@@ -717,11 +742,7 @@ class Session:
         node = self.node
         values = self.words.values(node.state)
         listed = self._node_moves(node.id)
-        goals_met: list[str] = []
-        if len(self.path) > 1:
-            prev = self.controller.nodes[self.path[-2]]
-            goals_met = [self._goal_lines[g]["label"]
-                         for g, m in enumerate(self._goals_met(prev.state, node.state)) if m]
+        goals_met = [self._goal_lines[g]["label"] for g in self.goals_holding()]
         return {
             "state_id": self.state_id,
             "kind": self.controller.kind,
