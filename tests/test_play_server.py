@@ -1,0 +1,226 @@
+"""The JSON API of ``mrsynth play``: answers, errors, concurrency, where it listens."""
+
+from __future__ import annotations
+
+import http.client
+import json
+import os
+import random
+import re
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+
+import mrsynth
+from mrsynth.play.server import ASSETS, MAX_BODY, PlayServer
+from mrsynth.play.session import Session
+
+ROOT = Path(__file__).resolve().parent.parent
+EX2 = str(ROOT / "examples" / "example2.yaml")
+
+
+@pytest.fixture(scope="module")
+def result():
+    return mrsynth.synthesize(EX2)
+
+
+@pytest.fixture
+def server(result):
+    s = PlayServer(Session(result.game, result.controller, spec=EX2), port=0)
+    s.start()
+    yield s
+    s.close()
+
+
+def request(server, method, path, body=None, raw=None, headers=None):
+    host, port = server.address
+    conn = http.client.HTTPConnection(host, port, timeout=30)
+    try:
+        data = raw if raw is not None else (None if body is None else json.dumps(body))
+        conn.request(method, path, body=data, headers=headers or {})
+        response = conn.getresponse()
+        payload = response.read()
+        ctype = response.getheader("Content-Type", "")
+        return response.status, (json.loads(payload) if "json" in ctype else payload)
+    finally:
+        conn.close()
+
+
+def test_the_page_and_its_assets_come_from_the_package(server):
+    status, page = request(server, "GET", "/")
+    assert status == 200 and b"/static/app.js" in page
+    for name in ASSETS:
+        status, text = request(server, "GET", f"/static/{name}")
+        assert status == 200 and text
+        # offline: nothing fetched from another host
+        assert not re.search(rb"""(src|href)\s*=\s*["']?(https?:)?//""", text), name
+        assert b"@import" not in text and b"cdn" not in text.lower(), name
+    for path in ("/static/../server.py", "/static/session.py", "/etc/passwd", "/api/nothing"):
+        status, body = request(server, "GET", path)
+        assert status == 404 and "error" in body
+
+
+def test_state_step_undo(server):
+    status, state = request(server, "GET", "/api/state")
+    assert status == 200 and state["step"] == 0 and state["player"] == "environment"
+    glass = next(m for m in state["moves"] if m["label"] == "robot1.glass on")
+    status, after = request(server, "POST", "/api/step",
+                            {"state": state["state_id"], "move": glass["values"]})
+    assert status == 200 and after["node"] == glass["node"] and after["step"] == 1
+    assert next(r for r in after["robots"] if r["name"] == "robot1")["heading"] == "r2"
+    status, back = request(server, "POST", "/api/undo", {"state": after["state_id"]})
+    assert status == 200 and back["node"] == state["node"] and back["step"] == 0
+    status, node = request(server, "GET", f"/api/node/{state['node']}")
+    assert status == 200 and node["successors"]
+    status, steps = request(server, "GET", "/api/steps")
+    assert status == 200 and steps["steps"][0]["label"] == "start"
+
+
+@pytest.mark.parametrize("body,status,needle", [
+    ({"move": {"robot1.glass": True}}, 400, "must name the state"),
+    ({"state": 1}, 400, "no \"move\""),
+    ({"state": 1, "move": {"robot1.glass": "yes"}}, 400, "true or false"),
+    ({"state": 1, "move": {"robot7.in": "r1"}}, 400, "unknown name"),
+    ({"state": 99, "move": {"robot1.glass": True}}, 409, "is gone"),
+    ([1, 2], 400, "JSON object"),
+])
+def test_bad_requests_get_a_json_error(server, body, status, needle):
+    got, answer = request(server, "POST", "/api/step", body)
+    assert got == status and needle in answer["error"]
+    assert request(server, "GET", "/api/state")[0] == 200  # still up
+
+
+def test_an_illegal_move_names_the_line_it_breaks(server):
+    _, state = request(server, "GET", "/api/state")
+    _, state = request(server, "POST", "/api/step",
+                       {"state": state["state_id"], "move": {"robot1.glass": True}})
+    status, answer = request(server, "POST", "/api/step", {
+        "state": state["state_id"], "move": {"robot1.in": "r2", "robot2.in": "r5"}})
+    assert status == 422
+    assert [b["name"] for b in answer["broken"]] == ["at most one completion per step"]
+    assert answer["state_id"] == state["state_id"]
+
+
+def test_malformed_bodies(server):
+    assert request(server, "POST", "/api/step", raw="{not json")[0] == 400
+    assert request(server, "POST", "/api/step", raw=b"\xff\xfe")[0] == 400
+    assert request(server, "POST", "/api/step", raw="x" * (MAX_BODY + 1))[0] == 413
+    assert request(server, "POST", "/api/teleport", {"state": 1})[0] == 404
+    assert request(server, "PUT", "/api/step", {"state": 1})[0] == 405
+    assert request(server, "GET", "/api/state")[0] == 200
+
+
+def test_200_requests_from_8_threads(server):
+    """Legal moves, illegal moves and malformed requests at once: every answer is right."""
+    answers: list[tuple[str, int, dict, dict]] = []
+    lock = threading.Lock()
+    errors: list[BaseException] = []
+
+    def worker(seed: int) -> None:
+        rng = random.Random(seed)
+        try:
+            for _ in range(25):
+                status, state = request(server, "GET", "/api/state")
+                assert status == 200
+                pick = rng.random()
+                moves = state["moves"]
+                legal = [m for m in moves if m["legal"]]
+                illegal = [m for m in moves if not m["legal"]]
+                if pick < 0.55 or not illegal:
+                    kind, move = "legal", rng.choice(legal)
+                    body = {"state": state["state_id"], "move": move["values"]}
+                elif pick < 0.85:
+                    kind, move = "illegal", rng.choice(illegal)
+                    body = {"state": state["state_id"], "move": move["values"]}
+                else:
+                    kind, move = "malformed", None
+                    body = {"state": state["state_id"], "move": {"robot1.glass": "maybe"}}
+                status, answer = request(server, "POST", "/api/step", body)
+                with lock:
+                    answers.append((kind, status, answer, {"sent": state, "move": move}))
+        except BaseException as exc:  # reported in the main thread
+            errors.append(exc)
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(120)
+    assert not errors, errors
+    assert len(answers) == 200
+    done = []
+    for kind, status, answer, context in answers:
+        sent = context["sent"]
+        if kind == "legal" and status == 200:
+            assert answer["state_id"] == sent["state_id"] + 1
+            assert answer["node"] == context["move"]["node"]
+            done.append((answer["state_id"], sent["node"], answer["node"]))
+        elif status == 409:  # another thread stepped first
+            assert "is gone" in answer["error"] and answer["state_id"] != sent["state_id"]
+        elif kind == "illegal":
+            assert status == 422 and answer["broken"] and "error" in answer
+        elif kind == "malformed":
+            assert status == 400 and "true or false" in answer["error"]
+        else:
+            pytest.fail(f"a legal move answered {status}: {answer}")
+    assert any(k == "illegal" and s == 422 for k, s, _, _ in answers)
+    # the successful steps, in the order of their states, are one path of the controller
+    done.sort()
+    nodes = server.session.controller.nodes
+    for (_, a, b), (_, c, _) in zip(done, done[1:]):
+        assert b in nodes[a].successors and c == b
+    _, final = request(server, "GET", "/api/state")
+    assert final["step"] == len(done) and final["state_id"] == 1 + len(done)
+
+
+def test_port_0_is_a_free_port_on_127_0_0_1(result):
+    server = PlayServer(Session(result.game, result.controller), port=0)
+    try:
+        host, port = server.address
+        assert host == "127.0.0.1" and port > 0
+        assert server.url == f"http://127.0.0.1:{port}/"
+    finally:
+        server.close()
+
+
+def test_the_command_listens_on_127_0_0_1_only():
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src") + os.pathsep + os.environ.get(
+        "PYTHONPATH", ""))
+    proc = subprocess.Popen([sys.executable, "-m", "mrsynth.cli", "play", EX2, "--no-browser",
+                             "--port", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=env)
+    try:
+        url = None
+        deadline = time.monotonic() + 60
+        while url is None and time.monotonic() < deadline:
+            line = proc.stdout.readline()
+            if not line:
+                break
+            match = re.search(r"on (http://127\.0\.0\.1:(\d+)/)", line)
+            if match:
+                url, port = match.group(1), int(match.group(2))
+        assert url is not None, proc.stderr.read() if proc.poll() is not None else "no URL"
+        listening = [c for c in psutil.Process(proc.pid).net_connections(kind="inet")
+                     if c.status == psutil.CONN_LISTEN]
+        assert [(c.laddr.ip, c.laddr.port) for c in listening] == [("127.0.0.1", port)]
+        conn = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
+        conn.request("GET", "/api/state")
+        assert conn.getresponse().status == 200
+        conn.close()
+    finally:
+        proc.terminate()
+        proc.wait(30)
+        proc.stdout.close()
+        proc.stderr.close()
+
+
+def test_a_bad_port_is_one_line(capsys):
+    from mrsynth.cli import main
+
+    assert main(["play", EX2, "--no-browser", "--port", "70000"]) == 2
+    assert "--port must be 0..65535" in capsys.readouterr().err
