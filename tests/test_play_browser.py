@@ -124,6 +124,20 @@ def test_an_illegal_move_shows_its_error_and_the_server_goes_on(page, interleave
     assert page.is_hidden("#error") and robot(page, "robot1")[0] == "r2"
 
 
+def test_a_composed_move(page, interleaved):
+    open_fresh(page, interleaved)
+    page.click("#compose button[data-name='robot1.glass']")
+    assert "→ robot1.glass on" in page.inner_text("#compose")
+    click(page, "Play")
+    assert robot(page, "robot1") == ("r1", "r2")
+    page.select_option("#compose select[data-name='robot1.in']", "r2")
+    page.select_option("#compose select[data-name='robot2.in']", "r5")
+    assert "breaks at most one completion per step" in page.inner_text("#compose")
+    page.click("#play-composed")
+    page.wait_for_selector("#error:not([hidden])")
+    assert "at most one completion per step" in page.inner_text("#error")
+
+
 def test_a_stale_page_is_told_and_reloaded(page, browser, interleaved):
     open_fresh(page, interleaved)
     other = browser.new_page()

@@ -42,7 +42,9 @@ def request(server, method, path, body=None, raw=None, headers=None):
     conn = http.client.HTTPConnection(host, port, timeout=30)
     try:
         data = raw if raw is not None else (None if body is None else json.dumps(body))
-        conn.request(method, path, body=data, headers=headers or {})
+        sent = {"Content-Type": "application/json"} if data is not None else {}
+        sent.update(headers or {})
+        conn.request(method, path, body=data, headers=sent)
         response = conn.getresponse()
         payload = response.read()
         ctype = response.getheader("Content-Type", "")
@@ -113,6 +115,17 @@ def test_malformed_bodies(server):
     assert request(server, "POST", "/api/teleport", {"state": 1})[0] == 404
     assert request(server, "PUT", "/api/step", {"state": 1})[0] == 405
     assert request(server, "GET", "/api/state")[0] == 200
+
+
+def test_only_json_posts_for_this_host_are_answered(server):
+    host, port = server.address
+    status, answer = request(server, "POST", "/api/undo", raw="state=1",
+                             headers={"Content-Type": "application/x-www-form-urlencoded"})
+    assert status == 415 and "application/json" in answer["error"]
+    status, answer = request(server, "GET", "/api/state", headers={"Host": f"evil.example:{port}"})
+    assert status == 403
+    for name in ("127.0.0.1", "localhost"):
+        assert request(server, "GET", "/api/state", headers={"Host": f"{name}:{port}"})[0] == 200
 
 
 def test_200_requests_from_8_threads(server):

@@ -19,9 +19,15 @@ route                       answer
 ``POST /api/restart``       ``{"state": id, "start": node}``: start again (from that node)
 ==========================  =============================================================
 
-A bad request gets ``{"error": message, "kind": ..., "state_id": current}`` with status 400
-(malformed), 404 (no such route or node), 409 (a stale state), 413 (a body over 64 KiB) or 422
-(an illegal move, with the lines it breaks under ``"broken"``); the server keeps running.
+A bad request gets ``{"error": message, "status": ..., "state_id": current}`` with status 400
+(malformed), 403 (a ``Host`` that is not this server's), 404 (no such route or node), 409 (a
+stale state), 413 (a body over 64 KiB), 415 (a POST whose body is not ``application/json``) or
+422 (an illegal move, with the lines it breaks under ``"broken"``); the server keeps running.
+
+Only this machine's pages should drive a server on 127.0.0.1: a POST must be
+``application/json``, which a page of another site cannot send without the browser asking first
+(and this server never allows it), and on a loopback address the ``Host`` header must name the
+loopback address and port, which turns away pages that rebind their own name to 127.0.0.1.
 """
 
 from __future__ import annotations
@@ -93,6 +99,12 @@ class PlayServer:
         self.assets = {name: _asset(name) for name in ASSETS}
         self.httpd = ThreadingHTTPServer((host, port), self._handler_class())
         self.httpd.daemon_threads = True
+        bound, real_port = self.address
+        loopback = ("127.0.0.1", "localhost", "[::1]", "::1")
+        #: the Host headers accepted (None: any, when listening beyond the loopback)
+        self.hosts: set[str] | None = (
+            {f"{h}:{real_port}" for h in loopback} if bound in loopback or host in loopback
+            else None)
         self._thread: threading.Thread | None = None
         self._explain = explain
         self._explainer: threading.Thread | None = None
@@ -255,11 +267,28 @@ class PlayServer:
                     status, ctype, data = _json({"error": str(err), "status": 500}, 500)
                 self._send(status, ctype, data)
 
+            def _check_host(self) -> None:
+                if server.hosts is not None and self.headers.get("Host", "") not in server.hosts:
+                    raise _Reply(403, "this server answers requests for "
+                                      f"{server.url} only")
+
             def do_GET(self) -> None:  # noqa: N802
-                self._answer(lambda: server.get(self.path.split("?", 1)[0]))
+                def work():
+                    self._check_host()
+                    return server.get(self.path.split("?", 1)[0])
+
+                self._answer(work)
 
             def do_POST(self) -> None:  # noqa: N802
-                self._answer(lambda: server.post(self.path.split("?", 1)[0], self._body()))
+                def work():
+                    self._check_host()
+                    ctype = self.headers.get("Content-Type", "").split(";", 1)[0].strip()
+                    if ctype.lower() != "application/json":
+                        self.close_connection = True
+                        raise _Reply(415, "a POST body must be application/json")
+                    return server.post(self.path.split("?", 1)[0], self._body())
+
+                self._answer(work)
 
             def _body(self) -> Any:
                 try:

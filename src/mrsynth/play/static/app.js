@@ -224,6 +224,47 @@ function drawMoves() {
   document.getElementById("save-events").hidden = state.kind !== "strategy";
 }
 
+// A move put together name by name (for steps with many moves); the server checks it.
+let composed = {};
+
+function sameMove(a, b) {
+  return Object.keys(a).every((k) => a[k] === b[k]) && Object.keys(b).every((k) => a[k] === b[k]);
+}
+
+function drawComposer() {
+  const box = document.getElementById("compose");
+  box.replaceChildren(el("span", { class: "lead" }, "or compose:"));
+  for (const name of task.names) {
+    const value = composed[name];
+    if (typeof value === "boolean") {
+      const b = el("button", { type: "button", class: "toggle" + (value ? " on" : ""), "data-name": name },
+                   `${name}: ${value ? "on" : "off"}`);
+      b.addEventListener("click", () => { composed[name] = !composed[name]; drawComposer(); });
+      box.append(b);
+    } else {
+      const choices = [...new Set([state.values[name], ...state.moves.map((m) => m.values[name])])];
+      const select = el("select", { "data-name": name, "aria-label": name });
+      for (const c of choices) {
+        const o = el("option", { value: String(c) }, `${name} = ${c}`);
+        if (c === value) o.selected = true;
+        select.append(o);
+      }
+      select.addEventListener("change", () => {
+        composed[name] = choices.find((c) => String(c) === select.value);
+        drawComposer();
+      });
+      box.append(select);
+    }
+  }
+  const match = state.moves.find((m) => sameMove(m.values, composed));
+  const text = !match ? "not listed: the server will check it"
+    : match.legal ? `→ ${match.label}` : `→ ${match.label}: breaks ${match.broken.map((b) => b.short).join("; ")}`;
+  box.append(el("span", { class: "preview" + (match && !match.legal ? " bad" : "") }, text));
+  const go = el("button", { type: "button", id: "play-composed" }, "Play");
+  go.addEventListener("click", () => play({ ...composed }));
+  box.append(go);
+}
+
 function drawHistory() {
   const env = state.player === "environment";
   const head = document.querySelector("#history thead tr");
@@ -359,7 +400,8 @@ async function refresh(newState) {
   state = newState || await api("GET", "/api/state");
   if (!task) task = await api("GET", "/api/task");
   expanded = new Set([...expanded].filter((id) => nodes.has(id)));
-  drawMap(); drawLegend(); drawStatus(); drawMoves(); drawHistory(); drawExplanation();
+  composed = Object.fromEntries(task.names.map((n) => [n, state.values[n]]));
+  drawMap(); drawLegend(); drawStatus(); drawMoves(); drawComposer(); drawHistory(); drawExplanation();
   await drawGraph();
   document.body.dataset.stateId = state.state_id;
   clearTimeout(pollTimer);
