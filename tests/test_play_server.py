@@ -17,6 +17,7 @@ import psutil
 import pytest
 
 import mrsynth
+from mrsynth.errors import OptionsConflictError
 from mrsynth.play.server import ASSETS, MAX_BODY, PlayServer
 from mrsynth.play.session import Session
 
@@ -129,33 +130,44 @@ def test_only_json_posts_for_this_host_are_answered(server):
 
 
 def test_200_requests_from_8_threads(server):
-    """Legal moves, illegal moves and malformed requests at once: every answer is right."""
-    answers: list[tuple[str, int, dict, dict]] = []
+    """Legal moves, illegal moves and malformed requests at once: every answer is right.
+
+    The first 96 requests are illegal or malformed only (the state never changes, so each gets
+    its own error); in the other 104 legal moves race with them, and a move chosen in a state
+    another thread has left is refused as stale.
+    """
+    _, state = request(server, "GET", "/api/state")  # both robots moving: two completions
+    status, _ = request(server, "POST", "/api/step",   # at once are illegal from here on
+                        {"state": state["state_id"], "move": {"robot1.glass": True}})
+    assert status == 200
+    answers: list[tuple[int, str, int, dict, dict]] = []
     lock = threading.Lock()
     errors: list[BaseException] = []
+    halfway = threading.Barrier(8)
 
     def worker(seed: int) -> None:
         rng = random.Random(seed)
         try:
-            for _ in range(25):
-                status, state = request(server, "GET", "/api/state")
-                assert status == 200
-                pick = rng.random()
-                moves = state["moves"]
-                legal = [m for m in moves if m["legal"]]
-                illegal = [m for m in moves if not m["legal"]]
-                if pick < 0.55 or not illegal:
-                    kind, move = "legal", rng.choice(legal)
+            for phase, count in ((1, 12), (2, 13)):
+                if phase == 2:
+                    halfway.wait(60)
+                for _ in range(count):
+                    status, state = request(server, "GET", "/api/state")
+                    assert status == 200
+                    legal = [m for m in state["moves"] if m["legal"]]
+                    illegal = [m for m in state["moves"] if not m["legal"]]
+                    pick = rng.random()
+                    if phase == 2 and (pick < 0.5 or not illegal):
+                        kind, move = "legal", rng.choice(legal)
+                    elif pick < 0.8 and illegal:
+                        kind, move = "illegal", rng.choice(illegal)
+                    else:
+                        kind, move = "malformed", {"values": {"robot1.glass": "maybe"}}
                     body = {"state": state["state_id"], "move": move["values"]}
-                elif pick < 0.85:
-                    kind, move = "illegal", rng.choice(illegal)
-                    body = {"state": state["state_id"], "move": move["values"]}
-                else:
-                    kind, move = "malformed", None
-                    body = {"state": state["state_id"], "move": {"robot1.glass": "maybe"}}
-                status, answer = request(server, "POST", "/api/step", body)
-                with lock:
-                    answers.append((kind, status, answer, {"sent": state, "move": move}))
+                    status, answer = request(server, "POST", "/api/step", body)
+                    with lock:
+                        answers.append((phase, kind, status, answer,
+                                        {"sent": state, "move": move}))
         except BaseException as exc:  # reported in the main thread
             errors.append(exc)
 
@@ -167,28 +179,31 @@ def test_200_requests_from_8_threads(server):
     assert not errors, errors
     assert len(answers) == 200
     done = []
-    for kind, status, answer, context in answers:
+    for phase, kind, status, answer, context in answers:
         sent = context["sent"]
-        if kind == "legal" and status == 200:
+        if status == 409:  # another thread stepped first
+            assert phase == 2 and "is gone" in answer["error"]
+            assert answer["state_id"] != sent["state_id"]
+        elif kind == "legal":
+            assert status == 200, answer
             assert answer["state_id"] == sent["state_id"] + 1
             assert answer["node"] == context["move"]["node"]
             done.append((answer["state_id"], sent["node"], answer["node"]))
-        elif status == 409:  # another thread stepped first
-            assert "is gone" in answer["error"] and answer["state_id"] != sent["state_id"]
         elif kind == "illegal":
-            assert status == 422 and answer["broken"] and "error" in answer
-        elif kind == "malformed":
-            assert status == 400 and "true or false" in answer["error"]
+            assert status == 422 and "error" in answer
+            assert answer["broken"] == context["move"]["broken"]
         else:
-            pytest.fail(f"a legal move answered {status}: {answer}")
-    assert any(k == "illegal" and s == 422 for k, s, _, _ in answers)
+            assert status == 400 and "true or false" in answer["error"]
+    assert {(k, s) for p, k, s, _, _ in answers if p == 1} == {("illegal", 422),
+                                                              ("malformed", 400)}
+    assert done, "no legal move got through"
     # the successful steps, in the order of their states, are one path of the controller
     done.sort()
     nodes = server.session.controller.nodes
     for (_, a, b), (_, c, _) in zip(done, done[1:]):
         assert b in nodes[a].successors and c == b
     _, final = request(server, "GET", "/api/state")
-    assert final["step"] == len(done) and final["state_id"] == 1 + len(done)
+    assert final["step"] == 1 + len(done) and final["state_id"] == 2 + len(done)
 
 
 def test_port_0_is_a_free_port_on_127_0_0_1(result):
@@ -237,3 +252,29 @@ def test_a_bad_port_is_one_line(capsys):
 
     assert main(["play", EX2, "--no-browser", "--port", "70000"]) == 2
     assert "--port must be 0..65535" in capsys.readouterr().err
+
+
+def test_the_command_plays_a_strategy_file(tmp_path, capsys):
+    from mrsynth.cli import build_parser, main
+    from mrsynth.play.cli import load_controller
+
+    out = tmp_path / "ex2.json"
+    assert main(["synth", EX2, "--encoding", "one-at-a-time", "-o", str(out)]) == 20
+    capsys.readouterr()
+    args = build_parser().parse_args(["play", EX2, str(out), "--no-browser"])
+    game, controller = load_controller(args)  # the options the file records: one at a time
+    assert controller.kind == "counterstrategy"
+    assert Session(game, controller).player == "system"
+    args = build_parser().parse_args(["play", EX2, str(out), "--encoding", "interleaved"])
+    with pytest.raises(OptionsConflictError):
+        load_controller(args)
+
+
+def test_play_help_names_the_api(capsys):
+    from mrsynth.cli import main
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["play", "--help"])
+    assert exit_.value.code == 0
+    text = capsys.readouterr().out
+    assert "--port" in text and "--host" in text and "/api/step" in text

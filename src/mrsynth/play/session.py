@@ -219,6 +219,20 @@ def _line_json(c: Candidate, file: str | None) -> dict[str, Any]:
 
 
 @dataclass
+class _Context:
+    """What the moves at one node are judged against."""
+
+    node: StrategyNode
+    values: dict[str, Value]
+    by_state: dict[tuple[int, ...], int]
+    by_inputs: dict[tuple[int, ...], int]
+    x_next: tuple[int, ...] | None = None  # counterstrategy: the environment's next inputs
+    opponent: dict[str, Value] | None = None
+    opponent_label: str = ""
+    sensed_next: dict[str, Value] | None = None
+
+
+@dataclass
 class _NodeMoves:
     moves: list[Move]
     truncated: bool
@@ -347,7 +361,7 @@ class Session:
     def _node_moves(self, nid: int) -> _NodeMoves:
         cached = self._moves.get(nid)
         if cached is None:
-            cached = self._moves[nid] = self._compute_moves(nid)
+            cached = self._moves[nid] = self._compute_moves(self._context(nid))
         return cached
 
     def _opponent_inputs(self, node: StrategyNode) -> tuple[int, ...] | None:
@@ -358,60 +372,57 @@ class Session:
         move = dead.get(node.id, dead.get(str(node.id)))
         return tuple(move) if move is not None else None
 
-    def _compute_moves(self, nid: int) -> _NodeMoves:
+    def _context(self, nid: int) -> _Context:
         node = self.controller.nodes[nid]
-        values = self.words.values(node.state)
-        by_state = {tuple(self.controller.nodes[s].state): s for s in node.successors}
-        by_inputs = {tuple(self.controller.nodes[s].state[: self._n_in]): s
-                     for s in node.successors}
-        opponent = sensed_next = None
-        opponent_label = ""
-        x_next: tuple[int, ...] | None = None
+        nodes = self.controller.nodes
+        ctx = _Context(node, self.words.values(node.state),
+                       by_state={tuple(nodes[s].state): s for s in node.successors},
+                       by_inputs={tuple(nodes[s].state[: self._n_in]): s
+                                  for s in node.successors})
         if self.counter:
-            x_next = self._opponent_inputs(node)
-            if x_next is not None:
-                full = self.words.values(tuple(x_next) + tuple(node.state[self._n_in:]))
-                opponent = {v: full[v] for v in self.words.inputs}
-                sensed_next = {**values, **opponent}
-                opponent_label = ", ".join(self.words.change_words(
-                    values, opponent, self.words.inputs)) or "nothing changes"
-        options = [self._options(v, values, sensed_next) for v in self.mine]
+            ctx.x_next = self._opponent_inputs(node)
+            if ctx.x_next is not None:
+                full = self.words.values(tuple(ctx.x_next) + tuple(node.state[self._n_in:]))
+                ctx.opponent = {v: full[v] for v in self.words.inputs}
+                ctx.sensed_next = {**ctx.values, **ctx.opponent}
+                ctx.opponent_label = ", ".join(self.words.change_words(
+                    ctx.values, ctx.opponent, self.words.inputs)) or "nothing changes"
+        return ctx
+
+    def _compute_moves(self, ctx: _Context) -> _NodeMoves:
+        options = [self._options(v, ctx.values, ctx.sensed_next) for v in self.mine]
         count = 1
         for o in options:
             count *= len(o)
         truncated = count > MAX_MOVES
         if truncated:  # list the legal moves only
             combos = [tuple(self.words.values(self.controller.nodes[s].state)[v]
-                            for v in self.mine) for s in node.successors]
+                            for v in self.mine) for s in ctx.node.successors]
         else:
             combos = list(itertools.product(*options))
-        moves = []
-        for combo in dict.fromkeys(combos):
-            chosen = dict(zip(self.mine, combo))
-            moves.append(self._evaluate(node, values, chosen, x_next, by_state, by_inputs,
-                                        sensed_next))
+        moves = [self._evaluate(ctx, dict(zip(self.mine, combo)))
+                 for combo in dict.fromkeys(combos)]
         moves.sort(key=lambda m: not m.legal)
-        return _NodeMoves(moves, truncated, opponent, opponent_label)
+        return _NodeMoves(moves, truncated, ctx.opponent, ctx.opponent_label)
 
-    def _evaluate(self, node: StrategyNode, values: Mapping[str, Value],
-                  chosen: Mapping[str, Value], x_next, by_state, by_inputs, sensed_next) -> Move:
-        """The move ``chosen`` (by variable) at ``node``: its successor and the lines it breaks."""
-        after = {**values, **chosen}
-        if self.counter:
-            if x_next is None:
-                nxt = None
-                target = None
-            else:
-                nxt = tuple(x_next) + self._state_of(after)[self._n_in:]
-                target = by_state.get(nxt)
-        else:
+    def _evaluate(self, ctx: _Context, chosen: Mapping[str, Value]) -> Move:
+        """The move ``chosen`` (by variable) at ``ctx``'s node: its successor and the lines it
+        breaks."""
+        after = {**ctx.values, **chosen}
+        nxt: tuple[int, ...] | None
+        if self.counter:  # the environment has moved: the system's reply completes the step
+            nxt = None if ctx.x_next is None else \
+                tuple(ctx.x_next) + self._state_of(after)[self._n_in:]
+            target = None if nxt is None else ctx.by_state.get(nxt)
+        else:  # the system's reply comes from the strategy: the inputs pick the successor
             nxt = self._state_of(after)
-            target = by_inputs.get(nxt[: self._n_in])
-        broken = self._broken(node.state, nxt) if nxt is not None else ()
-        label = ", ".join(self.words.change_words(values, after, self.mine,
-                                                  sensed_next=sensed_next)) or "nothing changes"
-        if target is not None and broken:  # the controller and the lines disagree: trust neither
-            log.warning("node %d: move %s leads to node %d but breaks %s", node.id, label,
+            target = ctx.by_inputs.get(nxt[: self._n_in])
+        broken = self._broken(ctx.node.state, nxt) if nxt is not None else ()
+        label = ", ".join(self.words.change_words(ctx.values, after, self.mine,
+                                                  sensed_next=ctx.sensed_next)) \
+            or "nothing changes"
+        if target is not None and broken:  # not for a verified controller; the controller wins
+            log.warning("node %d: move %s leads to node %d but breaks %s", ctx.node.id, label,
                         target, [b["label"] for b in broken])
         return Move(self.words.named(chosen), label, target, broken)
 
@@ -467,15 +478,7 @@ class Session:
         for m in self.moves():
             if m.values == named:
                 return m
-        node = self.node
-        values = self.words.values(node.state)
-        listed = self._node_moves(node.id)
-        x_next = self._opponent_inputs(node) if self.counter else None
-        by_state = {tuple(self.controller.nodes[s].state): s for s in node.successors}
-        by_inputs = {tuple(self.controller.nodes[s].state[: self._n_in]): s
-                     for s in node.successors}
-        return self._evaluate(node, values, chosen, x_next, by_state, by_inputs,
-                              {**values, **(listed.opponent or {})} if self.counter else None)
+        return self._evaluate(self._context(self.node.id), chosen)
 
     # ------------------------------------------------------------------ changes
     def _expect(self, state_id: Any) -> None:
