@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
+from functools import partial
 
 from ..errors import MrsynthError
 
@@ -84,14 +85,13 @@ def run_play(args: argparse.Namespace) -> int:
         raise MrsynthError(f"--port must be 0..65535, not {args.port}")
     bitgame, controller = load_controller(args)
     session = Session(bitgame, controller, spec=str(args.spec))
-    explain = None
+    explaining = None
     if session.counter and not args.no_explain:
-        from ..explain.report import explain as explain_game
+        from ..explain.report import explain
 
-        def explain():
-            return explain_game(bitgame, solver=args.solver, simulate=False)
+        explaining = partial(explain, bitgame, solver=args.solver, simulate=False)
     try:
-        server = PlayServer(session, host=args.host, port=args.port, explain=explain,
+        server = PlayServer(session, host=args.host, port=args.port, explain=explaining,
                             seed=args.seed)
     except OSError as err:
         raise MrsynthError(f"cannot listen on {args.host}:{args.port}: "
