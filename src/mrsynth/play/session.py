@@ -45,8 +45,10 @@ log = logging.getLogger(__name__)
 #: Moves listed at one step at most: beyond this product of the variables' options only the
 #: legal moves are listed (a move given by its values is still checked and explained).
 MAX_MOVES = 256
-#: Nodes of a strategy over which the goal ranks are computed (larger ones show none).
-MAX_RANKED_NODES = 50_000
+#: Nodes of a controller over which the goal ranks, the fewest steps to a goal and the goals out
+#: of reach are computed (larger ones show none: every step of the graph is evaluated once, some
+#: 2 ms per node).
+MAX_RANKED_NODES = 5_000
 
 Value = str | bool | int
 
@@ -282,6 +284,8 @@ class Session:
         self._goal_lines = self._goal_candidates()
         self._moves: dict[int, _NodeMoves] = {}
         self._ranks: dict[int, dict[int, int]] = {}
+        self._distance: dict[int, dict[int, int]] = {}
+        self._edges: dict[int, list[tuple[int, tuple[bool, ...], tuple[bool, ...]]]] | None = None
         self._unmet_from: dict[int, tuple[int, ...]] = {}
         self.explanation: Any = None
         self.explanation_error: str | None = None
@@ -554,6 +558,24 @@ class Session:
         self.state_id += 1
 
     # ------------------------------------------------------------------ goals and verdicts
+    def edge_table(self) -> dict[int, list[tuple[int, tuple[bool, ...], tuple[bool, ...]]]]:
+        """Per node: each successor with the system goals and the environment goals the step
+        to it meets (computed once)."""
+        if self._edges is None:
+            nodes = self.controller.nodes
+            table = {}
+            for n, node in nodes.items():
+                row = []
+                for t in node.successors:
+                    env = _bit_env(self._bits, node.state, nodes[t].state)
+                    row.append((t, tuple(bool(ast.evaluate(g, env))
+                                         for g in self.bitgame.game.sys_goals),
+                                tuple(bool(ast.evaluate(g, env))
+                                      for g in self.bitgame.game.env_goals)))
+                table[n] = row
+            self._edges = table
+        return self._edges
+
     def rank_table(self, j: int) -> dict[int, int] | None:
         """Per node: the rank of goal ``j`` over the strategy graph (``None``: too big).
 
@@ -565,29 +587,22 @@ class Session:
         """
         if j in self._ranks:
             return self._ranks[j]
-        nodes = self.controller.nodes
-        if len(nodes) > MAX_RANKED_NODES:
+        if len(self.controller) > MAX_RANKED_NODES:
             return None
-        edges = {n: [(s, self.goals_met(nodes[n].state, nodes[s].state)[j],
-                      self.env_goals_met(nodes[n].state, nodes[s].state))
-                     for s in nodes[n].successors] for n in nodes}
+        edges = self.edge_table()
+        preds: dict[int, list[tuple[int, int]]] = {n: [] for n in edges}
+        for n, row in edges.items():
+            for k, (t, _, _) in enumerate(row):
+                preds[t].append((n, k))
         n_env = len(self.bitgame.game.env_goals)
         rank: dict[int, int] = {}
         k = 0
         while True:
             k += 1
-            below = set(rank)
             new: set[int] = set()
             for i in range(n_env):
-                x = set(nodes) - below
-                while True:  # greatest fixpoint: stay in x while env goal i is not met
-                    keep = {n for n in x if all(met or s in below or (not env[i] and s in x)
-                                                for s, met, env in edges[n])}
-                    if keep == x:
-                        break
-                    x = keep
-                new |= x
-            new -= below
+                new |= self._stay_set(edges, preds, rank, j, i)
+            new -= set(rank)
             if not new:
                 break
             for n in new:
@@ -595,36 +610,67 @@ class Session:
         self._ranks[j] = rank
         return rank
 
-    def _fewest_steps(self, start: int, j: int) -> int | None:
-        """The fewest steps from ``start`` to a transition meeting goal ``j``, if any."""
-        nodes = self.controller.nodes
-        seen = {start: 0}
-        queue = deque([start])
+    @staticmethod
+    def _stay_set(edges, preds, below: Mapping[int, int], j: int, i: int) -> set[int]:
+        """The greatest set X of nodes not ``below`` from which every step meets goal ``j``,
+        enters ``below``, or stays in X without meeting environment goal ``i`` (a worklist:
+        each edge is looked at once per removal of its target)."""
+        def fine(step, inside) -> bool:
+            t, met, env = step
+            return met[j] or t in below or (not env[i] and t in inside)
+
+        x = {n for n in edges if n not in below}
+        queue = deque(n for n in x if not all(fine(e, x) for e in edges[n]))
+        gone = set(queue)
+        x -= gone
         while queue:
-            n = queue.popleft()
-            for s in nodes[n].successors:
-                if self.goals_met(nodes[n].state, nodes[s].state)[j]:
-                    return seen[n] + 1
-                if s not in seen:
-                    seen[s] = seen[n] + 1
-                    queue.append(s)
-        return None
+            t = queue.popleft()
+            for n, k in preds[t]:
+                if n in x and not fine(edges[n][k], x):
+                    x.discard(n)
+                    queue.append(n)
+        return x
+
+    def _fewest_steps(self, start: int, j: int) -> int | None:
+        """The fewest steps from ``start`` to a step meeting goal ``j``, if any (a breadth
+        first search backwards from the steps that meet it, once per goal)."""
+        if len(self.controller) > MAX_RANKED_NODES:
+            return None
+        if j not in self._distance:
+            edges = self.edge_table()
+            preds: dict[int, list[int]] = {n: [] for n in edges}
+            dist: dict[int, int] = {}
+            for n, row in edges.items():
+                for t, met, _ in row:
+                    preds[t].append(n)
+                    if met[j]:
+                        dist[n] = 1
+            queue = deque(dist)
+            while queue:
+                t = queue.popleft()
+                for n in preds[t]:
+                    if n not in dist:
+                        dist[n] = dist[t] + 1
+                        queue.append(n)
+            self._distance[j] = dist
+        return self._distance[j].get(start)
 
     def unmet_from(self, nid: int) -> tuple[int, ...]:
-        """The system goals no transition reachable from node ``nid`` meets."""
+        """The system goals no step reachable from node ``nid`` meets (empty for a controller
+        over :data:`MAX_RANKED_NODES`)."""
+        if len(self.controller) > MAX_RANKED_NODES:
+            return ()
         if nid not in self._unmet_from:
-            nodes = self.controller.nodes
+            edges = self.edge_table()
             met = [False] * len(self._goal_lines)
             seen = {nid}
             queue = deque([nid])
             while queue:
-                n = queue.popleft()
-                for s in nodes[n].successors:
-                    for g, m in enumerate(self.goals_met(nodes[n].state, nodes[s].state)):
-                        met[g] = met[g] or m
-                    if s not in seen:
-                        seen.add(s)
-                        queue.append(s)
+                for t, goals, _ in edges[queue.popleft()]:
+                    met = [a or b for a, b in zip(met, goals)]
+                    if t not in seen:
+                        seen.add(t)
+                        queue.append(t)
             self._unmet_from[nid] = tuple(g for g, m in enumerate(met) if not m)
         return self._unmet_from[nid]
 
