@@ -184,7 +184,7 @@ def test_the_pursued_goal_is_shown_with_its_line(play):
     assert p["rank"] >= 1 and p["fewest_steps"] >= 1
     for label in ("robot1.glass on", "robot2 arrives in r5", "robot2 arrives in r4"):
         play.step(labels(play)[label].values, play.state_id)
-    assert play.state_json()["goals_met"] == [p["goal"]["label"]]
+    assert play.state_json()["goals_met"] == [p["goal"]["short"]] == ["robot2.in(r4) (line 32)"]
 
 
 # --------------------------------------------------------------------------- counterstrategy

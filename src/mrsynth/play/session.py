@@ -791,7 +791,7 @@ class Session:
         node = self.node
         values = self.words.values(node.state)
         listed = self._node_moves(node.id)
-        goals_met = [self._goal_lines[g]["label"] for g in self.goals_holding()]
+        goals_met = [self._goal_lines[g]["short"] for g in self.goals_holding()]
         return {
             "state_id": self.state_id,
             "kind": self.controller.kind,
@@ -813,7 +813,7 @@ class Session:
             "explanation_error": self.explanation_error,
             "graph": self.node_json(node.id),
             "starts": [{"node": n, "label": self.words.state_words(
-                self.words.values(self.controller.nodes[n].state), every=True)}
+                self.words.values(self.controller.nodes[n].state))}
                 for n in self.controller.initial],
             "can_undo": bool(self.steps),
         }

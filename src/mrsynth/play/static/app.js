@@ -347,12 +347,14 @@ async function drawGraph() {
   const height = Math.max(rows * (H + GY) + 30, 120);
   const width = layers.length * (W + GX) + 10;
   graph.setAttribute("viewBox", `0 0 ${width} ${height}`);
-  graph.setAttribute("height", Math.min(height, 520));
+  graph.setAttribute("width", width);  // at its natural size: a large neighbourhood scrolls
+  graph.setAttribute("height", height);
   graph.replaceChildren();
   const pos = (id) => {
     const [d, k] = placed.get(id);
     const n = layers[d].length;
-    const top = (height - n * (H + GY) + GY) / 2;
+    // centred when it fits, from the top when the neighbourhood scrolls (the current node in view)
+    const top = height > 560 ? 16 : (height - n * (H + GY) + GY) / 2;
     return [10 + d * (W + GX), top + k * (H + GY)];
   };
   const labelled = new Set(), back = new Map();
@@ -384,7 +386,8 @@ async function drawGraph() {
       const to = [...new Set(back.get(id))].map((n) => (n === id ? "itself" : `n${n}`)).join(", ");
       g.append(svg("text", { x: W - 8, y: 15, "text-anchor": "end", class: "glabel" }, `also → ${to}`));
     }
-    g.append(svg("title", {}, `node ${id}: ${label}`));
+    const into = edges.find(([a, b]) => b === id && a !== id);
+    g.append(svg("title", {}, `node ${id}: ${label}` + (into ? `\nreached by: ${into[2]}` : "")));
     if (id !== root) g.addEventListener("click", () => toggle(id));
     graph.append(g);
   }
