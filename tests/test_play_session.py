@@ -280,3 +280,16 @@ def test_the_step_list_replays_in_simulate(play, tmp_path, capsys):
 def test_a_counterstrategy_has_no_event_file(counter):
     with pytest.raises(PlayError, match="counterstrategy"):
         record(counter.bitgame, counter.controller, play_steps(counter))
+
+
+def test_a_slugs_file_is_played_in_its_own_names():
+    spec = ROOT / "tests" / "data" / "slugs" / "add_exact.structuredslugs"
+    session = session_of(spec, None)
+    assert session.counter and session.task_json()["workspace"] is None
+    assert session.task_json()["names"] == ["y"]
+    moves = labels(session)
+    legal = [m for m in moves.values() if m.legal]
+    assert len(legal) == 1 and legal[0].label == "y = 1"
+    assert all(b["formula"] == "y' = x' + 1" for m in moves.values() for b in m.broken)
+    session.step({"y": 1}, session.state_id)
+    assert session.state_json()["values"]["y"] == 1

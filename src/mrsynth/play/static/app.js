@@ -104,9 +104,9 @@ function drawMap() {
     const [x, y] = point[g.region];
     const k = rings[g.region] = (rings[g.region] || 0) + 1;
     const radius = t.scale * (0.07 + 0.03 * (k - 1)) * 1.6;
-    const met = state.pursued && state.pursued.index === g.goal - 1;
+    const pursued = state.pursued && state.pursued.index === g.goal - 1;
     map.append(svg("circle", { cx: x, cy: y, r: radius, fill: "none", stroke: colour[g.robot] || "#444",
-                               "stroke-width": met ? 3 : 2, "stroke-dasharray": met ? "" : "5 3" }));
+                               "stroke-width": pursued ? 3 : 2, "stroke-dasharray": pursued ? "" : "5 3" }));
     map.append(svg("text", { x: x + radius * 0.75, y: y - radius * 0.75, fill: colour[g.robot] || "#444",
                              "font-size": 13, "font-weight": 700 }, `G${g.goal}`));
   }
