@@ -35,6 +35,7 @@ from __future__ import annotations
 import json
 import logging
 import re
+import socket
 import threading
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from importlib import resources
@@ -67,6 +68,10 @@ class _Reply(Exception):
         self.extra = extra
 
 
+class _IPv6Server(ThreadingHTTPServer):
+    address_family = socket.AF_INET6
+
+
 class PlayServer:
     """The web server of one play.
 
@@ -97,7 +102,8 @@ class PlayServer:
         self.seed = seed
         self.period = period
         self.assets = {name: _asset(name) for name in ASSETS}
-        self.httpd = ThreadingHTTPServer((host, port), self._handler_class())
+        server_class = _IPv6Server if ":" in host else ThreadingHTTPServer
+        self.httpd = server_class((host, port), self._handler_class())
         self.httpd.daemon_threads = True
         bound, real_port = self.address
         loopback = ("127.0.0.1", "localhost", "[::1]", "::1")
