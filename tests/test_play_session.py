@@ -291,5 +291,8 @@ def test_a_slugs_file_is_played_in_its_own_names():
     legal = [m for m in moves.values() if m.legal]
     assert len(legal) == 1 and legal[0].label == "y = 1"
     assert all(b["formula"] == "y' = x' + 1" for m in moves.values() for b in m.broken)
+    for wrong in (1.0, True, "1"):
+        with pytest.raises(PlayError, match="one of 0"):
+            session.step({"y": wrong}, session.state_id)
     session.step({"y": 1}, session.state_id)
     assert session.state_json()["values"]["y"] == 1

@@ -463,7 +463,7 @@ class Session:
             else:
                 dom = variable.domain
                 allowed = [dom.label(v) for v in dom.values()]
-                if isinstance(x, bool) or x not in allowed:
+                if not any(type(x) is type(a) and x == a for a in allowed):  # 1.0, True: no
                     raise PlayError(f"{name} is one of {', '.join(map(str, allowed))}, "
                                     f"not {x!r}")
             chosen[var] = x
