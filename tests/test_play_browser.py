@@ -101,6 +101,7 @@ def test_the_glass_sends_robot1_to_r2_and_robot2_arrives(page, interleaved):
     assert robot(page, "robot1") == ("r1", "r1")
     click(page, "robot1.glass on")
     assert robot(page, "robot1") == ("r1", "r2")  # robot1.glass' -> robot1.heading(r2)'
+    assert "the controller answered: robot1 heads to r2" in page.inner_text("#last-step")
     assert "robot1.glass: on" in page.inner_text("#signals")
     assert robot(page, "robot2") == ("r6", "r5")
     click(page, "robot2 arrives in r5")

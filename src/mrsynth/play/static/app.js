@@ -171,6 +171,13 @@ function drawStatus() {
     if (bits.length) line.append(document.createTextNode(` (${bits.join(", ")})`));
     status.append(line);
   }
+  const last = state.history[state.history.length - 1];
+  if (last && last.step > 0) {
+    const answer = last.answer || "nothing changes";
+    status.append(el("div", { id: "last-step" }, state.player === "environment"
+      ? `Step ${last.step}: you played ${last.label}; the controller answered: ${answer}.`
+      : `Step ${last.step}: the environment played ${answer}; you moved: ${last.label}.`));
+  }
   if (state.goals_met.length) {
     status.append(el("div", { class: "met" }, `✓ met on the last step: ${state.goals_met.join("; ")}`));
   }
