@@ -14,7 +14,8 @@ from typing import Sequence
 
 from .. import __version__
 from ..errors import MrsynthError, SpecError
-from . import compare, explain, export, export_controller, show, simulate, synth, verify
+from . import (compare, explain, export, export_controller, play, show, simulate, synth,
+               verify)
 from .options import EXIT_ERROR
 
 log = logging.getLogger(__name__)
@@ -37,7 +38,7 @@ examples:
 
 
 #: the subcommands, in the order of ``--help``: each module adds its parser (and sets ``run``)
-COMMANDS = (synth, verify, export, compare, simulate, show, explain, export_controller)
+COMMANDS = (synth, verify, export, compare, simulate, show, explain, export_controller, play)
 
 
 def build_parser() -> argparse.ArgumentParser:
