@@ -54,9 +54,11 @@ def test_readme_example_runs_verbatim(tmp_path, monkeypatch, capsys):
     exec(compile(readme_example(), "README.md", "exec"), {"__name__": "__readme__"})
     out = capsys.readouterr().out.splitlines()
     assert out[0] == "UNREALIZABLE counterstrategy True"
-    assert out[1].startswith("REALIZABLE 14 nodes;")
+    assert out[1] == "livelock ['one robot at a time', 'line 28', 'line 29', 'line 32']"
+    assert out[2].startswith("env_safety: ")
+    assert out[3].startswith("REALIZABLE 14 nodes;")
     assert out[-1] == "True"
-    assert (tmp_path / "example2.json").exists()
+    assert list(tmp_path.iterdir()) == [tmp_path / "examples"]  # nothing left behind
 
 
 def test_public_names():

@@ -27,6 +27,8 @@ __version__ = "0.1.0"
 _EXPORTS = {
     "Result": "mrsynth.api",
     "compare": "mrsynth.api",
+    "explain": "mrsynth.api",
+    "Explanation": "mrsynth.explanation.report",
     "game_summary": "mrsynth.api",
     "load": "mrsynth.api",
     "load_with_strategy": "mrsynth.api",

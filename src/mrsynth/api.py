@@ -1,4 +1,4 @@
-"""The Python interface of mrsynth: load, synthesize, verify, simulate, compare.
+"""The Python interface of mrsynth: load, synthesize, explain, verify, simulate, compare.
 
 The command line's ``synth`` and ``verify`` are written over these functions, so a script and the
 command line compute the same things.  Everything is re-exported from :mod:`mrsynth`.
@@ -27,6 +27,7 @@ from .controller.minimize import minimize_result
 from .controller.strategy import Strategy
 from .controller.strategy_json import read_strategy_json, write_strategy_json
 from .errors import MrsynthError, StrategyError
+from .explanation.report import explain as explain_game
 from .game.bits import BitGame
 from .pictures.controller import controller_png
 from .sim.abstraction import DiscreteModel
@@ -43,6 +44,7 @@ if TYPE_CHECKING:
     import networkx as nx
 
     from .comparison.rows import Row
+    from .explanation.report import Explanation
     from .sim.trace import Trace
     from .solvers.progress import Progress
     from .verifier import Report
@@ -317,6 +319,58 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
             monitor.check("verify", done=True)
     timings["total"] = time.perf_counter() - start
     return result
+
+
+def explain(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *,
+            simulate: bool = False, seed: int = 0,
+            solver_options: dict[str, Any] | None = None, motion: str | None = None,
+            region_encoding: str | None = None, fairness: str | None = None,
+            at_most_one_completion: bool | None = None,
+            robotics_semantics: bool | None = None) -> "Explanation":
+    """Why a specification has no controller, and the lines that would give it one.
+
+    For an unrealizable game: a minimal unrealizable core of the system's guarantees (lines of
+    the file and the motion model's generated groups), deadlock or livelock, the environment's
+    winning play on the whole game with the system trying its best, and repairs (assumptions to
+    add, weakest first, each checked; guarantees to drop).  For a realizable one: warnings
+    (unsatisfiable assumptions, assumptions the system can force broken, vacuous goals).  This
+    is ``mrsynth explain`` (:mod:`mrsynth.explanation`).
+
+    Parameters
+    ----------
+    game_or_path
+        A game from :func:`load`, or a specification file (then the load options apply).
+    solver
+        The back end of every realizability question.
+    simulate
+        Also act the counterstrategy out in the simulator for the story (task files).
+    seed
+        The seed of that run.
+    solver_options
+        Keyword options of the back end.
+    motion, region_encoding, fairness, at_most_one_completion, robotics_semantics
+        As for :func:`load`, when ``game_or_path`` is a path.
+
+    Returns
+    -------
+    Explanation
+        ``realizable``; ``core`` (each entry has ``file``, ``line``, ``section``, ``formula``,
+        or the ``name`` of a motion group); ``kind``; ``story``; ``warnings``; ``suggestions``
+        (each with ``section`` and ``formula``, the line as it is written in the file).
+
+    Raises
+    ------
+    SpecError
+        A bad specification file.
+    SolverError
+        The back end cannot solve the game.
+    """
+
+    game = _game(game_or_path, motion=motion, region_encoding=region_encoding,
+                 fairness=fairness, at_most_one_completion=at_most_one_completion,
+                 robotics_semantics=robotics_semantics)
+    return explain_game(game, solver=solver, options=solver_options, simulate=simulate,
+                        seed=seed)
 
 
 def load_with_strategy(spec: PathLike, strategy: PathLike, *, motion: str | None = None,

@@ -16,6 +16,7 @@ from typing import Any
 from ..api import synthesize
 from ..controller.strategy_json import write_strategy_json
 from ..errors import MrsynthError, SynthesisTimeout
+from ..explanation.checks import synth_warnings
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
 from .options import (EXIT_ERROR, EXIT_REALIZABLE, EXIT_TIMEOUT, EXIT_UNREALIZABLE,
                       add_reply_option, add_spec_options, game_summary, given_options, load_options)
@@ -153,6 +154,13 @@ def run(args: argparse.Namespace) -> int:
         record["strategy_kind"] = controller.kind
     if args.bounded:
         record["memory_states"] = result.stats.get("memory_states")
+    found, seconds = synth_warnings(bitgame, solver=result.solver) if result.realizable \
+        else ([], 0.0)
+    record["warnings"] = [w.to_json() for w in found]
+    record["timings"]["warnings"] = round(seconds, 6)
+    for w in found:
+        print(f"warning: {w.message}" + "".join(f"\n  {c.label(str(args.spec))}" for c in w.lines),
+              file=sys.stderr)
     if args.json:
         print(json.dumps(record, sort_keys=True, default=str))
     else:

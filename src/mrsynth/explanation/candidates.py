@@ -31,7 +31,7 @@ are the set-up the task is about, not a requirement one could drop, and they sta
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -72,6 +72,8 @@ class Candidate:
         The line's text as written (a group: a description of its formulas).
     group
         The group's name (``None`` for a line of the file).
+    file
+        The file the line is in (``None`` for a group, or a game that came from no file).
     """
 
     part: str
@@ -79,6 +81,17 @@ class Candidate:
     line: int | None = None
     formula: str = ""
     group: str | None = None
+    file: str | None = field(default=None, compare=False)
+
+    @property
+    def section(self) -> str:
+        """The file's section (``sys_safety``, ...); ``motion`` for a generated group."""
+        return MOTION if self.is_group else self.part
+
+    @property
+    def name(self) -> str | None:
+        """A generated group's name (``None`` for a line)."""
+        return self.group
 
     @property
     def is_group(self) -> bool:
@@ -120,6 +133,9 @@ def candidates(bitgame: BitGame, side: str = "sys") -> tuple[Candidate, ...]:
     task = src.meta.get("task")
     task = task if isinstance(task, Task) else None
     lines = _file_lines(src, task)
+    path = (task.source if task is not None else None) or src.meta.get("file") \
+        or bitgame.meta.get("spec_file")
+    path = str(path) if path and lines else None
     out: list[Candidate] = []
     for part in SIDES[side]:
         if part == "sys_init" and src.init_semantics is InitSemantics.ROBOTICS:
@@ -133,7 +149,8 @@ def candidates(bitgame: BitGame, side: str = "sys") -> tuple[Candidate, ...]:
         located = lines.get(part, [])
         for k, f in enumerate(user):
             line, text = located[k] if k < len(located) else (None, ast.to_text(f))
-            out.append(Candidate(part, ((part, offset + generated + k),), line, text))
+            out.append(Candidate(part, ((part, offset + generated + k),), line, text,
+                                 file=path if line is not None else None))
     return tuple(out)
 
 

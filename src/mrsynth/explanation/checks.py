@@ -19,6 +19,7 @@ S. Maoz, J. O. Ringert. On well-separation of GR(1) specifications. FSE 2016.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
@@ -145,3 +146,34 @@ def warnings(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
         out.append(sep)
     return out + vacuity_warnings(bitgame, candidates(bitgame, "sys"), solver=solver,
                                   options=options)
+
+
+#: ``synth`` names the assumptions the system can force broken when there are at most this many
+#: (deletion: one realizability check each); with more it only says that it can.
+SYNTH_SEPARATION_LINES = 8
+
+
+def synth_warnings(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
+                   options: dict[str, Any] | None = None) -> tuple[list[SpecWarning], float]:
+    """The warnings ``mrsynth synth`` gives with a REALIZABLE answer, and the seconds they took.
+
+    Only the two that make the answer hollow: an unsatisfiable assumption (SAT checks, no
+    fixpoint) and assumptions the system can force the environment to break (one fixpoint of the
+    game whose only goal is ``false``, and, with at most :data:`SYNTH_SEPARATION_LINES`
+    assumptions, one per assumption to name them).
+    """
+    start = time.perf_counter()
+    env = candidates(bitgame, "env")
+    out = assumption_warnings(bitgame, env)
+    if not out:
+        if decide(restrict(bitgame, (), sys_liveness=(ast.FALSE,)), solver, options):
+            if len(env) <= SYNTH_SEPARATION_LINES:
+                sep = separation_warning(bitgame, env, solver=solver, options=options)
+                if sep is not None:
+                    out.append(sep)
+            else:
+                out.append(SpecWarning(
+                    "not-well-separated", "the system can force the environment to break its "
+                    "assumptions, so a controller may win by doing so instead of meeting its "
+                    "goals (mrsynth explain names the lines)"))
+    return out, time.perf_counter() - start

@@ -62,21 +62,24 @@ class Diagnosis:
 
 
 def diagnose(core_game: BitGame, cands: Sequence[Candidate], core: Sequence[int],
-             counterstrategy: Strategy) -> Diagnosis:
+             counterstrategy: Strategy, *, at: int | None = None) -> Diagnosis:
     """Deadlock or livelock of ``core_game`` (the game of the core ``core`` of ``cands``), told
-    from its ``counterstrategy``."""
+    from its ``counterstrategy``; ``at``: the node to tell it at (a dead end, or a node on a
+    cycle), else the first dead end or a node on a cycle the play reaches."""
     goals = [k for k in core if cands[k].is_liveness]
     if goals:
         others = [k for k in core if k not in goals]
-        return Diagnosis(LIVELOCK, goals=goals, conflict=others,
-                         state=_cycle_state(counterstrategy))
+        state = counterstrategy.nodes[at].state if at is not None else \
+            _cycle_state(counterstrategy)
+        return Diagnosis(LIVELOCK, goals=goals, conflict=others, state=state)
     dead = counterstrategy.meta.get("dead_end_moves", {})
     if not counterstrategy.initial or not dead:
         x0 = tuple(counterstrategy.meta.get("initial_inputs", ()))
         lines = _conflict(core_game, cands, core, "sys_init",
                           dict(zip(((b, False) for b in core_game.input_bits), x0)))
         return Diagnosis(DEADLOCK, conflict=lines, state=None, move=x0 or None, initial=True)
-    node = counterstrategy.nodes[min(int(k) for k in dead)]
+    chosen = at if at is not None and (at in dead or str(at) in dead) else None
+    node = counterstrategy.nodes[chosen if chosen is not None else min(int(k) for k in dead)]
     move = tuple(dead[node.id] if node.id in dead else dead[str(node.id)])
     fixed = {(b, False): v for b, v in zip(core_game.state_bits, node.state)}
     fixed.update({(b, True): v for b, v in zip(core_game.input_bits, move)})

@@ -19,7 +19,8 @@ from typing import Any
 
 from ..errors import GameTooLargeError, SolverError
 from ..game.bits import BitGame
-from ..solvers.auto import resolve
+from ..solvers.auto import build, resolve
+from ..solvers.fixpoint import winning_region
 from ..solvers.registry import DEFAULT_SOLVER
 from ..solvers.synthesis import synthesize
 from ..verifier import verify
@@ -27,7 +28,8 @@ from .candidates import Candidate, candidates, restrict
 from .checks import SpecWarning, warnings
 from .core import decide, unrealizable_core
 from .kinds import Diagnosis, diagnose
-from .story import inputs_text, physics_story, play_lines, state_text
+from .repair import Suggestion, suggestions
+from .story import Effort, Play, best_play, inputs_text, physics_story, state_text
 
 log = logging.getLogger(__name__)
 
@@ -68,8 +70,17 @@ class Explanation:
     diagnosis
         Deadlock or livelock, with the conflicting lines and the stuck state.
     story
-        The counterstrategy of the core game told step by step, and (task files) one sentence
-        from acting the whole game's counterstrategy out in the simulator.
+        The environment's winning play told step by step (:func:`~.story.best_play`) on the
+        whole game (every constraint of the task and the motion model; of the goals, the
+        core's), the system trying its best move at each step, and (task files) one sentence
+        from acting the same counterstrategy out in the simulator, when it tells the same
+        defeat.
+    suggestions
+        Repairs, best first (:mod:`~mrsynth.explanation.repair`).
+    summary
+        The play's end: ``kind`` (deadlock or livelock) and the ``goal`` it keeps away.
+    play
+        The play itself (its states).
     warnings
         For realizable games: what is wrong all the same.
     stats
@@ -87,6 +98,9 @@ class Explanation:
     warnings: list[SpecWarning] = field(default_factory=list)
     verified: bool | None = None
     stats: dict[str, Any] = field(default_factory=dict)
+    suggestions: list[Suggestion] = field(default_factory=list)
+    summary: dict[str, Any] = field(default_factory=dict)
+    play: Play | None = None
 
     @property
     def kind(self) -> str | None:
@@ -108,6 +122,8 @@ class Explanation:
             "environment_move": self.env_move,
             "story": list(self.story),
             "warnings": [w.to_json() for w in self.warnings],
+            "suggestions": [x.to_json() for x in self.suggestions],
+            "summary": dict(self.summary),
             "solver": self.solver,
             "verified": self.verified,
             "stats": dict(self.stats),
@@ -144,33 +160,77 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
                            stats={"seconds": round(time.perf_counter() - start, 6)})
     cands = candidates(bitgame, "sys")
     result = unrealizable_core(bitgame, cands, solver=solver, options=options)
-    core_game = restrict(bitgame, [c for k, c in enumerate(cands) if k not in result.core])
-    counter, counter_solver = counterstrategy(core_game, solver, options)
+    core = result.core
+    # the story's game: every constraint of the task, and only the core's goals, so that the
+    # play is about the goal the diagnosis names
+    others = [c for k, c in enumerate(cands) if k not in core and c.is_liveness]
+    kept = [k for k, c in enumerate(cands) if k in core or not c.is_liveness]
+    story_game = restrict(bitgame, others)
+    counter, counter_solver = counterstrategy(story_game, solver, options)
     if counter is None:
-        raise SolverError("the core game gave no counterstrategy")
-    report = verify(core_game, counter)
+        raise SolverError("the story's game gave no counterstrategy")
+    report = verify(story_game, counter)
     if not report.ok:
-        raise SolverError("the core's counterstrategy fails the verifier: "
+        raise SolverError("the story's counterstrategy fails the verifier: "
                           + "; ".join(report.problems[:3]))
-    diagnosis = diagnose(core_game, cands, result.core, counter)
-    story = play_lines(core_game, counter)
+    goal_texts = [cands[k].formula or cands[k].group or "" for k in core
+                  if cands[k].is_liveness]
+    play = best_play(story_game, counter, _effort(story_game, counter, solver, options),
+                     goal_texts)
+    diagnosis = diagnose(story_game, cands, kept, counter, at=play.node)
+    if diagnosis.kind == "livelock":
+        diagnosis.goals = [k for k in core if cands[k].is_liveness]
+        diagnosis.conflict = [k for k in core if not cands[k].is_liveness]
+    story = list(play.lines)
+    summary = {"kind": play.kind,
+               "goal": goal_texts[play.goal] if play.kind == "livelock" and goal_texts
+               and play.goal is not None and play.goal < len(goal_texts) else None}
     if simulate:
-        whole, _ = counterstrategy(bitgame, solver, options)
-        sentence = None
-        if whole is not None and verify(bitgame, whole).ok:
-            sentence = physics_story(bitgame, whole, seed=seed)
-        elif whole is not None:
-            log.warning("the counterstrategy of the whole game fails the verifier: no story")
-        if sentence:
+        sentence = physics_story(story_game, counter, seed=seed)
+        if sentence and _agrees(sentence, summary):
             story.append(f"in the simulator: {sentence}")
-    stuck = state_text(core_game, diagnosis.state) if diagnosis.state is not None else None
-    move = inputs_text(core_game, diagnosis.move) if diagnosis.move is not None else None
+        elif sentence:
+            log.info("simulated story dropped (it does not show the %s): %s", play.kind,
+                     sentence)
+    t0 = time.perf_counter()
+    found, repair_stats = suggestions(bitgame, cands, core, counter, solver=solver,
+                                      options=options)
+    stuck = state_text(story_game, diagnosis.state) if diagnosis.state is not None else None
+    move = inputs_text(story_game, diagnosis.move) if diagnosis.move is not None else None
     stats = {"candidates": len(cands), "oracle_calls": result.calls,
              "reused_answers": result.reused, "oracle_seconds": round(result.seconds, 6),
              "counterstrategy_states": len(counter), "counterstrategy_solver": counter_solver,
+             "repair_candidates": repair_stats["candidates"],
+             "repair_checks": repair_stats["checked"],
+             "repair_seconds": round(time.perf_counter() - t0, 6),
              "seconds": round(time.perf_counter() - start, 6)}
-    return Explanation(False, solver, cands, [cands[k] for k in result.core], diagnosis,
-                       stuck, move, story, verified=True, stats=stats)
+    return Explanation(False, solver, cands, [cands[k] for k in core], diagnosis,
+                       stuck, move, story, verified=True, stats=stats, suggestions=found,
+                       summary=summary, play=play)
+
+
+def _effort(game: BitGame, counter, solver: str, options) -> Effort:
+    """Distances to the goals and the goal-free winning region, on the explicit game when it is
+    small enough, else on ``solver``'s sets."""
+    free = restrict(game, (), sys_liveness=())
+    try:
+        backend = build(game, "explicit", EXPLICIT_LIMITS)[0]
+        safe_backend = build(free, "explicit", EXPLICIT_LIMITS)[0]
+    except GameTooLargeError:
+        backend = build(game, solver, options)[0]
+        safe_backend = build(free, solver, options)[0]
+    region = winning_region(safe_backend).z
+    start = [counter.nodes[n].state for n in counter.initial]
+    return Effort(game, backend, start, (safe_backend, region))
+
+
+def _agrees(sentence: str, summary: dict) -> bool:
+    """The simulator's sentence tells the same defeat as the play (kind, and goal)."""
+    stuck = "no move its safety allows" in sentence
+    if summary["kind"] == "deadlock":
+        return stuck
+    return not stuck and "never met" in sentence and (summary["goal"] is None
+                                                       or summary["goal"] in sentence)
 
 
 def text_lines(e: Explanation, file: str | None = None) -> list[str]:
@@ -208,6 +268,16 @@ def text_lines(e: Explanation, file: str | None = None) -> list[str]:
         if e.env_move:
             lines.append(f"after the environment's move to: {e.env_move}")
     if e.story:
-        lines.append("the environment's winning play (on the core):")
+        lines.append("the environment's winning play, the system trying its best:")
         lines += [f"  {s}" for s in e.story]
+    adds = [x for x in e.suggestions if x.action == "add"]
+    if adds:
+        lines.append(f"to assume (each makes the task realizable; weakest first, by the "
+                     f"environment transitions it excludes):")
+        lines += [f"  {x.text(file)}" for x in adds]
+    others = [x for x in e.suggestions if x.action != "add"]
+    if others:
+        lines.append("or on the system's side:" if adds else "to change (each makes the task "
+                     "realizable):")
+        lines += [f"  {x.text(file)}" for x in others]
     return lines
