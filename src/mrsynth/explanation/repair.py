@@ -51,8 +51,10 @@ from ..controller.strategy import Strategy
 from ..encodings import encode
 from ..errors import MrsynthError
 from ..game.bits import BitGame, bit_blast
+from ..interop.structuredslugs_writer import to_structuredslugs
 from ..logic import ast
 from ..logic.formula import parse_formula
+from ..solvers.auto import build
 from ..solvers.fixpoint import care_formula
 from ..task.task import Task
 from .candidates import Candidate, restrict
@@ -71,6 +73,8 @@ MINED_NODES = 12
 COMPLETION_TEMPLATE_REGIONS = 8
 
 ENV_SECTIONS = ("env_safety", "env_liveness")
+#: The sections of a slugs file the assumption sections are.
+SLUGS_SECTIONS = {"env_safety": "[ENV_TRANS]", "env_liveness": "[ENV_LIVENESS]"}
 
 
 @dataclass
@@ -95,6 +99,8 @@ class Suggestion:
         module); ``None`` otherwise.
     line
         ``drop``: the line of the file.
+    file_section
+        For a slugs file, the file's section (``[ENV_TRANS]``, ``[ENV_LIVENESS]``).
     """
 
     section: str
@@ -104,6 +110,7 @@ class Suggestion:
     origin: str = "template"
     excluded: float | None = None
     line: int | None = None
+    file_section: str | None = None
 
     def to_json(self) -> dict[str, Any]:
         out = {"section": self.section, "formula": self.formula, "action": self.action,
@@ -112,6 +119,8 @@ class Suggestion:
             out["excluded_transitions"] = self.excluded
         if self.line is not None:
             out["line"] = self.line
+        if self.file_section is not None:
+            out["file_section"] = self.file_section
         return out
 
     def text(self, file: str | None = None) -> str:
@@ -119,6 +128,8 @@ class Suggestion:
         if self.action == "add":
             note = f"{self.why}; excludes {_number(self.excluded)} environment transitions" \
                 if self.excluded is not None else self.why
+            if self.file_section is not None:
+                return f"{self.file_section} {self.formula}    # {note}"
             return f"{self.section}: - {yaml_item(self.formula)}    # {note}"
         if self.action == "drop":
             where = ":".join(str(p) for p in (file, self.line) if p is not None)
@@ -364,9 +375,7 @@ class _Measure:
     """Environment transitions a new line excludes, counted on BDDs (see the module)."""
 
     def __init__(self, bitgame: BitGame) -> None:
-        from ..solvers.bdd_backend import BddBackend
-
-        self.backend = BddBackend(bitgame)
+        self.backend = build(bitgame, "bdd")[0]
         game = bitgame.game
         care = self.backend.from_formula(care_formula(game))
         self.base = care & self.backend.from_formula(ast.conj(*game.env_safety))
@@ -408,7 +417,7 @@ def assumption_suggestions(bitgame: BitGame, counter: Strategy | None, *, solver
     built: list[tuple[_Candidate, str, BitGame]] = []
     texts: set[tuple[str, str]] = set()
     for c in raw:
-        text = _text(c.formula)
+        text = _text(c.formula) if task is not None else to_structuredslugs(c.formula)
         if (c.section, text) in texts:
             continue
         texts.add((c.section, text))
@@ -439,7 +448,9 @@ def assumption_suggestions(bitgame: BitGame, counter: Strategy | None, *, solver
         if not forced_before and _forces_violation(game, solver, options):
             log.debug("candidate %s dropped: the system can force it to be broken", text)
             continue
-        out.append(Suggestion(c.section, text, "add", c.why, c.origin, excluded))
+        header = None if task is not None else SLUGS_SECTIONS[c.section]
+        out.append(Suggestion(c.section, text, "add", c.why, c.origin, excluded,
+                              file_section=header))
     stats = {"candidates": len(scored), "checked": checks,
              "seconds": round(time.perf_counter() - start, 6)}
     return out, stats

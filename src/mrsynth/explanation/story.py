@@ -268,6 +268,33 @@ def _steps(d: float) -> str:
     return "out of reach" if d == float("inf") else f"{int(d)} step{'s' * (d != 1)} away"
 
 
+def _depths(strategy: Strategy) -> dict[int, float]:
+    """Per node, the most steps the system can put a dead end off in ``strategy`` (infinite on
+    a cycle)."""
+    out: dict[int, float] = {}
+    nodes = strategy.nodes
+    for root in nodes:
+        if root in out:
+            continue
+        stack = [(root, iter(nodes[root].successors))]
+        active = {root}
+        while stack:
+            nid, it = stack[-1]
+            child = next(it, None)
+            if child is None:
+                stack.pop()
+                active.discard(nid)
+                succ = nodes[nid].successors
+                out[nid] = 0 if not succ else 1 + max(out.get(s, float("inf")) for s in succ)
+                continue
+            if child in active:
+                out[child] = float("inf")
+            elif child not in out:
+                active.add(child)
+                stack.append((child, iter(nodes[child].successors)))
+    return out
+
+
 def best_play(bitgame: BitGame, strategy: Strategy, effort: Effort, goal_texts: Sequence[str],
               *, max_lines: int = 12) -> Play:
     """Follow ``strategy`` (a counterstrategy of ``bitgame``) with the system's best reply at
@@ -276,9 +303,9 @@ def best_play(bitgame: BitGame, strategy: Strategy, effort: Effort, goal_texts: 
     The system pursues its goals in turn, as a GR(1) strategy does (the next goal once one is
     met).  Its best reply stays where it need never stop (:meth:`Effort.safe`), comes nearest
     the goal pursued (:meth:`Effort.distance`), then where the environment can least delay it
-    (:meth:`Effort.expected`); the least reply on ties.  The play goes on to a dead end (deadlock) or until it is back at a node with
-    the same goal pursued (livelock: the goal the system pursues there, which the cycle never
-    meets)."""
+    (:meth:`Effort.expected`); the least reply on ties.  The play goes on to a dead end
+    (deadlock) or until it is back at a node with the same goal pursued (livelock: the goal the
+    system pursues there, which the cycle never meets)."""
     n_goals = len(effort.goals)
     n_in = len(bitgame.input_bits)
 
@@ -289,13 +316,18 @@ def best_play(bitgame: BitGame, strategy: Strategy, effort: Effort, goal_texts: 
         return Play(["no start: the system's initial condition allows no state for the "
                      "environment's first inputs: deadlock"], "deadlock", None, [])
 
-    def score(prev, state, j):
+    nodes = strategy.nodes
+    depth = _depths(strategy) if not goal_texts else {}
+
+    def score(prev, node_id, j):
+        state = nodes[node_id].state
+        if not goal_texts:  # no goal, only the dead end to keep from: put it off longest
+            return (-depth.get(node_id, 0),)
         d = effort.distance(j, prev, state) if prev is not None else effort.distance(j, state)
         return (not effort.safe(state), d, effort.expected(j, state, n_in))
 
-    nodes = strategy.nodes
     goal = 0
-    node = nodes[min(strategy.initial, key=lambda n: score(None, nodes[n].state, goal))]
+    node = nodes[min(strategy.initial, key=lambda n: score(None, n, goal))]
     values = bitgame.decode_state(node.state)
     lines = [f"start: {values_text(bitgame, values)}"]
     states = [tuple(node.state)]
@@ -314,7 +346,7 @@ def best_play(bitgame: BitGame, strategy: Strategy, effort: Effort, goal_texts: 
             lines.append(f"stuck: the system's safety allows no move{what}: deadlock")
             return Play(lines, "deadlock", goal if n_goals else None, states, node.id)
         prev = node
-        node = nodes[min(node.successors, key=lambda n: score(prev.state, nodes[n].state, goal))]
+        node = nodes[min(node.successors, key=lambda n: score(prev.state, n, goal))]
         step += 1
         pursued = goal
         met = effort.meets(goal, prev.state, node.state)
@@ -327,8 +359,11 @@ def best_play(bitgame: BitGame, strategy: Strategy, effort: Effort, goal_texts: 
         if step <= max_lines:
             said = values_text(bitgame, now, only=env) if env else "nothing changes"
             did = values_text(bitgame, now, only=sys) if sys else "stays"
-            line = f"step {step}: the environment: {said}; the system, toward {text(pursued)}: {did}"
-            if met:
+            toward = f", toward {text(pursued)}" if goal_texts else ""
+            line = f"step {step}: the environment: {said}; the system{toward}: {did}"
+            if not goal_texts:
+                pass
+            elif met:
                 line += f" ({text(pursued)} met)"
             elif after > before:
                 line += f" ({text(pursued)} now {_steps(after)} at best)"
