@@ -25,7 +25,9 @@ number of pairs (state, environment move) allowed by the game's environment safe
 the care set of the game (:func:`mrsynth.solvers.fixpoint.care_formula`), that the new line
 forbids; for a liveness line, the pairs where its formula is false (the transitions the
 environment may no longer take forever).  The count is exact, on BDDs (``dd.cudd``).
-Candidates are checked in that order, until :data:`MAX_SUGGESTIONS` are kept.
+Candidates are checked in that order, until :data:`MAX_SUGGESTIONS` are kept.  A safety
+candidate that every move of the environment's counterstrategy obeys needs no fixpoint: the
+same counterstrategy still wins with it assumed, so it cannot repair the task.
 
 System side: each line of the unrealizable core whose removal from the whole task makes it
 realizable (``drop``), and, for the motion group "one robot at a time", the interleaved motion
@@ -399,6 +401,37 @@ def _bit_formula(game: BitGame, section: str) -> ast.Formula:
 # ----------------------------------------------------------------------------- suggestions
 
 
+def _moves(bitgame: BitGame, counter: Strategy | None
+           ) -> list[tuple[tuple[int, ...], tuple[int, ...]]] | None:
+    """Every (state, environment move) of ``counter``, a counterstrategy of a game with the same
+    constraints as ``bitgame`` and some of its goals (so it defeats ``bitgame`` too)."""
+    if counter is None or tuple(counter.variables) != tuple(bitgame.state_bits):
+        return None
+    n_in = len(bitgame.input_bits)
+    dead = counter.meta.get("dead_end_moves", {})
+    out = []
+    for node in counter.nodes.values():
+        if node.successors:
+            for s in node.successors:
+                out.append((tuple(node.state), tuple(counter.nodes[s].state[:n_in])))
+        move = dead.get(node.id, dead.get(str(node.id)))
+        if move is not None:
+            out.append((tuple(node.state), tuple(move)))
+    return out
+
+
+def _allows(bitgame: BitGame, formula: ast.Formula, moves) -> bool:
+    """Every move of ``moves`` satisfies the environment safety formula ``formula``: the
+    counterstrategy they come from still wins with the formula assumed (safety only)."""
+    bits, inputs = bitgame.state_bits, bitgame.input_bits
+    for state, x in moves:
+        env = {(b, False): bool(v) for b, v in zip(bits, state)}
+        env.update({(b, True): bool(v) for b, v in zip(inputs, x)})
+        if not ast.evaluate(formula, env):
+            return False
+    return True
+
+
 def _realizable(game: BitGame, solver: str, options) -> bool:
     return decide(game, solver, options)
 
@@ -437,11 +470,16 @@ def assumption_suggestions(bitgame: BitGame, counter: Strategy | None, *, solver
     scored = [s for s in scored if s[0] is None or s[0] > 0 or s[2].section == "env_liveness"]
     scored.sort(key=lambda s: (s[0] if s[0] is not None else len(s[3]), s[1]))
     forced_before = _forces_violation(bitgame, solver, options)
+    moves = _moves(bitgame, counter)
     out: list[Suggestion] = []
-    checks = 0
+    checks = skipped = 0
     for excluded, _, c, text, game in scored:
         if len(out) >= MAX_SUGGESTIONS or checks >= max_checks:
             break
+        if c.section == "env_safety" and moves is not None and \
+                _allows(bitgame, _bit_formula(game, c.section), moves):
+            skipped += 1  # the counterstrategy obeys it, so it still wins
+            continue
         checks += 1
         if not _realizable(game, solver, options):
             continue
@@ -451,7 +489,7 @@ def assumption_suggestions(bitgame: BitGame, counter: Strategy | None, *, solver
         header = None if task is not None else SLUGS_SECTIONS[c.section]
         out.append(Suggestion(c.section, text, "add", c.why, c.origin, excluded,
                               file_section=header))
-    stats = {"candidates": len(scored), "checked": checks,
+    stats = {"candidates": len(scored), "checked": checks, "skipped": skipped,
              "seconds": round(time.perf_counter() - start, 6)}
     return out, stats
 

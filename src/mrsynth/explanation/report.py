@@ -202,6 +202,7 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
              "counterstrategy_states": len(counter), "counterstrategy_solver": counter_solver,
              "repair_candidates": repair_stats["candidates"],
              "repair_checks": repair_stats["checked"],
+             "repair_skipped": repair_stats["skipped"],
              "repair_seconds": round(time.perf_counter() - t0, 6),
              "seconds": round(time.perf_counter() - start, 6)}
     return Explanation(False, solver, cands, [cands[k] for k in core], diagnosis,
