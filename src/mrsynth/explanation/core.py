@@ -51,12 +51,13 @@ log = logging.getLogger(__name__)
 
 def decide(bitgame: BitGame, solver: str = DEFAULT_SOLVER,
            options: dict[str, Any] | None = None, *, early: bool = True) -> bool:
-    """Realizability of ``bitgame`` with back end ``solver``: the fixpoint only, no strategy,
-    ended as soon as an initial state is lost when ``early``
+    """Realizability of ``bitgame`` with back end ``solver``: the fixpoint only, keeping no
+    strategy memory (no ranks), ended as soon as an initial state is lost when ``early``
     (:func:`~mrsynth.solvers.synthesis.solve_fixpoint`)."""
     backend = build(bitgame, solver, options)[0]
     try:
-        fp = solve_fixpoint(backend) if early else winning_region(backend)
+        fp = solve_fixpoint(backend, ranks=False) if early else \
+            winning_region(backend, ranks=False)
         return is_realizable(backend, fp)
     finally:
         close = getattr(backend, "close", None)

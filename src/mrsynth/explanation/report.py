@@ -220,7 +220,7 @@ def _effort(game: BitGame, counter, solver: str, options) -> Effort:
     except GameTooLargeError:
         backend = build(game, solver, options)[0]
         safe_backend = build(free, solver, options)[0]
-    region = winning_region(safe_backend).z
+    region = winning_region(safe_backend, ranks=False).z
     start = [counter.nodes[n].state for n in counter.initial]
     return Effort(game, backend, start, (safe_backend, region))
 

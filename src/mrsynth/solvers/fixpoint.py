@@ -93,7 +93,7 @@ def care_formula(game) -> ast.Formula:
 
 def winning_region(backend: Backend, *, recycle: bool = True,
                    lost: Callable[[Any], bool] | None = None,
-                   monitor: Monitor | None = None) -> Fixpoint:
+                   monitor: Monitor | None = None, ranks: bool = True) -> Fixpoint:
     """Compute the system's winning region Z of ``backend``'s game.
 
     Parameters
@@ -112,6 +112,9 @@ def winning_region(backend: Backend, *, recycle: bool = True,
     monitor
         Told each (Z iteration, goal, rank, env goal) before its ``nu X``; it may stop the
         computation (:class:`~mrsynth.errors.SynthesisTimeout`).
+    ranks
+        Keep the Y and X iterates of every rank (what strategy extraction reads); without them
+        the result's ``goals`` are empty and only realizability can be read off it.
     """
     monitor = monitor or unlimited()
     game = backend.game
@@ -126,7 +129,7 @@ def winning_region(backend: Backend, *, recycle: bool = True,
         changed = False
         goals: list[GoalRanks] = []
         for j, js in enumerate(sys_goals):
-            ranks = GoalRanks()
+            goal_ranks = GoalRanks()
             y = backend.false()
             k = 0
             while True:
@@ -147,12 +150,13 @@ def winning_region(backend: Backend, *, recycle: bool = True,
                 if backend.equal(y_next, y):
                     break
                 y = y_next
-                ranks.y.append(y)
-                ranks.x.append(xs)
+                if ranks:
+                    goal_ranks.y.append(y)
+                    goal_ranks.x.append(xs)
                 k += 1
                 if backend.equal(y, z):  # Y cannot grow past Z: the next rank would repeat it
                     break
-            goals.append(ranks)
+            goals.append(goal_ranks)
             if not backend.subset(z, y):
                 z = backend.conj(z, y)
                 changed = True

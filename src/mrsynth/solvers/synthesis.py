@@ -47,11 +47,12 @@ def is_realizable(backend, fp) -> bool:
     return initial_states_win(backend, fp.z)
 
 
-def solve_fixpoint(backend, *, monitor: Monitor | None = None):
+def solve_fixpoint(backend, *, monitor: Monitor | None = None, ranks: bool = True):
     """The winning region, stopped early once an initial state is lost (see ``lost`` of
-    :func:`~mrsynth.solvers.fixpoint.winning_region`)."""
+    :func:`~mrsynth.solvers.fixpoint.winning_region`); ``ranks=False`` keeps no strategy
+    memory (realizability only)."""
     return winning_region(backend, lost=lambda z: not initial_states_win(backend, z),
-                          monitor=monitor)
+                          monitor=monitor, ranks=ranks)
 
 
 #: back ends that extract ``progress`` replies about as fast as ``canonical`` ones (a relational
