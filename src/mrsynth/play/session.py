@@ -781,8 +781,8 @@ class Session:
             return [_line_json(e.candidates[k], file) for k in indices]
 
         d = e.diagnosis
-        # explain has had no suggestions so far; show them when it gives some
-        suggestions = [str(s) for s in getattr(e, "suggestions", None) or ()]
+        # each suggestion as the line to paste, after the section it goes to
+        suggestions = [f"{s.section}: {s.formula}" for s in e.suggestions]
         return {"kind": e.kind, "core": [_line_json(c, file) for c in e.core],
                 "conflict": lines(d.conflict) if d else [], "goals": lines(d.goals) if d else [],
                 "stuck_state": e.stuck, "environment_move": e.env_move,
