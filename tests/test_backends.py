@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 import gamegen
 import hand_solved
 from mrsynth.solvers import SOLVERS, synthesize
+from mrsynth.solvers.registry import METHODS
 from mrsynth.logic import ast
 from mrsynth.game.bits import bit_blast
 from mrsynth.solvers.extract import REPLY_RULES
@@ -313,3 +314,71 @@ def test_default_reply_rule_by_motion_and_back_end():
     slugs = sorted((path.parent.parent / "tests" / "data" / "slugs").glob("*.structuredslugs"))
     if slugs:  # a slugs file has no motion model
         assert default_reply(load_bitgame(slugs[0]), "bdd") == "canonical"
+
+
+# ---------------------------------------------------------------------- back ends on extras
+#: the back ends on optional libraries (pyproject's extras): the same known answers, random-game
+#: agreement and verification; skipped, with the reason, where the library is not installed
+def _method_param(name):
+    from mrsynth.errors import SolverError
+    from mrsynth.solvers import get_backend
+
+    try:
+        get_backend(name)
+        reason = None
+    except SolverError as exc:
+        reason = str(exc)
+    return pytest.param(name, id=name, marks=pytest.mark.skipif(reason is not None,
+                                                                  reason=reason or ""))
+
+
+METHOD_PARAMS = [_method_param(name) for name in METHODS]
+
+
+@pytest.mark.parametrize("name", METHOD_PARAMS)
+@pytest.mark.parametrize("encoding", ["binary", "onehot"])
+@pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
+def test_method_hand_solved(make, encoding, name):
+    bitgame = bit_blast(make(), encoding)
+    for reply in REPLY_RULES:
+        result = synthesize(bitgame, name, reply=reply)
+        assert result.realizable is hand_solved.EXPECTED[make]
+        _check(bitgame, result)
+
+
+@pytest.mark.parametrize("name", METHOD_PARAMS)
+def test_method_random_games_agree(name):
+    @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @given(gamegen.games(), st.sampled_from(REPLY_RULES), st.sampled_from(["binary", "onehot"]))
+    def agree(game, reply, encoding):
+        _agree(game, encoding, configs=[(name, {})], reply=reply)
+
+    agree()
+
+
+@pytest.mark.parametrize("name", METHOD_PARAMS)
+@pytest.mark.parametrize("motion,expected", [
+    ("one-at-a-time", False),
+    pytest.param("interleaved", True, marks=pytest.mark.slow)])
+def test_method_example2(name, motion, expected):
+    """The paper's Example 2 (interleaved: minutes with interpolation, marked slow)."""
+    from pathlib import Path
+
+    from mrsynth.spec.loading import LoadOptions, load_bitgame
+
+    path = Path(__file__).resolve().parent.parent / "examples" / "example2.yaml"
+    bitgame = load_bitgame(path, LoadOptions(motion=motion))
+    result = synthesize(bitgame, name)
+    assert result.realizable is expected
+    _check(bitgame, result)
+
+
+@pytest.mark.parametrize("name", METHOD_PARAMS)
+@pytest.mark.parametrize("assumption", [True, False])
+def test_method_state_space_too_large_to_list(name, assumption):
+    """The request/grant game of test_state_space_too_large_to_list, with 12 copied bits."""
+    bitgame = bit_blast(_wide_game(12, assumption))
+    result = synthesize(bitgame, name, strategy=False)
+    assert result.realizable is assumption
+    if not assumption:
+        _check(bitgame, result)

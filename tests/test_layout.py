@@ -20,7 +20,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "mrsynth"
 
 #: third-party libraries a module may import inside a function (lazily, where used)
 LAZY_LIBRARIES = {"dd", "z3", "pysat", "pymunk", "matplotlib", "dask", "distributed", "networkx",
-                  "numpy", "PIL", "omega", "psutil", "tqdm", "lark", "yaml"}
+                  "numpy", "PIL", "omega", "psutil", "tqdm", "lark", "yaml", "cvc5", "pyqbf"}
 
 
 def module_name(path: Path, package: Path) -> str:

@@ -21,8 +21,16 @@ _BACKENDS: dict[str, tuple[str, str]] = {
 
 SOLVERS: tuple[str, ...] = tuple(_BACKENDS)
 
+#: back ends on optional libraries (the extras of pyproject.toml), measured slower than the four
+#: above on every game of experiments/results/qbf_methods.md: named on request, left out of
+#: ``compare``'s default set and of ``auto``
+_METHODS: dict[str, tuple[str, str]] = {
+    "interpolation": ("mrsynth.solvers.interpolation_backend", "InterpolationBackend"),
+}
+METHODS: tuple[str, ...] = tuple(_METHODS)
+
 #: what a user may name: every back end, or ``auto`` (:mod:`mrsynth.solvers.auto`)
-SOLVER_CHOICES: tuple[str, ...] = ("auto",) + SOLVERS
+SOLVER_CHOICES: tuple[str, ...] = ("auto",) + SOLVERS + METHODS
 
 #: the back end used when none is named (the command line, the Python API, compare)
 DEFAULT_SOLVER = "auto"
@@ -37,9 +45,10 @@ def get_backend(name: str) -> Type[Backend]:
         For an unknown name or a back end whose library does not import.
     """
     try:
-        module, cls = _BACKENDS[name]
+        module, cls = _BACKENDS[name] if name in _BACKENDS else _METHODS[name]
     except KeyError:
-        raise SolverError(f"unknown solver {name!r} (choose from {', '.join(SOLVERS)})") from None
+        raise SolverError(f"unknown solver {name!r} (choose from "
+                          f"{', '.join(SOLVERS + METHODS)})") from None
     try:
         return getattr(importlib.import_module(module), cls)
     except ImportError as exc:
