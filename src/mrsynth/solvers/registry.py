@@ -26,6 +26,7 @@ SOLVERS: tuple[str, ...] = tuple(_BACKENDS)
 #: ``compare``'s default set and of ``auto``
 _METHODS: dict[str, tuple[str, str]] = {
     "interpolation": ("mrsynth.solvers.interpolation_backend", "InterpolationBackend"),
+    "qbf": ("mrsynth.solvers.qbf_backend", "QbfBackend"),
 }
 METHODS: tuple[str, ...] = tuple(_METHODS)
 

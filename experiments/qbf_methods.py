@@ -1,0 +1,239 @@
+"""The QBF and interpolation methods against bdd, pysat and z3; bounded synthesis beside them.
+
+Every back end of ``METHODS`` (the fixpoint with ``cpre`` by 2QBF queries, ``qbf``; with losing
+states generalised by Craig interpolants, ``interpolation``) and the ``bdd``, ``pysat`` and
+``z3`` back ends solve the same games, each run in a process of its own under a time limit, one
+run at a time: the fixpoint, the strategy (extraction and minimisation) and its independent
+verification.  Games: the paper's Examples 1 and 2 under both motion models, the patrol family
+with 2 robots on a 3x3 grid, and two games of the wide-input family (``crowd``,
+:mod:`mrsynth.comparison.wide`).  Bounded synthesis (:func:`mrsynth.bounded.bounded_synthesize`)
+runs with each of its encodings on Example 1 and Example 2 interleaved and the 2-robot patrols
+(its smallest controller verified).
+
+Run ``python experiments/qbf_methods.py`` (``--timeout``, ``--only`` to choose solvers); writes
+``experiments/results/qbf_methods.md`` and ``qbf_methods.csv``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import multiprocessing
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _common import EXAMPLES, RESULTS, command_line, fmt_seconds, header  # noqa: E402
+
+#: label -> spec text (an example's name, ``patrol:K:RxC`` or ``crowd:P:C``) and motion model
+GAMES = {
+    "example1 one-at-a-time": ("example1", "one-at-a-time"),
+    "example1 interleaved": ("example1", "interleaved"),
+    "example2 one-at-a-time": ("example2", "one-at-a-time"),
+    "example2 interleaved": ("example2", "interleaved"),
+    "patrol-2r-3x3 interleaved": ("patrol:2:3x3", "interleaved"),
+    "crowd-2p-8": ("crowd:2:8", None),
+    "crowd-1p-16": ("crowd:1:16", None),
+    "crowd-3p-8": ("crowd:3:8", None),
+}
+FIXPOINT_SOLVERS = ("bdd", "pysat", "z3", "interpolation", "qbf")
+#: bounded synthesis: label -> game label, and the encodings tried
+BOUNDED_GAMES = {
+    "example1 interleaved": "example1 interleaved",
+    "example2 interleaved": "example2 interleaved",
+    "patrol-2r-3x3 interleaved": "patrol-2r-3x3 interleaved",
+    "patrol-2r-4x4 interleaved": ("patrol:2:4x4", "interleaved"),
+}
+BOUNDED_SOLVERS = ("pysat", "z3")
+COUNTS = ("sat_calls", "losing_cubes", "answered_cubes", "qbf_calls", "interpolants",
+          "interpolant_fallbacks")
+
+
+def _bitgame(spec_text: str, motion: str | None):
+    from mrsynth.game.bits import bit_blast
+    from mrsynth.spec.loading import LoadOptions
+
+    if spec_text.startswith("crowd:"):
+        from mrsynth.comparison.wide import crowd
+
+        _, people, cells = spec_text.split(":")
+        return bit_blast(crowd(int(people), int(cells)))
+    from mrsynth.comparison.specs import Spec
+
+    spec = (Spec.parse(spec_text) if spec_text.startswith("patrol:")
+            else Spec.from_path(EXAMPLES / f"{spec_text}.yaml"))
+    return spec.bitgame(motion, "binary", LoadOptions())
+
+
+def _run_fixpoint(conn, spec_text: str, motion: str | None, solver: str) -> None:
+    """A run's process: fixpoint, strategy, minimisation, verification, each timed."""
+    try:
+        from mrsynth.controller.minimize import minimize_result
+        from mrsynth.solvers.extract import extract_counterstrategy, extract_strategy
+        from mrsynth.solvers.fixpoint import env_winning_region
+        from mrsynth.solvers.registry import get_backend
+        from mrsynth.solvers.synthesis import SynthesisResult, is_realizable, solve_fixpoint
+        from mrsynth.verifier import verify
+
+        bitgame = _bitgame(spec_text, motion)
+        t0 = time.perf_counter()
+        backend = get_backend(solver)(bitgame)
+        fp = solve_fixpoint(backend)
+        realizable = is_realizable(backend, fp)
+        t1 = time.perf_counter()
+        fix_stats = dict(backend.stats())
+        if spec_text.startswith("crowd:"):  # realizability only, as wide_inputs.py
+            conn.send({"realizable": realizable, "fixpoint": t1 - t0, "strategy": None,
+                       "verify": None, "total": t1 - t0, "verified": None, "states": None,
+                       **{f"fix_{k}": fix_stats.get(k) for k in COUNTS}})
+            return
+        result = SynthesisResult(realizable=realizable, solver=solver, seconds=0.0)
+        if realizable:
+            result.strategy = extract_strategy(backend, fp)
+        else:
+            result.counterstrategy = extract_counterstrategy(backend, fp,
+                                                             env_winning_region(backend))
+        minimize_result(bitgame, result)
+        controller = result.strategy or result.counterstrategy
+        t2 = time.perf_counter()
+        ok = verify(bitgame, controller).ok
+        t3 = time.perf_counter()
+        conn.send({"realizable": realizable, "fixpoint": t1 - t0, "strategy": t2 - t1,
+                   "verify": t3 - t2, "total": t3 - t0, "verified": ok,
+                   "states": len(controller),
+                   **{f"fix_{k}": fix_stats.get(k) for k in COUNTS}})
+    except Exception as err:  # noqa: BLE001 - a failed run becomes its row
+        conn.send({"error": f"{type(err).__name__}: {err}"})
+
+
+def _run_bounded(conn, spec_text: str, motion: str | None, solver: str) -> None:
+    try:
+        from mrsynth.bounded import bounded_synthesize
+        from mrsynth.verifier import verify
+
+        bitgame = _bitgame(spec_text, motion)
+        t0 = time.perf_counter()
+        result = bounded_synthesize(bitgame, solver=solver)
+        t1 = time.perf_counter()
+        ok = verify(bitgame, result.strategy).ok if result.strategy is not None else None
+        conn.send({"realizable": result.realizable, "total": t1 - t0, "verified": ok,
+                   "memory": result.stats.get("memory_states"),
+                   "states": result.stats.get("strategy_states"),
+                   "fixpoint": result.stats.get("fixpoint_seconds")})
+    except Exception as err:  # noqa: BLE001
+        conn.send({"error": f"{type(err).__name__}: {err}"})
+
+
+def _preload() -> None:
+    """Import what the runs use once, in the parent: each run is a fork of it, so that the
+    time limit is the solver's and not the imports' (seconds each on a loaded machine)."""
+    import mrsynth.bounded  # noqa: F401
+    import mrsynth.comparison.specs  # noqa: F401
+    import mrsynth.comparison.wide  # noqa: F401
+    import mrsynth.controller.minimize  # noqa: F401
+    import mrsynth.solvers.extract  # noqa: F401
+    import mrsynth.spec.loading  # noqa: F401
+    import mrsynth.verifier  # noqa: F401
+    from mrsynth.errors import SolverError
+    from mrsynth.solvers.registry import get_backend
+
+    for name in FIXPOINT_SOLVERS:
+        try:
+            get_backend(name)
+        except SolverError:
+            pass
+
+
+def run_one(target, args: tuple, timeout: float) -> dict:
+    ctx = multiprocessing.get_context("fork")
+    parent, child = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=target, args=(child, *args), daemon=True)
+    proc.start()
+    child.close()
+    out = {"error": "timeout"}
+    if parent.poll(timeout):
+        try:
+            out = parent.recv()
+        except EOFError:
+            out = {"error": "died"}
+    proc.kill()
+    proc.join()
+    return out
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
+    parser.add_argument("--only", nargs="+", help="run only these solvers")
+    parser.add_argument("--out", type=Path, default=RESULTS)
+    args = parser.parse_args(argv)
+    command = command_line("qbf_methods.py", argv)
+    keep = (lambda s: s in args.only) if args.only else (lambda s: True)
+    _preload()
+    rows, bounded = [], []
+    for label, (spec_text, motion) in GAMES.items():
+        for solver in filter(keep, FIXPOINT_SOLVERS):
+            res = run_one(_run_fixpoint, (spec_text, motion, solver), args.timeout)
+            rows.append({"game": label, "solver": solver, **res})
+            print(label, solver, res.get("error") or f"{res['total']:.2f} s", flush=True)
+    for label, game in BOUNDED_GAMES.items():
+        spec_text, motion = GAMES[game] if isinstance(game, str) else game
+        for solver in filter(keep, BOUNDED_SOLVERS):
+            res = run_one(_run_bounded, (spec_text, motion, solver), args.timeout)
+            bounded.append({"game": label, "solver": solver, **res})
+            print("bounded", label, solver, res.get("error") or f"{res['total']:.2f} s",
+                  flush=True)
+    write(rows, bounded, args, command)
+    return 0
+
+
+def write(rows, bounded, args, command: str) -> None:
+    args.out.mkdir(parents=True, exist_ok=True)
+    bdd = {r["game"]: r.get("total") for r in rows if r["solver"] == "bdd"}
+    lines = [header("QBF and interpolation methods against bdd, pysat and z3", command),
+             f"One run per cell (no medians: read the ratios, measured side by side in one run), "
+             f"each in its own process (forked after the imports), one at a time (`--workers 0`), time limit "
+             f"{args.timeout:g} s, on a shared machine (2 cores, other work running).  Seconds: "
+             f"fixpoint (with the realizability check), strategy (extraction and minimisation), "
+             f"independent verification; binary region encoding; the `crowd` games realizability only (fixpoint), as in wide_inputs.md.  Ratio: total over bdd's.  "
+             f"Counts are of the fixpoint.",
+             "", "| game | solver | fixpoint s | strategy s | verify s | total s | ratio to bdd "
+             "| SAT calls | QBF calls | losing sets | answered cubes | interpolants (fallbacks) "
+             "| states | verified |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if "error" in r:
+            lines.append(f"| {r['game']} | {r['solver']} | {r['error']} |" + " |" * 11)
+            continue
+        base = bdd.get(r["game"])
+        ratio = f"{r['total'] / base:.1f}" if base else "-"
+        itp = (f"{r['fix_interpolants']} ({r['fix_interpolant_fallbacks']})"
+               if r.get("fix_interpolants") is not None else "-")
+        lines.append(
+            f"| {r['game']} | {r['solver']} | {fmt_seconds(r['fixpoint'])} | "
+            f"{fmt_seconds(r['strategy'])} | {fmt_seconds(r['verify'])} | "
+            f"{fmt_seconds(r['total'])} | {ratio} | {r.get('fix_sat_calls') or '-'} | "
+            f"{r.get('fix_qbf_calls') or '-'} | {r.get('fix_losing_cubes') or '-'} | "
+            f"{r.get('fix_answered_cubes') or '-'} | {itp} | {r['states']} | {r['verified']} |")
+    lines += ["", "Bounded synthesis (the smallest controller; seconds of the whole call, its "
+              "winning region included):", "",
+              "| game | encoding | total s | memory states | strategy states | verified |",
+              "|---|---|---|---|---|---|"]
+    for r in bounded:
+        if "error" in r:
+            lines.append(f"| {r['game']} | {r['solver']} | {r['error']} | | | |")
+            continue
+        lines.append(f"| {r['game']} | {r['solver']} | {fmt_seconds(r['total'])} | "
+                     f"{r['memory']} | {r['states']} | {r['verified']} |")
+    (args.out / "qbf_methods.md").write_text("\n".join(lines) + "\n")
+    keys = sorted({k for r in rows + bounded for k in r} | {"kind"})
+    with open(args.out / "qbf_methods.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        w.writerows([{"kind": "fixpoint", **r} for r in rows]
+                    + [{"kind": "bounded", **r} for r in bounded])
+
+
+if __name__ == "__main__":
+    sys.exit(main())
