@@ -168,8 +168,14 @@ def main(argv=None) -> int:
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
     parser.add_argument("--only", nargs="+", help="run only these solvers")
     parser.add_argument("--out", type=Path, default=RESULTS)
+    parser.add_argument("--rerender", action="store_true",
+                        help="write qbf_methods.md again from qbf_methods.csv (no runs)")
     args = parser.parse_args(argv)
     command = command_line("qbf_methods.py", argv)
+    if args.rerender:
+        rows, bounded = read_csv(args.out / "qbf_methods.csv")
+        write(rows, bounded, args, command, csv_too=False)
+        return 0
     keep = (lambda s: s in args.only) if args.only else (lambda s: True)
     _preload()
     rows, bounded = [], []
@@ -189,7 +195,29 @@ def main(argv=None) -> int:
     return 0
 
 
-def write(rows, bounded, args, command: str) -> None:
+def read_csv(path: Path) -> tuple[list[dict], list[dict]]:
+    """The rows of a run written by :func:`write` (numbers back as numbers, empty cells left out)."""
+    def value(v: str):
+        if v in ("True", "False"):
+            return v == "True"
+        try:
+            return int(v)
+        except ValueError:
+            try:
+                return float(v)
+            except ValueError:
+                return v
+
+    rows: list[dict] = []
+    bounded: list[dict] = []
+    with open(path, newline="") as fh:
+        for r in csv.DictReader(fh):
+            row = {k: value(v) for k, v in r.items() if v != "" and k != "kind"}
+            (rows if r["kind"] == "fixpoint" else bounded).append(row)
+    return rows, bounded
+
+
+def write(rows, bounded, args, command: str, *, csv_too: bool = True) -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     bdd = {r["game"]: r.get("total") for r in rows if r["solver"] == "bdd"}
     lines = [header("QBF and interpolation methods against bdd, pysat and z3", command),
@@ -212,10 +240,10 @@ def write(rows, bounded, args, command: str) -> None:
                if r.get("fix_interpolants") is not None else "-")
         lines.append(
             f"| {r['game']} | {r['solver']} | {fmt_seconds(r['fixpoint'])} | "
-            f"{fmt_seconds(r['strategy'])} | {fmt_seconds(r['verify'])} | "
+            f"{fmt_seconds(r.get('strategy'))} | {fmt_seconds(r.get('verify'))} | "
             f"{fmt_seconds(r['total'])} | {ratio} | {r.get('fix_sat_calls') or '-'} | "
             f"{r.get('fix_qbf_calls') or '-'} | {r.get('fix_losing_cubes') or '-'} | "
-            f"{r.get('fix_answered_cubes') or '-'} | {itp} | {r['states']} | {r['verified']} |")
+            f"{r.get('fix_answered_cubes') or '-'} | {itp} | {r.get('states', '-')} | {r.get('verified', '-')} |")
     lines += ["", "Bounded synthesis (the smallest controller; seconds of the whole call, its "
               "winning region included):", "",
               "| game | encoding | total s | memory states | strategy states | verified |",
@@ -225,14 +253,61 @@ def write(rows, bounded, args, command: str) -> None:
             lines.append(f"| {r['game']} | {r['solver']} | {r['error']} | | | |")
             continue
         lines.append(f"| {r['game']} | {r['solver']} | {fmt_seconds(r['total'])} | "
-                     f"{r['memory']} | {r['states']} | {r['verified']} |")
+                     f"{r['memory']} | {r.get('states', '-')} | {r.get('verified', '-')} |")
+    lines += ["", "Targets, as measured in this run:", ""] + targets(rows, bounded)
     (args.out / "qbf_methods.md").write_text("\n".join(lines) + "\n")
+    if not csv_too:
+        return
     keys = sorted({k for r in rows + bounded for k in r} | {"kind"})
     with open(args.out / "qbf_methods.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys)
         w.writeheader()
         w.writerows([{"kind": "fixpoint", **r} for r in rows]
                     + [{"kind": "bounded", **r} for r in bounded])
+
+
+def _total(rows, game, solver):
+    return next((r.get("total") for r in rows
+                 if r["game"] == game and r["solver"] == solver and "error" not in r), None)
+
+
+def targets(rows, bounded) -> list[str]:
+    """The issue's targets, each met or not, from this run's rows."""
+    out = []
+    ex1 = [(r["total"], r["solver"]) for r in bounded
+           if r["game"] == "example1 interleaved" and "error" not in r]
+    best = min(ex1, default=None)
+    out.append(f"- Bounded synthesis of Example 1 interleaved in 5 s: "
+               + ("not met (no encoding finished)" if best is None else
+                  f"{'met' if best[0] <= 5 else 'not met'} (best {best[0]:.1f} s, {best[1]}; "
+                  f"no QBF encoding of bounded synthesis was built)"))
+    patrol = "patrol-2r-3x3 interleaved"
+    base = _total(rows, patrol, "bdd")
+    new = [(t, s) for s in ("qbf", "interpolation") if (t := _total(rows, patrol, s)) is not None]
+    if base is None or not new:
+        out.append("- A QBF or interpolation method within 3x of bdd on the median patrol game "
+                   f"({patrol}): not met (" + ("bdd did not finish" if base is None else
+                                               "neither method finished") + ")")
+    else:
+        t, s = min(new)
+        out.append(f"- A QBF or interpolation method within 3x of bdd on the median patrol game "
+                   f"({patrol}): {'met' if t <= 3 * base else 'not met'} ({s} {t / base:.1f}x)")
+    wins = []
+    for r in rows:
+        b = _total(rows, r["game"], "bdd")
+        if r["solver"] != "bdd" and "error" not in r and b is not None and r["total"] * 10 <= b:
+            wins.append(f"{r['game']} ({r['solver']}, {b / r['total']:.0f}x)")
+    out.append("- A family where a SAT/QBF/SMT method beats bdd by 10x: "
+               + (("met: " + ", ".join(wins)) if wins else "not met on these games"))
+    faster = [r for r in rows if r["solver"] in ("qbf", "interpolation") and "error" not in r
+              and all(_total(rows, r["game"], s) is None or r["total"] < _total(rows, r["game"], s)
+                      for s in ("bdd", "pysat", "z3"))]
+    out.append("- Where `auto` should pick a new method: "
+               + ("on " + ", ".join(f"{r['game']} ({r['solver']})" for r in faster)
+                  + " a new method was fastest; one game is not a counted rule, `auto` unchanged"
+                  if faster else "nowhere (no new method was the fastest on any game), so "
+                                 "`auto` keeps its rule"))
+    return out
 
 
 if __name__ == "__main__":
