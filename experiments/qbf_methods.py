@@ -243,7 +243,8 @@ def write(rows, bounded, args, command: str, *, csv_too: bool = True) -> None:
             f"{fmt_seconds(r.get('strategy'))} | {fmt_seconds(r.get('verify'))} | "
             f"{fmt_seconds(r['total'])} | {ratio} | {r.get('fix_sat_calls') or '-'} | "
             f"{r.get('fix_qbf_calls') or '-'} | {r.get('fix_losing_cubes') or '-'} | "
-            f"{r.get('fix_answered_cubes') or '-'} | {itp} | {r.get('states', '-')} | {r.get('verified', '-')} |")
+            f"{r.get('fix_answered_cubes') or '-'} | {itp} | {r.get('states', '-')} | "
+            f"{r.get('verified', '-')} |")
     lines += ["", "Bounded synthesis (the smallest controller; seconds of the whole call, its "
               "winning region included):", "",
               "| game | encoding | total s | memory states | strategy states | verified |",
@@ -253,7 +254,7 @@ def write(rows, bounded, args, command: str, *, csv_too: bool = True) -> None:
             lines.append(f"| {r['game']} | {r['solver']} | {r['error']} | | | |")
             continue
         lines.append(f"| {r['game']} | {r['solver']} | {fmt_seconds(r['total'])} | "
-                     f"{r['memory']} | {r.get('states', '-')} | {r.get('verified', '-')} |")
+                     f"{r.get('memory')} | {r.get('states', '-')} | {r.get('verified', '-')} |")
     lines += ["", "Targets, as measured in this run:", ""] + targets(rows, bounded)
     (args.out / "qbf_methods.md").write_text("\n".join(lines) + "\n")
     if not csv_too:
