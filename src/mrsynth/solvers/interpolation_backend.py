@@ -35,16 +35,15 @@ References
 from __future__ import annotations
 
 import logging
-from typing import TYPE_CHECKING, Any
+from typing import Any
+
+import cvc5
 
 from ..errors import SolverError
 from ..logic import ast
 from .base import Backend
 from .cegar import ENV, SYS
 from .pysat_backend import PysatBackend
-
-if TYPE_CHECKING:
-    import cvc5
 
 log = logging.getLogger(__name__)
 
@@ -70,8 +69,6 @@ class InterpolationBackend(PysatBackend):
                "interpolant_limit": "cvc5 resource limit per interpolant (default 200000; 0: none)"}
 
     def __init__(self, bitgame, *, interpolant_limit: int = 200_000, **options) -> None:
-        import cvc5
-
         super().__init__(bitgame, **options)
         self.interpolant_limit = interpolant_limit
         self.tm = cvc5.TermManager()
@@ -92,8 +89,6 @@ class InterpolationBackend(PysatBackend):
     # ------------------------------------------------------------------ circuit <-> cvc5
     def term(self, lit: int) -> cvc5.Term:
         """The cvc5 term of a circuit literal (gates translated once, bottom up)."""
-        import cvc5
-
         kind = cvc5.Kind
         stack = [abs(lit)]
         while stack:
@@ -122,8 +117,6 @@ class InterpolationBackend(PysatBackend):
 
     def from_term(self, t: cvc5.Term) -> int:
         """The circuit literal of a cvc5 Boolean term over the current state bits."""
-        import cvc5
-
         kind = cvc5.Kind
         memo: dict[Any, int] = {}
 
@@ -167,8 +160,6 @@ class InterpolationBackend(PysatBackend):
     def interpolant(self, a: list[int], conclusion: int) -> int | None:
         """A circuit literal ``I`` over the current bits with ``a -> I -> conclusion`` valid, or
         None when cvc5 finds none within its limit.  ``a`` is a conjunction of literals."""
-        import cvc5
-
         solver = cvc5.Solver(self.tm)
         solver.setOption("produce-interpolants", "true")
         if self.interpolant_limit:

@@ -32,6 +32,9 @@ from __future__ import annotations
 import logging
 from typing import Any
 
+from pyqbf.formula import PCNF
+from pyqbf.solvers import DepQBF
+
 from ..errors import SolverError
 from ..logic import ast
 from .base import Backend
@@ -56,8 +59,6 @@ class QbfBackend(PysatBackend):
     description = "SAT sets (python-sat); cpre's losing states found by 2QBF queries (DepQBF, pyqbf)"
 
     def __init__(self, bitgame, **options) -> None:
-        import pyqbf.solvers  # noqa: F401  (fail here, as the registry expects, when missing)
-
         super().__init__(bitgame, **options)
         self.counts.update({"qbf_calls": 0})
 
@@ -81,9 +82,6 @@ class QbfBackend(PysatBackend):
     def losing_query(self, w: int, goal: int):
         """The incremental DepQBF solver holding ``exists s, x'. forall y'. exists t.
         w & rho_e & !goal``."""
-        from pyqbf.formula import PCNF
-        from pyqbf.solvers import DepQBF
-
         e = self.compile_once(self.rho_e)
         clauses, used = self.clauses_of([w, e, goal])
         outer = [self.cur[n] for n in self.names] + [self.nxt[n] for n in self.inputs]
