@@ -356,12 +356,12 @@ def test_method_random_games_agree(name):
     agree()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", METHOD_PARAMS)
-@pytest.mark.parametrize("motion,expected", [
-    ("one-at-a-time", False),
-    pytest.param("interleaved", True, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("motion,expected", [("one-at-a-time", False), ("interleaved", True)])
 def test_method_example2(name, motion, expected):
-    """The paper's Example 2 (interleaved: minutes with interpolation, marked slow)."""
+    """The paper's Example 2 (a minute with interpolation one robot at a time, more than five
+    interleaved, on a loaded machine)."""
     from pathlib import Path
 
     from mrsynth.spec.loading import LoadOptions, load_bitgame
