@@ -255,6 +255,11 @@ def write(rows, bounded, args, command: str, *, csv_too: bool = True) -> None:
             continue
         lines.append(f"| {r['game']} | {r['solver']} | {fmt_seconds(r['total'])} | "
                      f"{r.get('memory')} | {r.get('states', '-')} | {r.get('verified', '-')} |")
+    missing = sorted({r["solver"] for r in rows if "No module named" in str(r.get("error", ""))})
+    if missing:
+        lines += ["", f"Not installed on the machine of this run: {', '.join(missing)} (its "
+                  f"library; `pip install .[qbf]` builds pyqbf's solvers from source).  Its rows "
+                  f"are the import error, not a measurement."]
     lines += ["", "Targets, as measured in this run:", ""] + targets(rows, bounded)
     (args.out / "qbf_methods.md").write_text("\n".join(lines) + "\n")
     if not csv_too:
