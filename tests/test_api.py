@@ -14,6 +14,7 @@ import pytest
 
 import mrsynth
 from mrsynth.cli import main
+from mrsynth.game.words import Words
 from mrsynth.errors import OptionsConflictError, StrategyError, SynthesisTimeout
 from mrsynth.solvers.progress import Monitor, Progress
 from mrsynth.cli.statusline import StatusLine
@@ -102,8 +103,18 @@ def test_networkx_round_trip_and_verifier_takes_both(request, which):
     graph = mrsynth.to_networkx(result.controller)
     assert isinstance(graph, nx.DiGraph) and graph.number_of_nodes() == len(result.controller)
     some = next(iter(graph.nodes))
-    assert set(graph.nodes[some]["inputs"]) == {v.name for v in result.game.source.inputs}
-    assert set(graph.nodes[some]["outputs"]) == {v.name for v in result.game.source.outputs}
+    words = Words(result.game)
+    # the task's names (robot1.in, robot1.heading, robot1.glass), never the game's variables
+    assert set(graph.nodes[some]["inputs"]) == {words.name(v.name)
+                                                for v in result.game.source.inputs}
+    assert set(graph.nodes[some]["outputs"]) == {words.name(v.name)
+                                                 for v in result.game.source.outputs}
+    assert set(graph.nodes[some]["bits"]) == set(result.game.state_bits)
+    regions = set(result.game.source.meta["regions"])
+    for name, value in {**graph.nodes[some]["inputs"], **graph.nodes[some]["outputs"]}.items():
+        assert name.split(".")[0] in result.game.source.meta["robots"]
+        if name.endswith((".in", ".heading")):
+            assert value in regions
     for a, b, d in graph.edges(data=True):
         assert d["move"] == graph.nodes[b]["inputs"]
     back = mrsynth.from_networkx(graph, result.game)
@@ -118,7 +129,10 @@ def test_graph_by_variable_names_is_rebuilt(ex2):
     graph = ex2.to_networkx()
     for _, d in graph.nodes(data=True):
         del d["state"]
-    assert mrsynth.from_networkx(graph, ex2.game) == ex2.controller
+    assert mrsynth.from_networkx(graph, ex2.game) == ex2.controller   # from the bits by name
+    for _, d in graph.nodes(data=True):
+        del d["bits"]
+    assert mrsynth.from_networkx(graph, ex2.game) == ex2.controller   # from the task's names
     with pytest.raises(StrategyError, match="has no state"):
         mrsynth.from_networkx(graph)
 
@@ -126,9 +140,9 @@ def test_graph_by_variable_names_is_rebuilt(ex2):
 def test_verifier_rejects_a_tampered_graph(ex2):
     graph = ex2.to_networkx()
     for _, d in graph.nodes(data=True):
-        del d["state"]
-        if d["outputs"]["a_robot1"] == "r2":  # robot 1 heading for r2 is how it meets glass
-            d["outputs"]["a_robot1"] = "r1"
+        del d["state"], d["bits"]
+        if d["outputs"]["robot1.heading"] == "r2":  # robot 1 heading for r2 meets glass
+            d["outputs"]["robot1.heading"] = "r1"
     report = mrsynth.verify(ex2.game, graph)
     assert not report.ok and report.problems
 

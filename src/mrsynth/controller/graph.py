@@ -4,13 +4,16 @@
 
 ``state``
     the state bits (in the graph's ``variables`` order, inputs first);
+``bits``
+    the same bits by bit name (``c_robot1@0.0.5``: the names of the slugs exports);
 ``goal``
     the memory value (the system goal pursued next, slugs' ``rank``);
 ``initial``
     whether it is an initial node;
 ``inputs``, ``outputs``
-    the values by variable name: finite-domain values (region names, integers, Booleans) when
-    the bit-level game is known, else the bits by bit name;
+    the values by the task's names (``robot1.in``, ``robot1.heading``, ``robot1.glass``; see
+    :mod:`mrsynth.game.words`) with region names as values, when the bit-level game is known
+    (a game from a slugs file keeps its variable names), else the bits by bit name;
 
 and one edge per successor, with ``move`` (the environment's inputs of the step, by name, as
 ``inputs``) and ``order`` (the successor's position, so the round trip is exact).  The graph's
@@ -24,8 +27,8 @@ Examples
 >>> from mrsynth.controller.strategy import Strategy, StrategyNode
 >>> s = Strategy("strategy", ("x", "y"), 1, {0: StrategyNode(0, (0, 1), 0, (0,))}, (0,))
 >>> g = to_networkx(s)
->>> g.nodes[0]["inputs"], g.nodes[0]["outputs"], g.edges[0, 0]["move"]
-({'x': 0}, {'y': 1}, {'x': 0})
+>>> g.nodes[0]["inputs"], g.nodes[0]["outputs"], g.edges[0, 0]["move"], g.nodes[0]["bits"]
+({'x': 0}, {'y': 1}, {'x': 0}, {'x': 0, 'y': 1})
 >>> from_networkx(g) == s
 True
 """
@@ -34,8 +37,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from ..errors import StrategyError
+from ..errors import StrategyError, UnknownNameError
 from ..game.bits import BitGame
+from ..game.words import Words
 from .strategy import Strategy, StrategyNode
 
 if TYPE_CHECKING:
@@ -50,8 +54,9 @@ def _values(strategy: Strategy, state: tuple[int, ...], bitgame: BitGame | None
     order = {b: k for k, b in enumerate(strategy.variables)}
     ordered = tuple(state[order[b]] for b in bitgame.state_bits)
     values = bitgame.decode_state(ordered)
-    inputs = {v.name: values[v.name] for v in bitgame.source.inputs}
-    outputs = {v.name: values[v.name] for v in bitgame.source.outputs}
+    words = Words(bitgame)
+    inputs = words.values({v.name: values[v.name] for v in bitgame.source.inputs})
+    outputs = words.values({v.name: values[v.name] for v in bitgame.source.outputs})
     return inputs, outputs
 
 
@@ -83,8 +88,8 @@ def to_networkx(strategy: Strategy, bitgame: BitGame | None = None) -> nx.DiGrap
     for nid in sorted(strategy.nodes):
         node = strategy.nodes[nid]
         inputs, outputs = _values(strategy, node.state, bitgame)
-        graph.add_node(nid, state=tuple(node.state), goal=node.goal, initial=nid in initial,
-                       inputs=inputs, outputs=outputs)
+        graph.add_node(nid, state=tuple(node.state), bits=dict(zip(strategy.variables, node.state)),
+                       goal=node.goal, initial=nid in initial, inputs=inputs, outputs=outputs)
     for nid in sorted(strategy.nodes):
         for k, t in enumerate(strategy.nodes[nid].successors):
             graph.add_edge(nid, t, move=dict(graph.nodes[t]["inputs"]), order=k)
@@ -92,6 +97,10 @@ def to_networkx(strategy: Strategy, bitgame: BitGame | None = None) -> nx.DiGrap
 
 
 def _state_of(attrs: dict, variables: tuple[str, ...], bitgame: BitGame | None, key) -> tuple:
+    if "state" not in attrs and isinstance(attrs.get("bits"), dict):
+        if set(attrs["bits"]) != set(variables):
+            raise StrategyError(f"node {key!r}: bits must name the {len(variables)} state bits")
+        attrs = {**attrs, "state": tuple(attrs["bits"][b] for b in variables)}
     if "state" in attrs:
         state = tuple(int(b) for b in attrs["state"])
         if len(state) != len(variables) or any(b not in (0, 1) for b in state):
@@ -101,16 +110,19 @@ def _state_of(attrs: dict, variables: tuple[str, ...], bitgame: BitGame | None, 
         raise StrategyError(f"node {key!r} has no state: give the game and the node's inputs "
                             "and outputs by variable name")
     values: dict[str, Any] = {}
-    for name, value in {**attrs["inputs"], **attrs["outputs"]}.items():
+    words = Words(bitgame)
+    for word, value in {**attrs["inputs"], **attrs["outputs"]}.items():
+        name = words.variable(word)
         try:
             dom = bitgame.source.variable(name).domain
-        except KeyError:
-            raise StrategyError(f"node {key!r}: unknown variable {name!r}") from None
+        except (KeyError, UnknownNameError):
+            raise StrategyError(f"node {key!r}: unknown variable {word!r}") from None
         values[name] = dom.index_of(value) if (dom is not None and isinstance(value, str)) \
             else value
     missing = {v.name for v in bitgame.source.variables} - set(values)
     if missing:
-        raise StrategyError(f"node {key!r}: no value for {sorted(missing)}")
+        raise StrategyError(f"node {key!r}: no value for "
+                            f"{sorted(words.name(m) for m in missing)}")
     bits = bitgame.encode_values(values)
     return tuple(int(bits[b]) for b in variables)
 
@@ -121,7 +133,8 @@ def from_networkx(graph: nx.DiGraph, bitgame: BitGame | None = None) -> Strategy
     Parameters
     ----------
     graph
-        Nodes with ``state`` (or ``inputs`` and ``outputs`` by name, with ``bitgame``) and
+        Nodes with ``state`` or ``bits`` (or ``inputs`` and ``outputs`` by the task's names or
+        the game's variable names, with ``bitgame``) and
         ``goal``; edges to the successors, ordered by their ``order`` attribute where present.
     bitgame
         The game; supplies ``variables`` and ``n_inputs`` when the graph lacks them.

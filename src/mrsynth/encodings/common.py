@@ -143,6 +143,31 @@ def user_sections(task: Task, resolve: Resolver, motion: str) -> dict[str, tuple
     return out
 
 
+def task_words(task: Task, regions: RegionPropositions) -> dict[str, str]:
+    """Game variable -> the task's name of it (``robot1.in``, ``robot1.heading``,
+    ``robot1.glass``), read by :class:`mrsynth.game.words.Words`.  A variable that both region
+    propositions test (one robot at a time) is named ``robot.in``."""
+    words: dict[str, str] = {}
+    for robot in task.robots:
+        for role in ("in", "heading"):
+            variable = regions.get(robot.name, {}).get(role)
+            if variable is not None:
+                words.setdefault(variable[0], f"{robot.name}.{role}")
+        for p in robot.sensors + robot.actions:
+            words[names.proposition(robot.name, p)] = f"{robot.name}.{p}"
+    return words
+
+
+def task_lines(task: Task, section: str) -> tuple[tuple[int | None, str], ...]:
+    """The task file's ``(line, text)`` of each formula of ``section`` (the text as written);
+    for a task made in Python, ``(None, formula)``."""
+    formulas = getattr(task, section)
+    given = task.meta.get("lines", {}).get(section, ())
+    if len(given) == len(formulas):
+        return tuple((line, text) for line, text in given)
+    return tuple((None, ast.to_text(f)) for f in formulas)
+
+
 def finish(task: Task, motion: str, options, inputs, outputs, generated,
            regions: RegionPropositions) -> Game:
     """Append the user's sections (their robot propositions resolved with ``regions``, see
@@ -157,6 +182,9 @@ def finish(task: Task, motion: str, options, inputs, outputs, generated,
     meta = {"region_variables": {robot: {name: variable for name, (variable, _) in tested.items()}
                                  for robot, tested in regions.items()}}
     parts = {s: tuple(generated.get(s, ())) + user[s] for s in SECTIONS}
+    meta["words"] = task_words(task, regions)
+    meta["lines"] = {s: (None,) * len(tuple(generated.get(s, ()))) + task_lines(task, s)
+                     for s in SECTIONS}
     game = Game(inputs=tuple(inputs), outputs=tuple(outputs), name=task.name,
                 meta={"motion": motion, "robots": task.robot_names,
                       "regions": task.workspace.names, "options": options, "task": task,

@@ -21,7 +21,6 @@ from typing import TYPE_CHECKING, Any
 
 from ..controller.graph import to_networkx
 from ..controller.strategy import Strategy
-from ..encodings import names
 from ..game.bits import BitGame
 from ..task.task import Task
 from .png import figure_png
@@ -37,6 +36,12 @@ GOAL_COLOURS = ("#e69f00", "#56b4e9", "#009e73", "#f0e442", "#0072b2", "#d55e00"
 def goal_colour(goal: int) -> str:
     """The fill colour of goal counter ``goal``."""
     return GOAL_COLOURS[goal % len(GOAL_COLOURS)]
+
+
+def goal_label(goal: int, kind: str = "strategy") -> str:
+    """``goal G1`` for goal counter 0 of a strategy (goals counted from 1, as the workspace
+    picture labels them); ``memory 0`` for a counterstrategy's memory."""
+    return f"goal G{goal + 1}" if kind == "strategy" else f"memory {goal}"
 
 
 def _short(value: Any) -> str:
@@ -67,12 +72,12 @@ class Labeller:
         for robot in self.task.robots:
             r = robot.name
             if self.motion == "interleaved":
-                c, a = inputs.get(names.sensed(r)), outputs.get(names.activation(r))
+                c, a = inputs.get(f"{r}.in"), outputs.get(f"{r}.heading")
                 lines.append(f"{r} {c}" if c == a else f"{r} {c}>{a}")
             else:
-                lines.append(f"{r} {outputs.get(names.location(r))}")
-            sensed = [x for x in robot.sensors if inputs.get(names.proposition(r, x))]
-            on = [act for act in robot.actions if outputs.get(names.proposition(r, act))]
+                lines.append(f"{r} {outputs.get(f'{r}.in')}")
+            sensed = [x for x in robot.sensors if inputs.get(f"{r}.{x}")]
+            on = [act for act in robot.actions if outputs.get(f"{r}.{act}")]
             if sensed:
                 lines[-1] += " [" + ",".join(sensed) + "]"
             if on:
@@ -82,8 +87,8 @@ class Labeller:
     def edge(self, before: dict[str, Any], move: dict[str, Any]) -> str:
 
         parts = []
-        robots = {names.sensed(r.name): r.name for r in self.task.robots} if self.task else {}
-        sensors = {names.proposition(r.name, s): s for r in self.task.robots
+        robots = {f"{r.name}.in": r.name for r in self.task.robots} if self.task else {}
+        sensors = {f"{r.name}.{s}": s for r in self.task.robots
                    for s in r.sensors} if self.task else {}
         for k, v in move.items():
             if before.get(k) == v:
@@ -174,9 +179,8 @@ def controller_figure(strategy: Strategy, bitgame: BitGame | None = None, *,
                                            "ec": "none", "alpha": 0.8})
     from matplotlib.patches import Patch
 
-    word = "goal" if strategy.kind == "strategy" else "memory"
-    handles = [Patch(facecolor=goal_colour(g), edgecolor="#333333", label=f"{word} {g}")
-               for g in goals]
+    handles = [Patch(facecolor=goal_colour(g), edgecolor="#333333",
+                     label=goal_label(g, strategy.kind)) for g in goals]
     handles.append(Patch(facecolor="white", edgecolor="black", linewidth=2.5, label="initial"))
     ax.legend(handles=handles, loc="lower right", fontsize=8 if n <= 60 else 16, frameon=True)
     ax.set_title(title or f"{strategy.kind}: {n} nodes, {graph.number_of_edges()} edges",
@@ -204,7 +208,7 @@ def controller_dot(strategy: Strategy, bitgame: BitGame | None = None, *,
              "fontsize=8];"]
     for v, d in graph.nodes(data=True):
         extra = ", penwidth=3" if d["initial"] else ""
-        label = f"{v} (goal {d['goal']})\n{d['label']}"
+        label = f"{v} ({goal_label(d['goal'], strategy.kind)})\n{d['label']}"
         lines.append(f"  {v} [label={_quote(label)}, fillcolor={_quote(goal_colour(d['goal']))}"
                      f"{extra}];")
     for a, b, d in graph.edges(data=True):
