@@ -292,7 +292,7 @@ def test_robotics_semantics_rejects_initial_nodes_outside_theta():
     bg = arbiter_game(init_semantics=InitSemantics.ROBOTICS)
     starts = [((r1, r2, 0, 0), 0) for r1 in (0, 1) for r2 in (0, 1)] + [((1, 0, 1, 0), 0)]
     report = verify_strategy(bg, explore(bg, starts, round_robin))
-    assert problems_with(report, "initial node", "violates theta_s")
+    assert problems_with(report, "initial node", "violates sys_init")
 
 
 def test_missing_initial_input_is_caught():
@@ -345,7 +345,7 @@ def test_successor_violating_rho_s_is_caught():
     strat.nodes[bad_id] = StrategyNode(bad_id, target.state[:2] + (1, 1), 0, target.successors)
     strat.nodes[nid] = replace(node, successors=node.successors[:-1] + (bad_id,))
     report = verify_strategy(bg, strat)
-    assert problems_with(report, f"edge {nid} -> {bad_id} violates rho_s", "g1=1, g2=1")
+    assert problems_with(report, f"edge {nid} -> {bad_id} violates sys_safety", "g1=1, g2=1")
 
 
 def test_edge_violating_rho_e_is_caught():
@@ -356,7 +356,7 @@ def test_edge_violating_rho_e_is_caught():
     bad = next(i for i, n in strat.nodes.items() if n.state[0] == 0)
     strat.nodes[nid] = replace(node, successors=node.successors + (bad,))
     report = verify_strategy(bg, strat)
-    assert problems_with(report, f"edge {nid} -> {bad} violates rho_e",
+    assert problems_with(report, f"edge {nid} -> {bad} violates env_safety",
                          "the environment may not move to {r1=0")
 
 
@@ -373,7 +373,7 @@ def test_starving_priority_arbiter_has_a_bad_cycle():
     report = verify_strategy(bg, arbiter_strategy(bg, priority))
     assert not report.ok
     (problem,) = report.problems
-    assert "a cycle avoids system goal 1 (r2 -> g2) while the environment meets all its goals" \
+    assert "a cycle avoids system goal G2 (r2 -> g2) while the environment meets all its goals" \
         in problem
     # An environment assumption that client 1 eventually stops asking rescues it.
     bg = arbiter_game(env_liveness=(Not(v("r1")),))
@@ -395,13 +395,13 @@ def test_transition_based_liveness_is_evaluated_on_edges():
     # Keeping y constant never meets the goal.
     keeper = explore(bg, [((0, 0), 0), ((1, 0), 0)], lambda s, m, move: ((s[1],), 0))
     report = verify_strategy(bg, keeper)
-    assert problems_with(report, "a cycle avoids system goal 0 (y ^ y')")
+    assert problems_with(report, "a cycle avoids system goal G1 (y ^ y')")
     # Copying x into y meets the goal exactly on the edges where x changes: wrong against any
     # environment, right against one that must change x infinitely often (x ^ x').
     copier_starts = [((0, 0), 0), ((1, 1), 0)]
     copier = explore(bg, copier_starts, lambda s, m, move: ((move[0],), 0))
     report = verify_strategy(bg, copier)
-    assert problems_with(report, "a cycle avoids system goal 0")
+    assert problems_with(report, "a cycle avoids system goal G1")
     bg2 = toggle_game(env_liveness=(Xor(v("x"), v("x", True)),))
     assert verify_strategy(bg2, explore(bg2, copier_starts, lambda s, m, move: ((move[0],), 0))).ok
 
@@ -634,7 +634,7 @@ def test_counterstrategy_missing_reply_is_caught():
     strat = make_strategy(bg, {0: ((1, 0), [0]), 1: ((1, 1), [0])}, [0, 1],
                           kind="counterstrategy")
     report = verify_counterstrategy(bg, strat)
-    assert problems_with(report, "the system reply {y=1} allowed by rho_s has no successor")
+    assert problems_with(report, "the system reply {y=1} allowed by sys_safety has no successor")
 
 
 def test_counterstrategy_reply_violating_rho_s_is_caught():
@@ -642,7 +642,7 @@ def test_counterstrategy_reply_violating_rho_s_is_caught():
     strat = make_strategy(bg, {0: ((0, 0), [0, 1]), 1: ((0, 1), [0, 1])}, [0, 1],
                           kind="counterstrategy")
     report = verify_counterstrategy(bg, strat)
-    assert problems_with(report, "edge 0 -> 1 violates rho_s")
+    assert problems_with(report, "edge 0 -> 1 violates sys_safety")
     # A cycle of system-illegal edges is no evidence against the environment's liveness.
     assert not problems_with(report, "a cycle")
 
@@ -652,7 +652,7 @@ def test_counterstrategy_move_violating_rho_e_is_caught():
     strat = make_strategy(bg, {0: ((0, 0), [2, 3]), 1: ((0, 1), [2, 3]), 2: ((1, 0), [2, 3]),
                                3: ((1, 1), [2, 3])}, [0, 1], kind="counterstrategy")
     report = verify_counterstrategy(bg, strat)
-    assert problems_with(report, "edge 0 -> 2 violates rho_e")
+    assert problems_with(report, "edge 0 -> 2 violates env_safety")
     assert not problems_with(report, "a cycle")   # FALSE is never met: the cycles are fine
 
 
@@ -697,9 +697,9 @@ def test_counterstrategy_with_stuck_environment_is_caught():
     bg = make_game(["x"], ["y"], sys_init=(v("y"), Not(v("x"))), env_safety=(Not(v("y")),))
     strat = make_strategy(bg, {0: ((0, 1), [])}, [0], kind="counterstrategy")
     report = verify_counterstrategy(bg, strat)
-    assert problems_with(report, "the environment has no move allowed by rho_e at node 0")
+    assert problems_with(report, "the environment has no move allowed by env_safety at node 0")
     strat.meta = {"dead_end_moves": {0: [1]}}
-    assert problems_with(verify_counterstrategy(bg, strat), "violates rho_e")
+    assert problems_with(verify_counterstrategy(bg, strat), "violates env_safety")
 
 
 def test_counterstrategy_cycle_meeting_system_goals_is_caught():
@@ -716,7 +716,7 @@ def test_counterstrategy_cycle_avoiding_an_env_goal_is_caught():
     bg = guarded_game(env_liveness=(v("x"),))
     report = verify_counterstrategy(bg, never_x(bg))
     (problem,) = report.problems
-    assert problem.startswith("a cycle avoids environment goal 0 (x): nodes 0")
+    assert problem.startswith("a cycle avoids environment goal G1 (x): nodes 0")
 
 
 def test_counterstrategy_transition_based_goals():
@@ -734,7 +734,7 @@ def test_counterstrategy_transition_based_goals():
     still = make_strategy(bg, {0: ((0, 0), [0, 1]), 1: ((0, 1), [0, 1])}, [0, 1],
                           kind="counterstrategy")
     report = verify_counterstrategy(bg, still)
-    assert problems_with(report, "a cycle avoids environment goal 0 (x ^ x')")
+    assert problems_with(report, "a cycle avoids environment goal G1 (x ^ x')")
     assert problems_with(report, "a cycle meets every system goal")
 
 

@@ -28,6 +28,7 @@ from .controller.strategy import Strategy
 from .controller.strategy_json import read_strategy_json, write_strategy_json
 from .errors import MrsynthError, StrategyError
 from .game.bits import BitGame
+from .game.words import Words
 from .pictures.controller import controller_png
 from .sim.abstraction import DiscreteModel
 from .sim.environment import RandomEnvironment, load_events
@@ -444,7 +445,7 @@ def simulate(game_or_path: GameLike, controller: ControllerLike | None = None, *
         elif environment == "counterstrategy":
             raise MrsynthError("a strategy runs against a random or scripted environment")
         else:
-            env = load_events(environment, model.sensors)
+            env = load_events(environment, model.sensors, Words(game).names)
     return run(game, strategy, environment=env, rng=run_rng,
                options=ExecutorOptions(decision_period=period, max_steps=steps,
                                        max_time=max_time))

@@ -6,6 +6,7 @@ import argparse
 import logging
 
 from ..errors import MrsynthError, SimulationError
+from ..game.words import Words
 from ..sim.abstraction import DiscreteModel
 from ..sim.environment import RandomEnvironment, load_events
 from ..sim.executor import ExecutorOptions, generators, simulate
@@ -99,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
                                         toggle_probability=args.toggle_probability,
                                         period=args.period)
     else:
-        environment = load_events(env_arg, model.sensors)
+        environment = load_events(env_arg, model.sensors, Words(bitgame).names)
     options = ExecutorOptions(decision_period=args.period, max_steps=args.steps,
                               max_time=args.max_time)
     try:

@@ -159,64 +159,111 @@ class RandomEnvironment:
         return dict(zip(self.sensors, self._slots[max(slot, 0)]))
 
 
-def sensor_variable(name: str, sensors: Sequence[str]) -> str:
-    """The game variable of a sensor written ``robot.sensor`` or ``robot_sensor``.
+def sensor_variable(name: str, sensors: Sequence[str],
+                    words: Mapping[str, str] | None = None) -> str:
+    """The game variable of a sensor written as the task names it (``robot.sensor``) or as
+    the game does (``robot_sensor``).
+
+    ``words`` maps game variables to the task's names (:attr:`mrsynth.game.words.Words.names`).
 
     Raises
     ------
     SpecError
-        When it names no sensor.
+        When it names no sensor (the expected names are the task's).
     """
+    words = dict(words or {})
+    if name in sensors:
+        return name
+    for variable in sensors:
+        if words.get(variable) == name:
+            return variable
     candidate = name.replace(".", "_", 1) if "." in name else name
     if candidate in sensors:
         return candidate
+    shown = [words.get(s, s) for s in sensors]
     raise SpecError(f"unknown sensor {name!r}",
-                    expected="one of " + ", ".join(s for s in sensors) if sensors
+                    expected="one of " + ", ".join(shown) if sensors
                     else "no sensor: the task has none")
 
 
-def parse_events(data: object, sensors: Sequence[str], *, source: str | None = None
+#: Where an event file's entries are: per entry its (line, column) and those of its keys.
+Positions = Sequence[tuple[tuple[int, int], Mapping[str, tuple[int, int]]]]
+
+
+def parse_events(data: object, sensors: Sequence[str], *, source: str | None = None,
+                 words: Mapping[str, str] | None = None, positions: Positions | None = None
                  ) -> list[SensorEvent]:
     """Sensor events from parsed YAML: a list of mappings ``{time: t, <sensor>: <bool>, ...}``.
+
+    ``positions`` (from the composed YAML, as :func:`load_events` finds them) put the line and
+    column of the entry, or of its key, into every error.
 
     Raises
     ------
     SpecError
-        On anything else, naming the file and the entry.
+        On anything else, naming the file, the line and the entry.
     """
     if data is None:
         return []
     if not isinstance(data, list):
         raise SpecError("a sensor event file is a list of events", file=source,
+                        line=1 if positions is not None else None,
+                        column=1 if positions is not None else None,
                         expected="entries such as - {time: 2.0, robot1.glass: true}")
     events = []
     for k, entry in enumerate(data, start=1):
         where = f"event {k}"
+        here, keys = positions[k - 1] if positions is not None and k <= len(positions) \
+            else ((None, None), {})
+
+        def error(message: str, expected: str | None, key: str | None = None) -> SpecError:
+            line, column = keys.get(key, here) if key is not None else here
+            return SpecError(message, file=source, line=line, column=column, expected=expected)
+
         if not isinstance(entry, Mapping) or "time" not in entry:
-            raise SpecError(f"{where} is not a mapping with a time", file=source,
-                            expected="{time: 2.0, robot1.glass: true}")
+            raise error(f"{where} is not a mapping with a time", "{time: 2.0, robot1.glass: true}")
         time = entry["time"]
         if isinstance(time, bool) or not isinstance(time, (int, float)):
-            raise SpecError(f"{where}: time {time!r} is not a number", file=source,
-                            expected="seconds, such as 2.0")
+            raise error(f"{where}: time {time!r} is not a number", "seconds, such as 2.0", "time")
+        if not (math.isfinite(time) and time >= 0):
+            raise error(f"{where}: sensor event at time {time!r}", "a time >= 0", "time")
         values = []
         for key, value in entry.items():
             if key == "time":
                 continue
             if not isinstance(value, bool):
-                raise SpecError(f"{where}: {key} must be true or false, got {value!r}",
-                                file=source, expected="true or false")
+                raise error(f"{where}: {key} must be true or false, got {value!r}",
+                            "true or false", str(key))
             try:
-                values.append((sensor_variable(str(key), sensors), value))
+                values.append((sensor_variable(str(key), sensors, words), value))
             except SpecError as err:
-                raise SpecError(f"{where}: {err.message}", file=source,
-                                expected=err.expected) from None
+                raise error(f"{where}: {err.message}", err.expected, str(key)) from None
         events.append(SensorEvent(float(time), tuple(values)))
     return events
 
 
-def load_events(path: str | os.PathLike, sensors: Sequence[str]) -> ScriptedEnvironment:
+def _positions(text: str) -> Positions | None:
+    """The (line, column) of each entry of an event file and of each of its keys."""
+    node = yaml.compose(text, Loader=yaml.SafeLoader)
+    if not isinstance(node, yaml.SequenceNode):
+        return None
+    out = []
+    for item in node.value:
+        at = (item.start_mark.line + 1, item.start_mark.column + 1)
+        keys = {}
+        if isinstance(item, yaml.MappingNode):
+            keys = {str(key.value): (key.start_mark.line + 1, key.start_mark.column + 1)
+                    for key, _ in item.value}
+        out.append((at, keys))
+    return out
+
+
+def load_events(path: str | os.PathLike, sensors: Sequence[str],
+                words: Mapping[str, str] | None = None) -> ScriptedEnvironment:
     """A :class:`ScriptedEnvironment` from a YAML event file.
+
+    ``words`` maps the sensors' game variables to the task's names (``robot1.glass``), which
+    the file may use and the errors name.
 
     Raises
     ------
@@ -233,6 +280,7 @@ def load_events(path: str | os.PathLike, sensors: Sequence[str]) -> ScriptedEnvi
         raise SpecError(f"not valid YAML: {getattr(err, 'problem', err)}", file=str(path),
                         line=mark.line + 1 if mark else None,
                         column=mark.column + 1 if mark else None) from None
-    events = parse_events(data, sensors, source=str(path))
+    events = parse_events(data, sensors, source=str(path), words=words,
+                          positions=_positions(text))
     log.debug("%d sensor events from %s", len(events), path)
     return ScriptedEnvironment(sensors, events, description=f"scripted: {Path(path).name}")

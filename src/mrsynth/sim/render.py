@@ -479,7 +479,7 @@ def render_gif(trace: Trace, path: str | os.PathLike, *, frames: int = 60, fps: 
                                 edgecolor=colour, zorder=5))
             ax.plot(*pos[i, k], marker=marker, markersize=8, color=colour,
                     markeredgecolor="black", markeredgewidth=0.7, zorder=6)
-        on = [s for s, v in step.sensors.items() if v]
+        on = [".".join(_sensor_owner(trace, s)) for s, v in step.sensors.items() if v]
         fig.text(0.03, 0.975, f"t = {t:5.1f} s   step {step.step}", fontsize=9, va="top",
                  family="monospace")
         fig.text(0.97, 0.975, ("sensing: " + ", ".join(on)) if on else "sensing: nothing",

@@ -21,6 +21,7 @@ from ..controller.strategy import Strategy
 from ..errors import StrategyError
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
+from ..game.words import Words
 from ..logic import ast
 from .report import Problems, Report
 from .three_valued import Key, short_text, variable_keys
@@ -68,6 +69,7 @@ class Checker:
             raise StrategyError(f"the strategy has {strategy.n_inputs} input bits, the game "
                                 f"{len(bitgame.input_bits)}")
         self.bitgame = bitgame
+        self.words = Words(bitgame)
         self.strategy = strategy
         self.game = game
         self.problems = Problems(limit)
@@ -103,6 +105,8 @@ class Checker:
     # ------------------------------------------------------------------ formatting
     def _values(self, bits: Mapping[str, bool], owners: Iterable[str]) -> str:
         owners = set(owners)
+        if self.words.from_task:
+            return self.words.bits_text(bits, tuple(owners))
         parts = []
         for lay in self.bitgame.layouts:
             if lay.variable.owner not in owners or not all(b in bits for b in lay.bits):
@@ -117,6 +121,29 @@ class Checker:
                 shown = str(dom.label(value))
             parts.append(f"{lay.variable.name}={shown}")
         return "{" + ", ".join(parts) + "}"
+
+    def _broken(self, part: str, env: Mapping[Key, bool], limit: int = 3) -> str:
+        """``part`` and the lines of it that ``env`` falsifies, as the task (or the file) says
+        them: ``sys_safety (task.yaml:13: robot1.glass' -> robot1.heading(r2)')``."""
+        formulas = getattr(self.game, part)
+        source = getattr(self.bitgame.source, part)
+        offset = len(formulas) - len(source)
+        lines = []
+        for k, formula in enumerate(formulas):
+            if ast.evaluate(formula, env):
+                continue
+            if k < offset:    # a range (or exactly-one) constraint of bit-blasting
+                bits = {name for name, _ in ast.variables(formula)}
+                owners = [self.words.name(lay.variable.name) for lay in self.bitgame.layouts
+                          if bits & set(lay.bits)]
+                lines.append(f"the range of {', '.join(owners) or 'a variable'}")
+            else:
+                lines.append(self.words.where(part, k - offset, source[k - offset]))
+        if not lines:
+            return part
+        shown = "; ".join(lines[:limit]) + (f"; and {len(lines) - limit} more"
+                                            if len(lines) > limit else "")
+        return f"{part} ({shown})"
 
     def _state_text(self, state: Sequence[bool]) -> str:
         return self._values(dict(zip(self.bits, state)), ("env", "sys"))
@@ -183,7 +210,8 @@ class Checker:
             if te and ts:
                 good.append(nid)
             else:
-                which = " and ".join(n for n, ok in (("theta_e", te), ("theta_s", ts)) if not ok)
+                which = " and ".join(self._broken(n, env) for n, ok
+                                     in (("env_init", te), ("sys_init", ts)) if not ok)
                 self.problems.add("initial", f"initial {self._node(nid)} violates {which}")
         self._check_initial_coverage(good, robotics=self.game.init_semantics
                                      is InitSemantics.ROBOTICS)
@@ -247,11 +275,13 @@ class Checker:
         for s, t in self.edges:
             e_ok, s_ok = self.rho_e_ok[(s, t)], self.rho_s_ok[(s, t)]
             if not e_ok:
-                self.problems.add("safety", f"edge {s} -> {t} violates rho_e: from "
+                broken = self._broken("env_safety", {**self.now[s], **self.next[t]})
+                self.problems.add("safety", f"edge {s} -> {t} violates {broken}: from "
                                   f"{self._node(s)} the environment may not move to "
                                   f"{self._move_text(self.states[t][: self.n_in], 'env')}")
             if not s_ok:
-                self.problems.add("safety", f"edge {s} -> {t} violates rho_s: from "
+                broken = self._broken("sys_safety", {**self.now[s], **self.next[t]})
+                self.problems.add("safety", f"edge {s} -> {t} violates {broken}: from "
                                   f"{self._node(s)} to {self._node(t)}")
 
     # ------------------------------------------------------------------ (4) liveness
@@ -286,9 +316,12 @@ class Checker:
         source = (self.bitgame.source.sys_liveness if label == "system"
                   else self.bitgame.source.env_liveness)
         ours = self.game.sys_liveness if label == "system" else self.game.env_liveness
+        part = "sys_liveness" if label == "system" else "env_liveness"
         if len(source) == len(ours) and k < len(source):
-            goal = source[k]
-        return f"{label} goal {k} ({short_text(goal)})"
+            if self.words.from_task or self.words.line(part, k) is not None:
+                return f"{label} goal G{k + 1} ({self.words.where(part, k, source[k])})"
+            return f"{label} goal G{k + 1} ({short_text(source[k])})"
+        return f"{label} goal G{k + 1} ({short_text(goal)})"
 
     def _witness(self, internal: list[tuple[int, int]], required: list[tuple[int, int]]) -> str:
         """A closed walk along ``internal`` edges through every edge of ``required``, as text."""

@@ -52,7 +52,7 @@ class CounterstrategyChecker(Checker):
         if not robotics:
             self._initial_forall_exists(good)
         elif not good:
-            self.problems.add("initial", "no initial node satisfies theta_e & theta_s "
+            self.problems.add("initial", "no initial node satisfies env_init & sys_init "
                               "(robotics initial semantics)")
 
     def _initial_forall_exists(self, good: list[int]) -> None:
@@ -70,7 +70,7 @@ class CounterstrategyChecker(Checker):
             fixed = {(b, False): v for b, v in zip(self.inputs, x)}
             shown = self._values(dict(zip(self.inputs, x)), ("env",))
             if not ast.evaluate(self.game.theta_e, fixed):
-                notes.append(f"input {shown} violates theta_e")
+                notes.append(f"input {shown} violates env_init")
                 continue
             covered = {self.states[nid][self.n_in:] for nid in good
                        if self.states[nid][: self.n_in] == x}
@@ -83,8 +83,8 @@ class CounterstrategyChecker(Checker):
                          f"{self._move_text(y, 'sys')}")
         self.checked["initial_inputs"] = len(candidates)
         detail = "; ".join(notes) if notes else "no initial node and no meta['initial_inputs']"
-        self.problems.add("initial", "no initial input x with theta_e(x) has an initial node for "
-                          f"every output y with theta_s(x, y): {detail}")
+        self.problems.add("initial", "no initial input x with env_init(x) has an initial node for "
+                          f"every output y with sys_init(x, y): {detail}")
 
     # ------------------------------------------------------------------ (3) replies
     def _dead_end_move(self, s: int) -> tuple[bool, ...] | None:
@@ -116,7 +116,7 @@ class CounterstrategyChecker(Checker):
                     replies += 1
                     self.problems.add("reply", f"{self._node(s)}: after the environment move "
                                       f"{self._move_text(move, 'env')} the system reply "
-                                      f"{self._move_text(reply, 'sys')} allowed by rho_s has "
+                                      f"{self._move_text(reply, 'sys')} allowed by sys_safety has "
                                       "no successor")
                 continue
             # No successors: the environment must have a move that leaves the system no reply.
@@ -125,7 +125,7 @@ class CounterstrategyChecker(Checker):
             if move is None:
                 if next(allowed_assignments(rho_e, self.now[s], free_in), None) is None:
                     self.problems.add("dead-end", f"the environment has no move allowed by "
-                                      f"rho_e at {self._node(s)} (it loses there)")
+                                      f"env_safety at {self._node(s)} (it loses there)")
                 else:
                     self.problems.add("dead-end", f"{self._node(s)} has no successors and "
                                       "meta['dead_end_moves'] gives no environment move for it")
@@ -133,7 +133,7 @@ class CounterstrategyChecker(Checker):
             fixed = {**self.now[s], **{(b, True): v for b, v in zip(self.inputs, move)}}
             if not ast.evaluate(rho_e, fixed):
                 self.problems.add("dead-end", f"the dead-end move {self._move_text(move, 'env')} "
-                                  f"at {self._node(s)} violates rho_e")
+                                  f"at {self._node(s)} violates env_safety")
             reply = next(allowed_assignments(rho_s, fixed, free_out), None)
             if reply is not None:
                 self.problems.add("dead-end", f"{self._node(s)} has no successors, but after the "

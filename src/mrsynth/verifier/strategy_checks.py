@@ -64,7 +64,7 @@ class StrategyChecker(Checker):
             missing += 1
             self.problems.add("initial", "no initial node for the initial input "
                               f"{self._values({k[0]: v for k, v in x.items()}, ('env',))} "
-                              "(theta_e holds; need a node satisfying theta_e & theta_s)")
+                              "(env_init holds; need a node satisfying env_init & sys_init)")
         self.checked["initial_inputs"] = len(covered) + missing
 
     def _initial_robotics(self, good: list[int]) -> None:
@@ -79,7 +79,7 @@ class StrategyChecker(Checker):
             missing += 1
             state = [s[(b, False)] for b in self.bits]
             self.problems.add("initial", f"no initial node for the initial state "
-                              f"{self._state_text(state)} (it satisfies theta_e & theta_s; "
+                              f"{self._state_text(state)} (it satisfies env_init & sys_init; "
                               "robotics initial semantics)")
         self.checked["initial_states"] = len(covered) + missing
 
@@ -103,7 +103,7 @@ class StrategyChecker(Checker):
                 moves += 1
                 self.problems.add("env-move", f"{self._node(s)} has no successor for the "
                                   f"environment move {self._move_text(move, 'env')} "
-                                  "allowed by rho_e")
+                                  "allowed by env_safety")
         self.checked["env_moves"] = moves
 
     # ------------------------------------------------------------------ (4) liveness
