@@ -54,6 +54,10 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: The options that name a file a subcommand writes (named when a write fails).
+OUTPUT_OPTIONS = ("output", "png", "svg", "pdf", "gif", "trace", "dot", "results")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     parser = build_parser()
@@ -72,7 +76,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"mrsynth: error: {err}", file=sys.stderr)
         return EXIT_ERROR
     except OSError as err:
-        name = getattr(err, "filename", None) or ""
-        print(f"mrsynth: {name}: {err.strerror or err}", file=sys.stderr)
+        name = getattr(err, "filename", None)
+        if name:
+            print(f"mrsynth: {name}: {err.strerror or err}", file=sys.stderr)
+        else:   # a write that failed after its file was opened (/dev/full): name the outputs
+            outputs = [str(v) for k in OUTPUT_OPTIONS if (v := getattr(args, k, None))]
+            where = (outputs[0] if len(outputs) == 1 else "one of " + ", ".join(outputs)
+                     if outputs else "an output file")
+            print(f"mrsynth: cannot write {where}: {err.strerror or err}", file=sys.stderr)
         return EXIT_ERROR
 

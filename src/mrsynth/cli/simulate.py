@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 
 from ..errors import MrsynthError, SimulationError
 from ..game.words import Words
@@ -73,16 +74,19 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Simulate, write the requested files, print a summary; return the exit status (0)."""
-    if args.steps < 0:
-        raise MrsynthError("--steps must be >= 0")
+    check_options(args)
     if args.strategy:  # the game as the strategy file records it was made
         bitgame, strategy = load_with_strategy(args, args.strategy)
     else:
-        bitgame = load_bitgame(args.spec, load_options(args))
-        strategy = _strategy(args, bitgame)
+        bitgame, strategy = load_bitgame(args.spec, load_options(args)), None
     model = DiscreteModel(bitgame)
-    run_rng, env_rng = generators(args.seed)
     env_arg = args.environment
+    events = None   # an event file is read (and its errors told) before synthesis
+    if env_arg not in (None, "random", "counterstrategy"):
+        events = load_events(env_arg, model.sensors, Words(bitgame).names)
+    if strategy is None:
+        strategy = _strategy(args, bitgame)
+    run_rng, env_rng = generators(args.seed)
     environment = None
     if strategy.kind == "counterstrategy":
         if env_arg is None:
@@ -100,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
                                         toggle_probability=args.toggle_probability,
                                         period=args.period)
     else:
-        environment = load_events(env_arg, model.sensors, Words(bitgame).names)
+        environment = events
     options = ExecutorOptions(decision_period=args.period, max_steps=args.steps,
                               max_time=args.max_time)
     try:
@@ -131,6 +135,38 @@ def run(args: argparse.Namespace) -> int:
         if path:
             print(f"{what} written to {path}")
     return 0
+
+
+def check_options(args: argparse.Namespace) -> None:
+    """Refuse option values the run cannot use, by the option's name, before any work.
+
+    Raises
+    ------
+    MrsynthError
+        A negative ``--steps``, ``--frames`` or ``--panels`` below 1, a ``--period`` or
+        ``--max-time`` that is not a positive number, a ``--toggle-probability`` outside [0, 1].
+    """
+    def finite(x: float) -> bool:
+        return x == x and x not in (float("inf"), float("-inf"))
+
+    if args.steps < 0:
+        raise MrsynthError(f"--steps must be >= 0, not {args.steps}")
+    if not (finite(args.period) and args.period > 0):
+        raise MrsynthError(f"--period must be a positive number of seconds, not {args.period:g}")
+    if not (finite(args.toggle_probability) and 0 <= args.toggle_probability <= 1):
+        raise MrsynthError("--toggle-probability must be a number in [0, 1], not "
+                           f"{args.toggle_probability:g}")
+    if args.max_time is not None and not (finite(args.max_time) and args.max_time > 0):
+        raise MrsynthError(f"--max-time must be a positive number of seconds, not "
+                           f"{args.max_time:g}")
+    if args.frames < 1:
+        raise MrsynthError(f"--frames must be at least 1, not {args.frames}")
+    if args.panels is not None and args.panels < 1:
+        raise MrsynthError(f"--panels must be at least 1, not {args.panels}")
+    env = args.environment
+    if env not in (None, "random", "counterstrategy") and not os.path.isfile(env):
+        raise MrsynthError(f"--environment {env}: no such file (expected random, "
+                           "counterstrategy or a YAML file of sensor events)")
 
 
 def _strategy(args: argparse.Namespace, bitgame):

@@ -342,7 +342,7 @@ def draw_timeline(ax, trace: Trace) -> None:
                        label="two or more robots move at once")
     ax.set_yticks(range(len(regions)), regions, fontsize=8)
     ax.set_ylim(-0.6, top + 0.5)
-    ax.set_xlim(0, end)
+    ax.set_xlim(0, end if end > 0 else 1.0)   # a run of no steps: an empty time axis
     ax.set_xlabel("time (s)", fontsize=8)
     ax.tick_params(axis="x", labelsize=8)
     ax.set_title("sensed region (solid) and activated region while moving (dotted)",
