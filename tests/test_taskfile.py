@@ -321,10 +321,6 @@ ERRORS = [
                      "    b: [[0.5,0],[1.5,0],[1.5,1],[0.5,1]]\nrobots: [{name: x, start: a}]\n",
      "t.yaml:4:5: regions 'a' and 'b' overlap (expected regions that meet only along their "
      "boundaries)"),
-    (WorkspaceError, "workspace:\n  regions:\n    a: [[0,0],[1,0],[1,1],[0,1]]\n"
-                     "    b: [[1,1],[2,1],[2,2],[1,2]]\nrobots: [{name: x, start: a}]\n",
-     "t.yaml:2:3: the workspace is not connected: a | b (expected regions that share boundary "
-     "segments)"),
     (WorkspaceError, "workspace:\n  regions:\n    a: [[0,0],[1,1],[1,0],[0,1]]\n"
                      "robots: [{name: x, start: a}]\n",
      "t.yaml:3:8: region 'a' is not a simple polygon: edges 1 and 3 of the boundary intersect "

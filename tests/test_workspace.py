@@ -121,11 +121,13 @@ def test_a_square_in_the_arm_of_the_l_overlaps_but_in_the_notch_does_not():
     Workspace((L_SHAPE, B))  # touching along two edges only
 
 
-def test_disconnected_workspace_is_rejected():
-    with pytest.raises(WorkspaceError, match=r"not connected: a \| b"):
-        Workspace((square("a", 0, 0), square("b", 5, 5)))
-    with pytest.raises(WorkspaceError, match=r"not connected: a \| b"):
-        Workspace((square("a", 0, 0), square("b", 1, 1)))  # corner contact only
+def test_disconnected_workspace_is_a_workspace_of_parts():
+    apart = Workspace((square("a", 0, 0), square("b", 5, 5)))
+    assert apart.components() == (("a",), ("b",))
+    corner = Workspace((square("a", 0, 0), square("b", 1, 1), square("c", 1, 0)))
+    assert corner.components() == (("a", "b", "c"),)
+    assert Workspace((square("a", 0, 0), square("b", 1, 1))).components() == (("a",), ("b",))
+    assert apart.reachable("b") == ("b",) and corner.reachable("a") == ("a", "b", "c")
 
 
 @pytest.mark.parametrize("polygon, message", [

@@ -7,8 +7,9 @@ import logging
 from pathlib import Path
 
 from ..errors import MrsynthError, SpecError
-from ..pictures.controller import controller_dot, controller_png
-from ..pictures.workspace import workspace_png
+from ..pictures.controller import controller_dot, controller_figure
+from ..pictures.files import FORMATS, picture_format, write_figure
+from ..pictures.workspace import workspace_figure
 from ..spec.loading import is_task_file
 from ..task.taskfile import load_task
 from .options import add_spec_options, load_options, load_with_strategy
@@ -25,7 +26,7 @@ examples:
 def add_parser(sub) -> None:
     """Add the ``show`` subcommand to the subparsers object ``sub``."""
     p = sub.add_parser(
-        "show", help="draw a task's workspace or a controller (PNG, DOT)",
+        "show", help="draw a task's workspace or a controller (PNG, SVG, PDF, DOT)",
         description="Without STRATEGY: draw SPEC's workspace (regions with their names, "
                     "adjacency, the robots' starts, the regions the goals name), to check a "
                     "task file before synthesis. With STRATEGY: draw the controller as a graph "
@@ -37,15 +38,22 @@ def add_parser(sub) -> None:
     add_spec_options(p)
     p.add_argument("strategy", metavar="STRATEGY", nargs="?",
                    help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs)")
-    p.add_argument("--png", metavar="FILE.png", help="write the picture")
+    p.add_argument("--png", "-o", "--output", dest="png", metavar="FILE",
+                   help="write the picture; its suffix gives the format: "
+                        + ", ".join(FORMATS) + " (matplotlib)")
     p.add_argument("--dot", metavar="FILE.dot", help="write the controller as Graphviz DOT")
-    p.set_defaults(run=run)
+    p.set_defaults(run=run, usage=p.format_usage())
 
 
 def run(args: argparse.Namespace) -> int:
     """Write the requested files; return the exit status (0)."""
     if not args.png and not args.dot:
-        raise MrsynthError("nothing to write: give --png FILE and/or --dot FILE")
+        raise MrsynthError("show needs a file to write: --png FILE (" + ", ".join(FORMATS)
+                           + ") draws SPEC's workspace, or with STRATEGY its controller; --dot "
+                           "FILE.dot writes the controller for Graphviz\n"
+                           + getattr(args, "usage", "").rstrip())
+    if args.png:
+        picture_format(args.png, "--png")   # refuse the name before any work
     if args.strategy is None:
         if args.dot:
             raise MrsynthError("--dot writes a controller: give a STRATEGY file")
@@ -53,13 +61,14 @@ def run(args: argparse.Namespace) -> int:
             raise SpecError("only a task file has a workspace to draw", file=str(args.spec),
                             expected="a .yaml task file, or a STRATEGY to draw")
         load_options(args)  # reject bad option values as the other commands do
-        workspace_png(load_task(args.spec), args.png)
+        write_figure(workspace_figure(load_task(args.spec)), args.png, dpi=110, option="--png")
         print(f"workspace written to {args.png}")
         return 0
     bitgame, strategy = load_with_strategy(args, args.strategy)
     title = f"{Path(args.spec).name}: {strategy.kind}, {len(strategy)} nodes"
     if args.png:
-        controller_png(strategy, bitgame, args.png, title=title)
+        write_figure(controller_figure(strategy, bitgame, title=title), args.png, dpi=100,
+                     option="--png")
         print(f"{strategy.kind} picture written to {args.png}")
     if args.dot:
         Path(args.dot).write_text(controller_dot(strategy, bitgame, name=Path(args.spec).stem),

@@ -5,6 +5,11 @@ adjacency is a dashed line between the interior points of two regions that share
 robot's start is its marker (the paper's red square and green triangle first) in its start
 region; a region a system goal names (``robotK.in(r)`` or ``robotK.heading(r)`` in
 ``sys_liveness``) gets a ring in that robot's colour and the goal's number, ``G1``, ``G2``, ...
+
+A workspace that is not connected is drawn as well: the regions no robot can reach from its
+start are hatched, a goal ring on a region its robot cannot reach is dashed and its label
+crossed (``G1 unreachable``), and the text under the map says, per robot, which regions it
+cannot reach.
 """
 
 from __future__ import annotations
@@ -33,13 +38,29 @@ def goal_places(task: Task) -> list[tuple[int, str, str]]:
     return list(dict.fromkeys(out))
 
 
+def unreachable(task: Task) -> dict[str, tuple[str, ...]]:
+    """Robot -> the regions it cannot reach from its start (empty when the workspace is
+    connected)."""
+    ws = task.workspace
+    out = {}
+    for robot in task.robots:
+        part = set(ws.reachable(robot.start))
+        out[robot.name] = tuple(n for n in ws.names if n not in part)
+    return out
+
+
 def draw_task(ax, task: Task) -> None:
     """Draw ``task``'s workspace, adjacency, starts and goals on ``ax``."""
     from matplotlib.lines import Line2D
-
+    from matplotlib.patches import Patch, Polygon
 
     ws = task.workspace
     draw_regions(ax, {r.name: r.polygon for r in ws.regions})
+    cannot = unreachable(task)
+    nobody = [n for n in ws.names if all(n in c for c in cannot.values())]
+    for n in nobody:
+        ax.add_patch(Polygon(ws.region(n).polygon, closed=True, fill=False, hatch="///",
+                             edgecolor="#b03030", linewidth=0.0, zorder=2))
     points = {n: ws.interior_point(n) for n in ws.names}
     for a, b in sorted(ws.adjacency().edges()):
         (x0, y0), (x1, y1) = points[a], points[b]
@@ -60,8 +81,10 @@ def draw_task(ax, task: Task) -> None:
         (x, y), ring = points[region], rings.get(region, 0)
         rings[region] = ring + 1
         radius = span * (0.07 + 0.03 * ring)
-        ax.add_patch(_ring((x, y), radius, colour))
-        ax.text(x + radius * 0.72, y + radius * 0.72, ",".join(f"G{k}" for k in numbers),
+        lost = region in cannot.get(robot, ())
+        ax.add_patch(_ring((x, y), radius, colour, dashed=lost))
+        ax.text(x + radius * 0.72, y + radius * 0.72,
+                ",".join(f"G{k}" for k in numbers) + (" unreachable" if lost else ""),
                 color=colour, fontsize=9, fontweight="bold", zorder=6, ha="left", va="bottom")
     for i, robot in enumerate(task.robots):
         colour, marker = style(i)
@@ -75,6 +98,9 @@ def draw_task(ax, task: Task) -> None:
     if goals:
         handles.append(Line2D([], [], marker="o", markerfacecolor="none", color="#444444",
                               linestyle="none", markersize=11, label="goal region (Gk)"))
+    if nobody:
+        handles.append(Patch(fill=False, hatch="///", edgecolor="#b03030",
+                             label="no robot can reach"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8,
               frameon=False)
 
@@ -88,10 +114,11 @@ def _robot_label(robot) -> str:
     return f"{robot.name}: " + "; ".join(extra)
 
 
-def _ring(centre, radius, colour):
+def _ring(centre, radius, colour, *, dashed: bool = False):
     from matplotlib.patches import Circle
 
-    return Circle(centre, radius, fill=False, edgecolor=colour, linewidth=2.0, zorder=5)
+    return Circle(centre, radius, fill=False, edgecolor=colour, linewidth=2.0, zorder=5,
+                  linestyle="--" if dashed else "-")
 
 
 def workspace_figure(task: Task) -> Figure:
@@ -104,6 +131,8 @@ def workspace_figure(task: Task) -> Figure:
     width = 7.5
     lines = [_robot_label(r) for r in task.robots if r.sensors or r.actions]
     lines += [f"G{k}: []<>({ast.to_text(g)})" for k, g in enumerate(task.sys_liveness, start=1)]
+    lines += [f"{robot} cannot reach {', '.join(regions)} (the workspace is not connected)"
+              for robot, regions in unreachable(task).items() if regions]
     text_height = 0.22 * len(lines) + 0.3
     fig = Figure(figsize=(width, 4.6 * min(max(aspect, 0.5), 1.6) + text_height))
     canvas_height = fig.get_figheight()

@@ -238,9 +238,10 @@ class _Reader:
         workspace = self.workspace(top["workspace"][1])
         robots = self.robots(top["robots"][1], workspace, proximity)
         sections = {s: self.section(top[s][1], s) if s in top else () for s in SECTIONS}
-        meta["lines"] = {s: tuple((item.start_mark.line + 1, str(item.value).strip())
-                                  for item in self.sequence(top[s][1], s))
-                         for s in SECTIONS if s in top}
+        lines = {s: tuple((item.start_mark.line + 1, str(item.value).strip())
+                          for item in self.sequence(top[s][1], s)) for s in SECTIONS if s in top}
+        if lines:   # the file's line and text of every formula, for messages in the task's words
+            meta["lines"] = lines
         task = Task(workspace=workspace, robots=robots, proximity=proximity, name=name,
                     source=self.filename, meta=meta, **sections)
         log.debug("read task %s from %s: %d robots, %d regions", name, self.filename,

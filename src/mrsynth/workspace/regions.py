@@ -3,7 +3,8 @@
 Two regions are adjacent when they share a boundary segment of positive length
 (SEMANTICS.md section 2); regions that meet only at a corner are not adjacent.  A
 :class:`Workspace` is validated when it is made: every region is a simple polygon of positive
-area, no two regions overlap in area, and the adjacency graph is connected.
+area and no two regions overlap in area.  The adjacency graph need not be connected: a robot
+then moves within the part it starts in (:meth:`Workspace.reachable`).
 
 Coordinates are plane coordinates with the y axis pointing up.  :func:`grid_workspace` puts
 ``r1`` at the top-left corner, so row 1 of a grid is the row with the largest y.
@@ -95,7 +96,7 @@ class Workspace:
     ------
     WorkspaceError
         When made from regions that are not simple polygons of positive area, that overlap,
-        that share a name, or whose adjacency graph is not connected.
+        or that share a name.
     """
 
     regions: tuple[Region, ...]
@@ -227,9 +228,21 @@ class Workspace:
                 return r.name
         return None
 
+    def components(self) -> tuple[tuple[str, ...], ...]:
+        """The connected parts of the adjacency graph, each in workspace order, ordered by their
+        first region (one part when the workspace is connected)."""
+        import networkx as nx
+
+        parts = (sorted(c, key=self.names.index) for c in nx.connected_components(self.adjacency()))
+        return tuple(tuple(c) for c in sorted(parts, key=lambda c: self.names.index(c[0])))
+
+    def reachable(self, start: str) -> tuple[str, ...]:
+        """The regions a robot starting in ``start`` can reach (its part of the workspace)."""
+        return next(c for c in self.components() if start in c)
+
     # ------------------------------------------------------------------ validation
     def validate(self) -> "Workspace":
-        """Check the regions form a connected partition of part of the plane; return ``self``.
+        """Check the regions form a partition of part of the plane; return ``self``.
 
         Raises
         ------
@@ -255,12 +268,9 @@ class Workspace:
                                  expected="regions that meet only along their boundaries")
         graph = self.adjacency()
         if not nx.is_connected(graph):
-            components = nx.connected_components(graph)
-            parts = sorted((sorted(c, key=self.names.index) for c in components),
-                           key=lambda c: self.names.index(c[0]))
-            text = " | ".join(", ".join(c) for c in parts)
-            raise WorkspaceError(f"the workspace is not connected: {text}",
-                                 expected="regions that share boundary segments")
+            text = " | ".join(", ".join(c) for c in self.components())
+            log.info("the workspace is not connected: %s (a robot stays in its start's part)",
+                     text)
         log.debug("workspace of %d regions, %d adjacencies", len(self.regions),
                   graph.number_of_edges())
         return self
