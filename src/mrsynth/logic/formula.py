@@ -13,7 +13,16 @@ The syntax is close to slugs' structuredslugs (grammar in ``formula.lark``):
 ``robot1.in(r4)``      robot 1 is in region r4
 ``robot1.heading(r2)`` robot 1 is heading to (activating) region r2
 ``robot1.glass``       a sensor or an action of robot 1
+``[] f``, ``G f``      always: allowed only as the whole of a safety line, which means it
+                       already (``[](robot1.glass -> robot1.heading(r2)')``)
+``[]<> f``, ``GF f``   always eventually: allowed only as the whole of a liveness line, which
+                       means it already (also ``[] <> f``, ``G F f``)
 =====================  ===========================================
+
+A temporal operator anywhere else (``<>`` in a safety line, ``[]`` inside a formula, any in an
+initial condition) is a :class:`~mrsynth.errors.TemporalFormError` at its line and column: a
+GR(1) task says in which section a formula stands what it is, and these operators may only
+repeat it (as LTLMoP, TuLiP and Spectra users write them).
 
 Precedence, tightest first: ``'``/``next`` > ``!`` > ``&`` > ``|``/``^`` > ``->`` > ``<->``.
 Whether a robot, region, sensor or action exists is not checked here but by
@@ -55,6 +64,9 @@ _WORDS = {
     "XOR": "'^'",
     "AND": "'&'",
     "NOT": "'!'",
+    "ALWAYS": "'[]'",
+    "EVENTUALLY": "'<>'",
+    "ALWAYS_EVENTUALLY": "'GF'",
     "PRIME": '"\'"',
     "LPAR": "'('",
     "RPAR": "')'",
@@ -68,6 +80,18 @@ _ORDER = ["NAME", "NOT", "LPAR", "NEXT", "TRUE", "FALSE", "DOT", "PRIME", "BINAR
           "AND", "OR", "XOR", "IMPLIES", "IFF", "RPAR", "$END"]
 _BINARY = {"AND", "OR", "XOR", "IMPLIES", "IFF"}
 _OPERAND = {"NAME", "NOT", "LPAR", "NEXT", "TRUE", "FALSE"}
+_TEMPORAL = {"ALWAYS", "EVENTUALLY", "ALWAYS_EVENTUALLY"}
+
+#: What a leading temporal operator may say in each kind of section ("[]" or "[]<>").
+_SECTION_OPERATOR = {"safety": "[]", "liveness": "[]<>"}
+
+
+class _Temporal:
+    """A temporal operator met while parsing (``op`` is ``[]``, ``<>`` or ``[]<>``); it never
+    leaves this module: :func:`_strip_temporal` removes it or raises."""
+
+    def __init__(self, op: str, body, pos: tuple[int, int], text: str) -> None:
+        self.op, self.body, self.pos, self.text = op, body, pos, text
 
 
 @functools.lru_cache(maxsize=1)
@@ -87,8 +111,8 @@ def _default_locator(text: str) -> Locator:
     return locate
 
 
-def parse_formula(text: str, *, file: str | None = None, locate: Locator | None = None
-                  ) -> ast.Formula:
+def parse_formula(text: str, *, file: str | None = None, locate: Locator | None = None,
+                  section: str | None = None) -> ast.Formula:
     """Parse one formula of a task file into :mod:`mrsynth.logic.ast` nodes.
 
     Parameters
@@ -101,13 +125,18 @@ def parse_formula(text: str, *, file: str | None = None, locate: Locator | None 
         Maps a 0-based index into ``text`` to the 1-based ``(line, column)`` reported in errors
         and stored as ``pos`` of every :class:`~mrsynth.logic.ast.Prop`; by default the line and
         column inside ``text``.
+    section
+        The task-file section the formula stands in (``sys_safety``, ``env_liveness``, ...):
+        a leading ``[]``/``G`` is allowed on a safety line and a leading ``[]<>``/``GF`` on a
+        liveness line, where they mean what the section means; no temporal operator elsewhere.
 
     Raises
     ------
     FormulaSyntaxError
         If ``text`` does not parse, with what was expected at the first wrong token.
     TemporalFormError
-        If a next operator applies to something already in the next step.
+        If a next operator applies to something already in the next step, or a temporal
+        operator stands where the section does not mean it.
     """
     where = locate or _default_locator(text)
     if not text.strip():
@@ -119,11 +148,63 @@ def parse_formula(text: str, *, file: str | None = None, locate: Locator | None 
     except lark.exceptions.UnexpectedInput as err:
         raise _syntax_error(text, err, file, where) from None
     try:
-        return _ToAst(where).transform(tree)
+        formula = _ToAst(where).transform(tree)
     except lark.exceptions.VisitError as err:
         if isinstance(err.orig_exc, SpecError):
             raise err.orig_exc.located(file=file) from None
         raise
+    try:
+        return _strip_temporal(formula, section)
+    except SpecError as err:
+        raise err.located(file=file) from None
+
+
+def _strip_temporal(formula, section: str | None) -> ast.Formula:
+    """``formula`` without the leading temporal operator its ``section`` allows.
+
+    Raises
+    ------
+    TemporalFormError
+        A temporal operator anywhere else, at its line and column.
+    """
+    kind = section.rsplit("_", 1)[-1] if section else None
+    allowed = _SECTION_OPERATOR.get(kind)
+    where = f"a {kind} line" if kind in _SECTION_OPERATOR else \
+        "an initial condition" if kind == "init" else "this formula"
+    means = {"safety": "a safety line already holds at every step ([])",
+             "liveness": "a liveness line already holds infinitely often ([]<>)",
+             "init": "an initial condition speaks of the first state only"}.get(kind)
+    if isinstance(formula, _Temporal):
+        op, body, text = formula.op, formula.body, formula.text
+        if op == "[]" and isinstance(body, _Temporal) and body.op == "<>":
+            op, body, text = "[]<>", body.body, f"{text}{body.text}"   # [] <> f, G F f
+        if op == allowed:
+            _no_temporal(body, where, means, allowed)
+            return body
+        line, column = formula.pos
+        hint = (f"{allowed} in front of the whole line, or no operator" if allowed
+                else "no temporal operator")
+        raise TemporalFormError(f"{text} cannot stand in {where}"
+                                + (f": {means}" if means else ""),
+                                line=line, column=column, expected=hint)
+    _no_temporal(formula, where, means, allowed)
+    return formula
+
+
+def _no_temporal(formula, where: str, means: str | None, allowed: str | None) -> None:
+    """Raise at the first temporal operator inside ``formula``."""
+    stack = [formula]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, _Temporal):
+            line, column = node.pos
+            raise TemporalFormError(
+                f"{node.text} inside {where}" + (f": {means}" if means else ""),
+                line=line, column=column,
+                expected=f"{allowed} in front of the whole line, the line in parentheses "
+                         f"({allowed}(...)), or no operator" if allowed
+                else "no temporal operator")
+        stack.extend(ast.children(node))
 
 
 def _syntax_error(text: str, err: lark.exceptions.UnexpectedInput, file: str | None,
@@ -192,7 +273,7 @@ def _describe(expected: set[str], before: str) -> str | None:
         names.add("BINARY")
     words = []
     if _OPERAND <= names:
-        names -= _OPERAND
+        names -= _OPERAND | _TEMPORAL
         words.append("a proposition such as robot1.in(r1), '!', '(', 'next', 'TRUE' or 'FALSE'")
     for name in sorted(names, key=lambda n: _ORDER.index(n) if n in _ORDER else len(_ORDER)):
         if name == "NAME":
@@ -251,6 +332,19 @@ class _ToAst(lark.Transformer):
 
     def not_(self, items):
         return ast.Not(items[1])
+
+    def _temporal(self, op: str, items) -> _Temporal:
+        token, body = items
+        return _Temporal(op, body, self._pos(token), str(token))
+
+    def always_(self, items):
+        return self._temporal("[]", items)
+
+    def eventually_(self, items):
+        return self._temporal("<>", items)
+
+    def always_eventually_(self, items):
+        return self._temporal("[]<>", items)
 
     def _next(self, f, token: lark.Token):
         for atom in ast.atoms(f):

@@ -375,7 +375,8 @@ class _Reader:
         if node.tag == _NULL:
             raise self.error(SpecError, f"empty formula in {section}", node,
                              "a formula such as robot1.in(r1)")
-        return parse_formula(node.value, file=self.filename, locate=self.locator(node))
+        return parse_formula(node.value, file=self.filename, locate=self.locator(node),
+                             section=section)
 
     def locator(self, node: yaml.ScalarNode) -> Locator:
         """Map indices into a scalar's value to the file's line and column.
