@@ -221,7 +221,7 @@ def test_changed_spec_is_warned_about(capsys, tmp_path, caplog):
     spec.write_text(Path(EX2).read_text() + "\n# edited\n")
     with caplog.at_level(logging.WARNING, logger="mrsynth.spec.provenance"):
         code, _, _ = run(capsys, "verify", str(spec), str(target))
-    assert code == 0 and "another version" in caplog.text
+    assert code == 0 and "a file with different contents" in caplog.text
 
 
 def test_merge_rules():

@@ -30,6 +30,7 @@ _EXPORTS = {
     "game_summary": "mrsynth.api",
     "load": "mrsynth.api",
     "load_with_strategy": "mrsynth.api",
+    "loads": "mrsynth.api",
     "simulate": "mrsynth.api",
     "synthesize": "mrsynth.api",
     "verify": "mrsynth.api",

@@ -29,6 +29,7 @@ from .controller.strategy_json import read_strategy_json, write_strategy_json
 from .errors import MrsynthError, StrategyError
 from .game.bits import BitGame
 from .game.words import Words
+from .game.summary import html_table
 from .pictures.controller import controller_png
 from .sim.abstraction import DiscreteModel
 from .sim.environment import RandomEnvironment, load_events
@@ -36,7 +37,7 @@ from .sim.executor import ExecutorOptions, generators, simulate as run
 from .solvers import synthesize as solve
 from .solvers.progress import Monitor
 from .solvers.registry import DEFAULT_SOLVER
-from .spec.loading import load_bitgame
+from .spec.loading import load_bitgame, load_task_text
 from .spec.provenance import check_spec_hash, merge, read_record, stamp
 from .verifier import verify as check
 
@@ -62,7 +63,7 @@ def _given(motion, region_encoding, fairness, at_most_one_completion, robotics_s
             "robotics_semantics": robotics_semantics}
 
 
-def load(path: PathLike, *, motion: str | None = None, region_encoding: str | None = None,
+def load(path: PathLike | dict, *, motion: str | None = None, region_encoding: str | None = None,
          fairness: str | None = None, at_most_one_completion: bool | None = None,
          robotics_semantics: bool | None = None) -> BitGame:
     """Read a task file (``.yaml``) or a slugs file and build its bit-level game.
@@ -70,7 +71,9 @@ def load(path: PathLike, *, motion: str | None = None, region_encoding: str | No
     Parameters
     ----------
     path
-        The specification file.
+        The specification file; or a task as a dict (the task file's mapping, as
+        ``yaml.safe_load`` gives it); or a task file's text when it holds a line break (as
+        :func:`loads`).
     motion
         ``"interleaved"`` (default: activation and completion apart) or ``"one-at-a-time"``;
         task files only.
@@ -98,8 +101,39 @@ def load(path: PathLike, *, motion: str | None = None, region_encoding: str | No
 
     options = merge(_given(motion, region_encoding, fairness, at_most_one_completion,
                            robotics_semantics), None)
+    if isinstance(path, dict):
+        import yaml
 
+        text = yaml.safe_dump(path, sort_keys=False, default_flow_style=False)
+        return load_task_text(text, options, filename="<dict>")
+    if isinstance(path, str) and "\n" in path:
+        return load_task_text(path, options)
+    if not isinstance(path, (str, os.PathLike)):
+        raise MrsynthError(f"load takes a path, a task file's text or a dict, not "
+                           f"{type(path).__name__}")
     return load_bitgame(path, options)
+
+
+def loads(text: str, *, motion: str | None = None, region_encoding: str | None = None,
+          fairness: str | None = None, at_most_one_completion: bool | None = None,
+          robotics_semantics: bool | None = None) -> BitGame:
+    """The bit-level game of a task file's text (YAML), with the options of :func:`load`.
+
+    Errors name the text ``<text>`` with the line and column inside it.
+
+    Examples
+    --------
+    >>> game = loads("workspace: {grid: {rows: 1, cols: 2}}\n"
+    ...              "robots: [{name: robot1, start: r1}]\n"
+    ...              "sys_liveness: [robot1.in(r2)]\n")
+    >>> game
+    BitGame('task', interleaved, binary regions: 1 robot, 2 regions, 2 variables, 2 state bits (1 env, 1 sys), goals 1 env, 1 sys)
+    """
+    if not isinstance(text, str):
+        raise MrsynthError(f"loads takes a task file's text, not {type(text).__name__}")
+    options = merge(_given(motion, region_encoding, fairness, at_most_one_completion,
+                           robotics_semantics), None)
+    return load_task_text(text, options)
 
 
 def _game(game_or_path: GameLike, **given: Any) -> BitGame:
@@ -210,6 +244,22 @@ class Result:
             raise StrategyError("the result has no controller to write")
 
         Path(path).write_text(write_strategy_json(self.controller), encoding="utf-8")
+
+    def __repr__(self) -> str:
+        controller = ("no controller" if self.controller is None else
+                      f"{self.controller.kind} of {len(self.controller)} nodes")
+        verified = {True: "verified", False: "NOT verified", None: "not checked"}[self.verified]
+        return (f"Result({self.answer}, {self.game.source.name!r}, solver {self.solver}, "
+                f"{controller}, {verified}, {self.seconds:.2f} s)")
+
+    def _repr_html_(self) -> str:
+        rows = [("answer", self.answer), ("game", self.game.source.name),
+                ("solver", self.solver),
+                ("controller", "none" if self.controller is None else
+                 f"{self.controller.kind}, {len(self.controller)} nodes"),
+                ("verified", {True: "yes", False: "NO", None: "not checked"}[self.verified]),
+                ("solve time", f"{self.seconds:.3f} s")]
+        return html_table(f"Result: {self.answer}", rows)
 
     def _repr_png_(self) -> bytes | None:
         if self.controller is None:

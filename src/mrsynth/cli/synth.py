@@ -136,7 +136,7 @@ def run(args: argparse.Namespace) -> int:
         "realizable": result.realizable,
         "answer": answer,
         "spec": str(args.spec),
-        "encoding": load.motion,
+        "encoding": bitgame.source.meta.get("motion"),   # None for a slugs file
         "region_encoding": load.region_encoding,
         "solver": result.solver,
         "seconds": round(result.seconds, 6),
@@ -158,7 +158,11 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(answer)
         g = record["game"]
-        print(f"spec: {args.spec} ({load.motion}, {load.region_encoding} regions)")
+        motion = bitgame.source.meta.get("motion")
+        if motion is None:   # a slugs file: a game already, of no motion model mrsynth knows
+            print(f"spec: {args.spec} (a game: motion -, {load.region_encoding} integers)")
+        else:
+            print(f"spec: {args.spec} ({motion}, {load.region_encoding} regions)")
         print(f"game: {g['variables']} variables, {g['bits']} state bits "
               f"({g['input_bits']} input, {g['output_bits']} output)")
         chosen = result.stats.get("auto")

@@ -21,6 +21,7 @@ from typing import Iterable, Literal, Mapping, Sequence
 
 from ..errors import SpecError
 from ..logic import ast
+from . import summary
 from .game import Domain, Game, Variable
 
 Encoding = Literal["binary", "onehot"]
@@ -102,6 +103,12 @@ class BitGame:
     layouts: tuple[VarLayout, ...]
     encoding: Encoding
     meta: dict = field(default_factory=dict, compare=False, hash=False)
+
+    def __repr__(self) -> str:
+        return summary.bitgame_line(self)
+
+    def _repr_html_(self) -> str:
+        return summary.html_table(f"BitGame {self.source.name!r}", summary.bitgame_facts(self))
 
     @property
     def input_bits(self) -> tuple[str, ...]:

@@ -19,6 +19,7 @@ from typing import Iterable, Literal
 
 from ..errors import SpecError, TemporalFormError, UnknownNameError
 from ..logic import ast
+from . import summary
 
 Owner = Literal["env", "sys"]
 
@@ -101,6 +102,12 @@ class Game:
     init_semantics: InitSemantics = InitSemantics.FORALL_EXISTS
     name: str = "game"
     meta: dict = field(default_factory=dict, compare=False, hash=False)
+
+    def __repr__(self) -> str:
+        return summary.game_line(self)
+
+    def _repr_html_(self) -> str:
+        return summary.html_table(f"Game {self.name!r}", summary.game_facts(self))
 
     # ------------------------------------------------------------------ lookups
     @property

@@ -16,7 +16,7 @@ from ..encodings import EncodingOptions, encode
 from ..errors import SpecError
 from ..game.bits import BitGame, bit_blast
 from ..game.game import InitSemantics
-from ..task.taskfile import load_task
+from ..task.taskfile import load_task, parse_task
 from .formats import read_game_file
 
 TASK_SUFFIXES = (".yaml", ".yml")
@@ -44,6 +44,42 @@ def file_sha256(path: str | os.PathLike) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+def _encode(task, options: LoadOptions, where: str):
+    enc = EncodingOptions(region_encoding=options.region_encoding,
+                          at_most_one_completion=options.at_most_one_completion,
+                          fairness=options.fairness)
+    try:
+        return encode(task, options.motion, enc)
+    except SpecError as err:
+        raise err.located(file=where)
+
+
+def _bits(game, options: LoadOptions, where: str) -> BitGame:
+    if options.robotics_semantics:
+        game = replace(game, init_semantics=InitSemantics.ROBOTICS)
+    try:
+        return bit_blast(game, options.region_encoding)
+    except SpecError as err:
+        raise err.located(file=where)
+
+
+def load_task_text(text: str, options: LoadOptions = LoadOptions(), *,
+                   filename: str = "<text>") -> BitGame:
+    """The bit-level game of a task file's text (YAML); ``filename`` names it in errors.
+
+    The game's ``meta`` records ``spec_file`` as ``filename`` and the SHA-256 of the text.
+
+    Raises
+    ------
+    SpecError
+        Anything wrong in the text, with its line and column.
+    """
+    bitgame = _bits(_encode(parse_task(text, filename), options, filename), options, filename)
+    bitgame.meta.update({"spec_file": filename, "load_options": options,
+                         "spec_sha256": hashlib.sha256(text.encode("utf-8")).hexdigest()})
+    return bitgame
+
+
 def is_task_file(path: str | os.PathLike) -> bool:
     return Path(path).suffix.lower() in TASK_SUFFIXES
 
@@ -63,26 +99,14 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
     suffix = Path(path).suffix.lower()
     if suffix in TASK_SUFFIXES:
 
-        task = load_task(path)
-        enc = EncodingOptions(region_encoding=options.region_encoding,
-                              at_most_one_completion=options.at_most_one_completion,
-                              fairness=options.fairness)
-        try:
-            game = encode(task, options.motion, enc)
-        except SpecError as err:
-            raise err.located(file=str(path))
+        game = _encode(load_task(path), options, str(path))
     elif suffix in SLUGS_SUFFIXES:
 
         game = read_game_file(path)
     else:
         raise SpecError(f"unknown kind of specification file {Path(path).name!r}", file=str(path),
                         expected="a task file (.yaml) or a slugs file (.structuredslugs, .slugsin)")
-    if options.robotics_semantics:
-        game = replace(game, init_semantics=InitSemantics.ROBOTICS)
-    try:
-        bitgame = bit_blast(game, options.region_encoding)
-    except SpecError as err:
-        raise err.located(file=str(path))
+    bitgame = _bits(game, options, str(path))
     bitgame.meta.update({"spec_file": str(path), "load_options": options,
                          "spec_sha256": file_sha256(path)})
     return bitgame

@@ -164,7 +164,8 @@ def check_spec_hash(spec_path: str | os.PathLike, digest: str | None, *,
     except OSError:
         return True  # the loader reports an unreadable file
     if now != digest:
-        log.warning("%s was made from another version of %s (its SHA-256 differs)",
+        log.warning("%s was made from a file with different contents than %s (the SHA-256 "
+                    "it records differs): check that it belongs to this specification",
                     source, spec_path)
         return False
     return True

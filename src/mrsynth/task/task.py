@@ -11,6 +11,7 @@ without choosing a motion encoding.
 
 from __future__ import annotations
 
+import html
 import re
 from dataclasses import dataclass, field
 
@@ -103,6 +104,27 @@ class Task:
         for part in ("robots",) + SECTIONS:
             object.__setattr__(self, part, tuple(getattr(self, part)))
         self.validate()
+
+    def __repr__(self) -> str:
+        counts = ", ".join(f"{s} {len(getattr(self, s))}" for s in SECTIONS if getattr(self, s))
+        n = len(self.robots)
+        return (f"Task({self.name!r}: {n} robot{'' if n == 1 else 's'} "
+                f"({', '.join(self.robot_names)}), {len(self.workspace.regions)} regions"
+                + (f"; {counts}" if counts else "") + ")")
+
+    def _repr_html_(self) -> str:
+        rows = [("robot " + r.name, f"starts in {r.start}"
+                 + (f"; senses {', '.join(r.sensors)}" if r.sensors else "")
+                 + (f"; acts {', '.join(r.actions)}" if r.actions else "")) for r in self.robots]
+        rows.append(("regions", ", ".join(self.workspace.names)))
+        rows.append(("proximity", "no two robots in one region" if self.proximity else "off"))
+        for section in SECTIONS:
+            for k, f in enumerate(getattr(self, section)):
+                rows.append((section if k == 0 else "", ast.to_text(f)))
+        body = "".join(f"<tr><th style=\"text-align:left\">{html.escape(a)}</th>"
+                       f"<td style=\"text-align:left\"><code>{html.escape(b)}</code></td></tr>"
+                       for a, b in rows)
+        return f"<table><caption>Task {html.escape(repr(self.name))}</caption>{body}</table>"
 
     @property
     def robot_names(self) -> tuple[str, ...]:
