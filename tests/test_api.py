@@ -49,15 +49,22 @@ def readme_example() -> str:
     return text.split(marker, 1)[1].split("\n```", 1)[0]
 
 
-def test_readme_example_runs_verbatim(tmp_path, monkeypatch, capsys):
-    (tmp_path / "examples").symlink_to(ROOT / "examples")
-    monkeypatch.chdir(tmp_path)
+def _files(root: Path) -> set[Path]:
+    return {p for p in root.rglob("*") if ".git" not in p.parts and "__pycache__" not in p.parts
+            and ".pytest_cache" not in p.parts and ".hypothesis" not in p.parts}
+
+
+def test_readme_example_runs_verbatim_and_leaves_no_file(monkeypatch, capsys):
+    monkeypatch.chdir(ROOT)   # as the README says: from the repository's top directory
+    before = _files(ROOT)
     exec(compile(readme_example(), "README.md", "exec"), {"__name__": "__readme__"})
     out = capsys.readouterr().out.splitlines()
-    assert out[0] == "UNREALIZABLE counterstrategy True"
-    assert out[1].startswith("REALIZABLE 14 nodes;")
+    assert out[0].startswith("BitGame('example2', one-at-a-time, binary regions: 2 robots, 6 ")
+    assert out[1] == "UNREALIZABLE counterstrategy True"
+    assert out[2].startswith("REALIZABLE 14 nodes;")
+    assert "'robot1.in': 'r1'" in out[3] and "'robot1.heading':" in out[3]
     assert out[-1] == "True"
-    assert (tmp_path / "example2.json").exists()
+    assert _files(ROOT) - before == set()
 
 
 def test_public_names():

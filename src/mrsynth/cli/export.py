@@ -12,6 +12,7 @@ import logging
 import sys
 from pathlib import Path
 
+from ..errors import SpecError
 from ..interop.slugsin_writer import write_slugsin
 from ..interop.structuredslugs_writer import write_structuredslugs
 from ..spec.loading import load_bitgame
@@ -39,7 +40,11 @@ def add_parser(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run ``mrsynth export``."""
     bitgame = load_bitgame(args.spec, load_options(args))
-    text = write_slugsin(bitgame) if args.to == "slugsin" else write_structuredslugs(bitgame.source)
+    try:
+        text = (write_slugsin(bitgame) if args.to == "slugsin"
+                else write_structuredslugs(bitgame.source))
+    except SpecError as err:
+        raise err.located(file=str(args.spec))
     if args.output:
         Path(args.output).write_text(text, encoding="utf-8")
         log.info("wrote %s", args.output)

@@ -127,6 +127,13 @@ class Words:
         robot, name = word.split(".", 1)
         return ast.Prop(robot, name, arg, primed)
 
+    def _term(self, t):
+        if isinstance(t, ast.IntVar):
+            return ast.IntVar(self.name(t.name), t.primed, pos=t.pos)
+        if isinstance(t, ast.Add):
+            return ast.Add(self._term(t.left), self._term(t.right))
+        return t
+
     def _words(self, f):
         if isinstance(f, ast.Var):
             return self._prop(f.name, None, f.primed) or f
@@ -136,7 +143,8 @@ class Words:
             prop = self._prop(f.left.name, label, f.left.primed) if isinstance(label, str) else None
             if prop is not None:
                 return prop if f.op == "=" else ast.Not(prop)
-            return f
+        if isinstance(f, ast.Compare):
+            return ast.Compare(f.op, self._term(f.left), self._term(f.right))
         if isinstance(f, ast.Not):
             return ast.Not(self._words(f.arg))
         if isinstance(f, (ast.And, ast.Or, ast.AtMostOne, ast.ExactlyOne)):
