@@ -354,7 +354,7 @@ def test_repr_png(ex2, ex2_counter):
 
 
 @pytest.mark.parametrize("argv,message", [
-    (["show", EX2], "nothing to write"),
+    (["show", EX2], "show needs a file to write: --png FILE"),
     (["show", EX2, "--dot", "x.dot"], "--dot writes a controller"),
     (["show", str(ROOT / "tests" / "data" / "slugs" / "add_exact.structuredslugs"), "--png",
       "x.png"], "only a task file"),

@@ -42,7 +42,7 @@ def add_parser(sub) -> None:
                    help="write the picture; its suffix gives the format: "
                         + ", ".join(FORMATS) + " (matplotlib)")
     p.add_argument("--dot", metavar="FILE.dot", help="write the controller as Graphviz DOT")
-    p.set_defaults(run=run, usage=p.format_usage())
+    p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -50,8 +50,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.png and not args.dot:
         raise MrsynthError("show needs a file to write: --png FILE (" + ", ".join(FORMATS)
                            + ") draws SPEC's workspace, or with STRATEGY its controller; --dot "
-                           "FILE.dot writes the controller for Graphviz\n"
-                           + getattr(args, "usage", "").rstrip())
+                           "FILE.dot writes the controller for Graphviz (mrsynth show --help)")
     if args.png:
         picture_format(args.png, "--png")   # refuse the name before any work
     if args.strategy is None:
