@@ -31,6 +31,9 @@ def run(capsys, *argv):
     (["--panels", "0"], "--panels must be at least 1"),
     (["--max-time", "0"], "--max-time must be a positive number of seconds"),
     (["--environment", "no-such-events.yaml"], "--environment no-such-events.yaml: no such file"),
+    (["--png", "run.jpg"], "the supported suffixes are .png, .svg, .pdf"),
+    (["--gif", "run.png"], "--gif run.png: an animation is written as GIF"),
+    (["--gif", "/no-such-folder/run.gif"], "--gif /no-such-folder/run.gif: there is no folder"),
 ])
 def test_simulate_options_are_refused_by_name_before_synthesis(capsys, options, message):
     code, out, err = run(capsys, "simulate", EX2, *options)
@@ -66,6 +69,17 @@ def test_a_failed_write_names_the_file(capsys, argv):
     code, out, err = run(capsys, *argv)
     assert code == 2
     assert err == "mrsynth: cannot write /dev/full: No space left on device\n"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["synth", EX2, "-o", "/no-such-folder/s.json"], "-o /no-such-folder/s.json: there is no "
+                                                     "folder /no-such-folder"),
+    (["export", EX2, "-o", "."], "-o .: is a folder, not a file"),
+    (["show", EX2, "--png", "/no-such-folder/w.png"], "--png /no-such-folder/w.png: there is no"),
+])
+def test_an_output_that_cannot_be_written_is_refused_first(capsys, argv, message):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == "" and message in err and err.count("\n") == 1
 
 
 def test_slugsin_bits_to_structuredslugs_is_a_clear_error(capsys, tmp_path):

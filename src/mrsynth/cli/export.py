@@ -16,7 +16,7 @@ from ..errors import SpecError
 from ..interop.slugsin_writer import write_slugsin
 from ..interop.structuredslugs_writer import write_structuredslugs
 from ..spec.loading import load_bitgame
-from .options import add_spec_options, load_options
+from .options import add_spec_options, check_outputs, load_options
 
 log = logging.getLogger(__name__)
 
@@ -39,6 +39,7 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``mrsynth export``."""
+    check_outputs(args)
     bitgame = load_bitgame(args.spec, load_options(args))
     try:
         text = (write_slugsin(bitgame) if args.to == "slugsin"

@@ -8,10 +8,12 @@ mean "not given", so that a strategy file's recorded options can fill them in
 from __future__ import annotations
 
 import argparse
+import os
 from typing import Any
 
 from .. import api
 from ..encodings import FAIRNESS, MOTIONS
+from ..errors import MrsynthError
 from ..game.bits import ENCODINGS
 from ..solvers.extract import REPLY_RULES
 from ..spec.provenance import merge
@@ -75,3 +77,27 @@ def load_with_strategy(args: argparse.Namespace, strategy_file: str):
 def game_summary(bitgame) -> dict[str, Any]:
     """Variable and bit counts of a game, for reports."""
     return api.game_summary(bitgame)
+
+
+#: option -> the attribute of the parsed arguments that names a file it writes
+OUTPUT_FILES = {"-o": "output", "--png": "png", "--gif": "gif", "--trace": "trace",
+                "--dot": "dot"}
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """Refuse, before any work, an output file whose folder does not exist (by the option).
+
+    Raises
+    ------
+    MrsynthError
+        ``-o out/s.json: no folder out`` and the like.
+    """
+    for option, attr in OUTPUT_FILES.items():
+        path = getattr(args, attr, None)
+        if not path:
+            continue
+        folder = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(folder):
+            raise MrsynthError(f"{option} {path}: there is no folder {os.path.dirname(path)}")
+        if os.path.isdir(path):
+            raise MrsynthError(f"{option} {path}: is a folder, not a file")

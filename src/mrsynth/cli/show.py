@@ -12,7 +12,7 @@ from ..pictures.files import FORMATS, picture_format, write_figure
 from ..pictures.workspace import workspace_figure
 from ..spec.loading import is_task_file
 from ..task.taskfile import load_task
-from .options import add_spec_options, load_options, load_with_strategy
+from .options import add_spec_options, check_outputs, load_options, load_with_strategy
 
 log = logging.getLogger(__name__)
 
@@ -53,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
                            "FILE.dot writes the controller for Graphviz (mrsynth show --help)")
     if args.png:
         picture_format(args.png, "--png")   # refuse the name before any work
+    check_outputs(args)
     if args.strategy is None:
         if args.dot:
             raise MrsynthError("--dot writes a controller: give a STRATEGY file")

@@ -8,6 +8,7 @@ import os
 
 from ..errors import MrsynthError, SimulationError
 from ..game.words import Words
+from ..pictures.files import picture_format
 from ..sim.abstraction import DiscreteModel
 from ..sim.environment import RandomEnvironment, load_events
 from ..sim.executor import ExecutorOptions, generators, simulate
@@ -15,7 +16,8 @@ from ..sim.render import render_gif, render_png
 from ..sim.report import summary_lines, unmeetable_goals
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES, synthesize
 from ..spec.loading import load_bitgame
-from .options import add_reply_option, add_spec_options, load_options, load_with_strategy
+from .options import (add_reply_option, add_spec_options, check_outputs, load_options,
+                      load_with_strategy)
 
 log = logging.getLogger(__name__)
 
@@ -75,6 +77,7 @@ def add_parser(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     """Simulate, write the requested files, print a summary; return the exit status (0)."""
     check_options(args)
+    check_outputs(args)
     if args.strategy:  # the game as the strategy file records it was made
         bitgame, strategy = load_with_strategy(args, args.strategy)
     else:
@@ -163,6 +166,10 @@ def check_options(args: argparse.Namespace) -> None:
         raise MrsynthError(f"--frames must be at least 1, not {args.frames}")
     if args.panels is not None and args.panels < 1:
         raise MrsynthError(f"--panels must be at least 1, not {args.panels}")
+    if args.png:
+        picture_format(args.png, "--png")   # matplotlib writes what the suffix names
+    if args.gif and not args.gif.lower().endswith(".gif"):
+        raise MrsynthError(f"--gif {args.gif}: an animation is written as GIF; name it .gif")
     env = args.environment
     if env not in (None, "random", "counterstrategy") and not os.path.isfile(env):
         raise MrsynthError(f"--environment {env}: no such file (expected random, "

@@ -18,7 +18,8 @@ from ..controller.strategy_json import write_strategy_json
 from ..errors import MrsynthError, SynthesisTimeout
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
 from .options import (EXIT_ERROR, EXIT_REALIZABLE, EXIT_TIMEOUT, EXIT_UNREALIZABLE,
-                      add_reply_option, add_spec_options, game_summary, given_options, load_options)
+                      add_reply_option, add_spec_options, check_outputs, game_summary,
+                      given_options, load_options)
 from .statusline import StatusLine
 
 log = logging.getLogger(__name__)
@@ -84,6 +85,7 @@ bounded synthesis (--bounded):
 
 def synth_options(args: argparse.Namespace) -> dict[str, Any]:
     """Check the option combinations of ``synth``; the back end's keyword options."""
+    check_outputs(args)
     if not args.bounded:
         if args.max_states is not None:
             raise MrsynthError("--max-states applies to --bounded only")
