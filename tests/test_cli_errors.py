@@ -82,14 +82,29 @@ def test_an_output_that_cannot_be_written_is_refused_first(capsys, argv, message
     assert code == 2 and out == "" and message in err and err.count("\n") == 1
 
 
-def test_slugsin_bits_to_structuredslugs_is_a_clear_error(capsys, tmp_path):
+@pytest.mark.parametrize("motion, code", [("interleaved", 10), ("one-at-a-time", 20)])
+def test_slugsin_bits_export_to_structuredslugs_as_integers(capsys, tmp_path, motion, code):
     slugsin = tmp_path / "ex2.slugsin"
-    assert run(capsys, "export", EX2, "--format", "slugsin", "-o", str(slugsin))[0] == 0
-    code, out, err = run(capsys, "export", str(slugsin), "--format", "structuredslugs")
-    assert code == 2 and out == "" and err.count("\n") == 1
-    assert err.startswith(f"{slugsin}: the bit 'c_robot1@0.0.5' cannot be declared in "
-                          "structuredslugs")
-    assert "export" in err and "the .slugsin as it is" in err
+    back = tmp_path / "ex2.structuredslugs"
+    assert run(capsys, "export", EX2, "--encoding", motion, "--format", "slugsin", "-o",
+               str(slugsin))[0] == 0
+    assert run(capsys, "export", str(slugsin), "--format", "structuredslugs", "-o",
+               str(back))[0] == 0
+    text = back.read_text()
+    assert "@" not in text.split("[ENV_INIT]")[0] and "c_robot1: 0...7" in text \
+        or "loc_robot1: 0...7" in text
+    assert run(capsys, "synth", EX2, "--solver", "explicit", "--encoding", motion)[0] == code
+    for spec in (slugsin, back):
+        assert run(capsys, "synth", str(spec), "--solver", "explicit")[0] == code
+
+
+def test_a_name_with_at_outside_slugs_bit_groups_is_a_clear_error(capsys, tmp_path):
+    from mrsynth.errors import UnsupportedError
+    from mrsynth.game.game import Game, Variable
+    from mrsynth.interop.structuredslugs_writer import write_structuredslugs
+
+    with pytest.raises(UnsupportedError, match="'x@3' cannot be declared in structuredslugs"):
+        write_structuredslugs(Game((Variable("x@3", "env"),), ()))
 
 
 def test_synth_on_an_exported_one_at_a_time_game_claims_no_motion(capsys, tmp_path):

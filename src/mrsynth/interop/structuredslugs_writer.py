@@ -23,6 +23,7 @@ import json
 from itertools import combinations
 
 from ..errors import SpecError, UnsupportedError
+from .bit_groups import regroup
 from ..logic import ast
 from ..game.bits import BitGame
 from ..game.game import Game
@@ -134,12 +135,16 @@ def write_structuredslugs(game: Game) -> str:
     Raises
     ------
     SpecError
-        The game does not validate, or a name is not a structuredslugs word.
+        The game does not validate, or a name is not a structuredslugs word.  slugs' integer
+        bits (``x@0.lo.hi``, ``x@1``, ...) are written as the integer variables they encode
+        (:func:`mrsynth.interop.bit_groups.regroup`); another name with ``@`` is refused.
     UnsupportedError
         A negative bound or number, which slugs' translator cannot handle.
     """
     if isinstance(game, BitGame):
         raise TypeError("write_structuredslugs takes a Game; write a BitGame with write_slugsin")
+    if any("@" in v.name for v in game.variables):   # slugs' integer bits (from a .slugsin)
+        game = regroup(game) or game
     game.validate()
     out = header_comments(game, format_name="structuredslugs")
     for var in game.variables:
