@@ -14,31 +14,31 @@ import logging
 from typing import Sequence
 
 from ..controller.strategy import Strategy
-from ..encodings import names
 from ..errors import MrsynthError
 from ..game.bits import BitGame
+from ..game.words import Words
 from ..sim.abstraction import DiscreteModel
 from ..sim.executor import ExecutorOptions, generators, simulate
 from ..sim.report import environment_story, unmeetable_goals
-from ..task.task import Task
 
 log = logging.getLogger(__name__)
 
 
 def _names(bitgame: BitGame) -> tuple[dict[str, tuple[str, str]], dict[str, str]]:
-    """Region variable -> (robot, "in" or "heading"); Boolean variable -> ``robot.name``."""
-    meta = bitgame.source.meta
-    task = meta.get("task")
+    """Region variable -> (robot, "in" or "heading"); Boolean variable -> ``robot.name``
+    (from :class:`mrsynth.game.words.Words`, the one translation of the game's names)."""
+    words = Words(bitgame)
     regions: dict[str, tuple[str, str]] = {}
     booleans: dict[str, str] = {}
-    if isinstance(task, Task):
-
-        for robot, roles in meta.get("region_variables", {}).items():
-            for role, var in roles.items():
-                regions.setdefault(var, (robot, role))
-        for r in task.robots:
-            for p in r.sensors + r.actions:
-                booleans[names.proposition(r.name, p)] = f"{r.name}.{p}"
+    for v in bitgame.source.variables:
+        name = words.name(v.name)
+        if name == v.name or "." not in name:
+            continue
+        robot, role = name.split(".", 1)
+        if v.is_bool:
+            booleans[v.name] = name
+        elif role in ("in", "heading"):
+            regions[v.name] = (robot, role)
     return regions, booleans
 
 

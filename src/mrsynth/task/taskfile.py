@@ -18,12 +18,14 @@ A task file is a mapping with these keys (``workspace`` and ``robots`` are requi
     proximity: true                    # default: no two robots ever in one region
     env_init: []                       # six sections, each a list of formulas
     env_safety: []
-    env_liveness: []                   # a liveness line is one goal
+    env_liveness: []                   # a liveness line is one goal, []<> already
     sys_init: []
     sys_safety: ["robot1.glass' -> robot1.carrying_glass'"]
     sys_liveness: [robot1.in(r2)]
 
-The formula syntax is described in :mod:`mrsynth.logic.formula`.  The file is read through
+The formula syntax is described in :mod:`mrsynth.logic.formula`; a safety line may be written
+``[](...)``/``G(...)`` and a liveness line ``[]<> f``/``GF f``, which say what the section means
+already.  A workspace need not be connected (a robot stays in the part it starts in).  The file is read through
 yaml's composed nodes, so that every error -- from a YAML syntax error to an unknown sensor in
 the middle of a formula -- names the file, line and column it is about.  A formula that starts
 with ``!`` must be quoted, because YAML reads a leading ``!`` as a tag.
