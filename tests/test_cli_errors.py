@@ -103,7 +103,7 @@ def test_a_name_with_at_outside_slugs_bit_groups_is_a_clear_error(capsys, tmp_pa
     from mrsynth.game.game import Game, Variable
     from mrsynth.interop.structuredslugs_writer import write_structuredslugs
 
-    with pytest.raises(UnsupportedError, match="'x@3' cannot be declared in structuredslugs"):
+    with pytest.raises(UnsupportedError, match="'x@3' cannot be written in structuredslugs"):
         write_structuredslugs(Game((Variable("x@3", "env"),), ()))
 
 

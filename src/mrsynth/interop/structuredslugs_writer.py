@@ -60,7 +60,7 @@ def expand_cardinality(f: ast.Formula) -> ast.Formula:
 def _check_name(name: str) -> None:
     if "@" in name:   # slugs' compiler refuses '@' in a declared name: it is its own bit mark
         raise UnsupportedError(
-            f"the bit {name!r} cannot be declared in structuredslugs: '@' marks the bits slugs "
+            f"the bit {name!r} cannot be written in structuredslugs: '@' marks the bits slugs "
             "makes of an integer variable, and slugs' compiler refuses it in a name",
             expected="the task file (or the .structuredslugs file) the .slugsin was exported "
                      "from, exported to structuredslugs; or the .slugsin as it is")
