@@ -14,6 +14,7 @@ import pytest
 
 import mrsynth
 from mrsynth.cli import main
+from mrsynth.game.words import Words
 from mrsynth.errors import OptionsConflictError, StrategyError, SynthesisTimeout
 from mrsynth.solvers.progress import Monitor, Progress
 from mrsynth.cli.statusline import StatusLine
@@ -48,17 +49,24 @@ def readme_example() -> str:
     return text.split(marker, 1)[1].split("\n```", 1)[0]
 
 
-def test_readme_example_runs_verbatim(tmp_path, monkeypatch, capsys):
-    (tmp_path / "examples").symlink_to(ROOT / "examples")
-    monkeypatch.chdir(tmp_path)
+def _files(root: Path) -> set[Path]:
+    return {p for p in root.rglob("*") if ".git" not in p.parts and "__pycache__" not in p.parts
+            and ".pytest_cache" not in p.parts and ".hypothesis" not in p.parts}
+
+
+def test_readme_example_runs_verbatim_and_leaves_no_file(monkeypatch, capsys):
+    monkeypatch.chdir(ROOT)   # as the README says: from the repository's top directory
+    before = _files(ROOT)
     exec(compile(readme_example(), "README.md", "exec"), {"__name__": "__readme__"})
     out = capsys.readouterr().out.splitlines()
-    assert out[0] == "UNREALIZABLE counterstrategy True"
-    assert out[1] == "livelock ['one robot at a time', 'line 28', 'line 29', 'line 32']"
-    assert out[2].startswith("env_safety: ")
-    assert out[3].startswith("REALIZABLE 14 nodes;")
+    assert out[0].startswith("BitGame('example2', one-at-a-time, binary regions: 2 robots, 6 ")
+    assert out[1] == "UNREALIZABLE counterstrategy True"
+    assert out[2] == "livelock ['one robot at a time', 'line 28', 'line 29', 'line 32']"
+    assert out[3].startswith("env_safety: ")
+    assert out[4].startswith("REALIZABLE 14 nodes;")
+    assert "'robot1.in': 'r1'" in out[5] and "'robot1.heading':" in out[5]
     assert out[-1] == "True"
-    assert list(tmp_path.iterdir()) == [tmp_path / "examples"]  # nothing left behind
+    assert _files(ROOT) - before == set()
 
 
 def test_public_names():
@@ -104,8 +112,18 @@ def test_networkx_round_trip_and_verifier_takes_both(request, which):
     graph = mrsynth.to_networkx(result.controller)
     assert isinstance(graph, nx.DiGraph) and graph.number_of_nodes() == len(result.controller)
     some = next(iter(graph.nodes))
-    assert set(graph.nodes[some]["inputs"]) == {v.name for v in result.game.source.inputs}
-    assert set(graph.nodes[some]["outputs"]) == {v.name for v in result.game.source.outputs}
+    words = Words(result.game)
+    # the task's names (robot1.in, robot1.heading, robot1.glass), never the game's variables
+    assert set(graph.nodes[some]["inputs"]) == {words.name(v.name)
+                                                for v in result.game.source.inputs}
+    assert set(graph.nodes[some]["outputs"]) == {words.name(v.name)
+                                                 for v in result.game.source.outputs}
+    assert set(graph.nodes[some]["bits"]) == set(result.game.state_bits)
+    regions = set(result.game.source.meta["regions"])
+    for name, value in {**graph.nodes[some]["inputs"], **graph.nodes[some]["outputs"]}.items():
+        assert name.split(".")[0] in result.game.source.meta["robots"]
+        if name.endswith((".in", ".heading")):
+            assert value in regions
     for a, b, d in graph.edges(data=True):
         assert d["move"] == graph.nodes[b]["inputs"]
     back = mrsynth.from_networkx(graph, result.game)
@@ -120,7 +138,10 @@ def test_graph_by_variable_names_is_rebuilt(ex2):
     graph = ex2.to_networkx()
     for _, d in graph.nodes(data=True):
         del d["state"]
-    assert mrsynth.from_networkx(graph, ex2.game) == ex2.controller
+    assert mrsynth.from_networkx(graph, ex2.game) == ex2.controller   # from the bits by name
+    for _, d in graph.nodes(data=True):
+        del d["bits"]
+    assert mrsynth.from_networkx(graph, ex2.game) == ex2.controller   # from the task's names
     with pytest.raises(StrategyError, match="has no state"):
         mrsynth.from_networkx(graph)
 
@@ -128,9 +149,9 @@ def test_graph_by_variable_names_is_rebuilt(ex2):
 def test_verifier_rejects_a_tampered_graph(ex2):
     graph = ex2.to_networkx()
     for _, d in graph.nodes(data=True):
-        del d["state"]
-        if d["outputs"]["a_robot1"] == "r2":  # robot 1 heading for r2 is how it meets glass
-            d["outputs"]["a_robot1"] = "r1"
+        del d["state"], d["bits"]
+        if d["outputs"]["robot1.heading"] == "r2":  # robot 1 heading for r2 meets glass
+            d["outputs"]["robot1.heading"] = "r1"
     report = mrsynth.verify(ex2.game, graph)
     assert not report.ok and report.problems
 
@@ -209,7 +230,7 @@ def test_changed_spec_is_warned_about(capsys, tmp_path, caplog):
     spec.write_text(Path(EX2).read_text() + "\n# edited\n")
     with caplog.at_level(logging.WARNING, logger="mrsynth.spec.provenance"):
         code, _, _ = run(capsys, "verify", str(spec), str(target))
-    assert code == 0 and "another version" in caplog.text
+    assert code == 0 and "a file with different contents" in caplog.text
 
 
 def test_merge_rules():
@@ -335,7 +356,7 @@ def test_repr_png(ex2, ex2_counter):
 
 
 @pytest.mark.parametrize("argv,message", [
-    (["show", EX2], "nothing to write"),
+    (["show", EX2], "show needs a file to write: --png FILE"),
     (["show", EX2, "--dot", "x.dot"], "--dot writes a controller"),
     (["show", str(ROOT / "tests" / "data" / "slugs" / "add_exact.structuredslugs"), "--png",
       "x.png"], "only a task file"),

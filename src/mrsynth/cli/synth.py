@@ -19,7 +19,8 @@ from ..errors import MrsynthError, SynthesisTimeout
 from ..explanation.checks import synth_warnings
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
 from .options import (EXIT_ERROR, EXIT_REALIZABLE, EXIT_TIMEOUT, EXIT_UNREALIZABLE,
-                      add_reply_option, add_spec_options, given_options, load_options)
+                      add_reply_option, add_spec_options, check_outputs, given_options,
+                      load_options)
 from .statusline import StatusLine
 
 log = logging.getLogger(__name__)
@@ -85,6 +86,7 @@ bounded synthesis (--bounded):
 
 def synth_options(args: argparse.Namespace) -> dict[str, Any]:
     """Check the option combinations of ``synth``; the back end's keyword options."""
+    check_outputs(args)
     if not args.bounded:
         if args.max_states is not None:
             raise MrsynthError("--max-states applies to --bounded only")
@@ -137,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         "realizable": result.realizable,
         "answer": answer,
         "spec": str(args.spec),
-        "encoding": load.motion,
+        "encoding": bitgame.source.meta.get("motion"),   # None for a slugs file
         "region_encoding": load.region_encoding,
         "solver": result.solver,
         "seconds": round(result.seconds, 6),
@@ -166,7 +168,11 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(answer)
         g = record["game"]
-        print(f"spec: {args.spec} ({load.motion}, {load.region_encoding} regions)")
+        motion = bitgame.source.meta.get("motion")
+        if motion is None:   # a slugs file: a game already, of no motion model mrsynth knows
+            print(f"spec: {args.spec} (a game: motion -, {load.region_encoding} integers)")
+        else:
+            print(f"spec: {args.spec} ({motion}, {load.region_encoding} regions)")
         print(f"game: {g['variables']} variables, {g['bits']} state bits "
               f"({g['input_bits']} input, {g['output_bits']} output)")
         chosen = result.stats.get("auto")

@@ -342,7 +342,7 @@ def draw_timeline(ax, trace: Trace) -> None:
                        label="two or more robots move at once")
     ax.set_yticks(range(len(regions)), regions, fontsize=8)
     ax.set_ylim(-0.6, top + 0.5)
-    ax.set_xlim(0, end)
+    ax.set_xlim(0, end if end > 0 else 1.0)   # a run of no steps: an empty time axis
     ax.set_xlabel("time (s)", fontsize=8)
     ax.tick_params(axis="x", labelsize=8)
     ax.set_title("sensed region (solid) and activated region while moving (dotted)",
@@ -479,7 +479,7 @@ def render_gif(trace: Trace, path: str | os.PathLike, *, frames: int = 60, fps: 
                                 edgecolor=colour, zorder=5))
             ax.plot(*pos[i, k], marker=marker, markersize=8, color=colour,
                     markeredgecolor="black", markeredgewidth=0.7, zorder=6)
-        on = [s for s, v in step.sensors.items() if v]
+        on = [".".join(_sensor_owner(trace, s)) for s, v in step.sensors.items() if v]
         fig.text(0.03, 0.975, f"t = {t:5.1f} s   step {step.step}", fontsize=9, va="top",
                  family="monospace")
         fig.text(0.97, 0.975, ("sensing: " + ", ".join(on)) if on else "sensing: nothing",

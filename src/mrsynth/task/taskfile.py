@@ -20,12 +20,14 @@ A task file is a mapping with these keys (``workspace`` and ``robots`` are requi
     proximity: true                    # default: no two robots ever in one region
     env_init: []                       # six sections, each a list of formulas
     env_safety: []
-    env_liveness: []                   # a liveness line is one goal
+    env_liveness: []                   # a liveness line is one goal, []<> already
     sys_init: []
     sys_safety: ["robot1.glass' -> robot1.carrying_glass'"]
     sys_liveness: [robot1.in(r2)]
 
-The formula syntax is described in :mod:`mrsynth.logic.formula`.  The file is read through
+The formula syntax is described in :mod:`mrsynth.logic.formula`; a safety line may be written
+``[](...)``/``G(...)`` and a liveness line ``[]<> f``/``GF f``, which say what the section means
+already.  A workspace need not be connected (a robot stays in the part it starts in).  The file is read through
 yaml's composed nodes, so that every error -- from a YAML syntax error to an unknown sensor in
 the middle of a formula -- names the file, line and column it is about.  A formula that starts
 with ``!`` must be quoted, because YAML reads a leading ``!`` as a tag.
@@ -241,6 +243,10 @@ class _Reader:
         workspace = self.workspace(top["workspace"][1])
         robots = self.robots(top["robots"][1], workspace, proximity)
         sections = {s: self.section(top[s][1], s) if s in top else () for s in SECTIONS}
+        lines = {s: tuple((item.start_mark.line + 1, str(item.value).strip())
+                          for item in self.sequence(top[s][1], s)) for s in SECTIONS if s in top}
+        if lines:   # the file's line and text of every formula, for messages in the task's words
+            meta["lines"] = lines
         task = Task(workspace=workspace, robots=robots, proximity=proximity, name=name,
                     source=self.filename, meta=meta, **sections)
         log.debug("read task %s from %s: %d robots, %d regions", name, self.filename,
@@ -389,7 +395,8 @@ class _Reader:
         if node.tag == _NULL:
             raise self.error(SpecError, f"empty formula in {section}", node,
                              "a formula such as robot1.in(r1)")
-        return parse_formula(node.value, file=self.filename, locate=self.locator(node))
+        return parse_formula(node.value, file=self.filename, locate=self.locator(node),
+                             section=section)
 
     def locator(self, node: yaml.ScalarNode) -> Locator:
         """Map indices into a scalar's value to the file's line and column.
