@@ -26,6 +26,7 @@ from .controller.graph import from_networkx, to_networkx
 from .controller.minimize import minimize_result
 from .controller.strategy import Strategy
 from .controller.strategy_json import read_strategy_json, write_strategy_json
+from .controller.symbolic import SymbolicController, is_symbolic_file, read_symbolic, write_symbolic
 from .errors import MrsynthError, StrategyError
 from .game.bits import BitGame
 from .pictures.controller import controller_png
@@ -38,6 +39,7 @@ from .solvers.registry import DEFAULT_SOLVER
 from .spec.loading import load_bitgame
 from .spec.provenance import check_spec_hash, merge, read_record, stamp
 from .verifier import verify as check
+from .verifier.symbolic import verify_symbolic
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -51,7 +53,10 @@ log = logging.getLogger(__name__)
 
 PathLike = Union[str, os.PathLike]
 GameLike = Union[BitGame, PathLike]
-ControllerLike = Union[Strategy, "nx.DiGraph", PathLike]
+ControllerLike = Union[Strategy, SymbolicController, "nx.DiGraph", PathLike]
+#: the most nodes :meth:`Result.to_networkx`, :func:`simulate` and ``show`` expand a symbolic
+#: controller to
+EXPAND_MAX_NODES = 200_000
 
 
 def _given(motion, region_encoding, fairness, at_most_one_completion, robotics_semantics
@@ -140,9 +145,13 @@ class Result:
         The bit-level game solved.
     controller
         The strategy (realizable) or the environment's counterstrategy (unrealizable), or
-        ``None`` when none was asked for (or bounded synthesis found none).
+        ``None`` when none was asked for (or bounded synthesis found none); a
+        :class:`~mrsynth.controller.symbolic.SymbolicController` when the symbolic form was
+        chosen (``stats["controller"]`` and ``stats["controller_reason"]`` say which and why).
     timings
-        Seconds: ``load``, ``solve`` (fixpoint and extraction), ``verify``, ``total``.
+        Seconds: ``load``, ``solve`` (fixpoint, extraction and minimisation), ``verify``,
+        ``total``, and the phases of the solve that ran: ``fixpoint``, ``extraction``,
+        ``minimisation``, ``verification`` (the same as ``verify``).
     stats
         The back end's work figures.
     verified
@@ -154,7 +163,7 @@ class Result:
     realizable: bool
     solver: str
     game: BitGame
-    controller: Strategy | None = None
+    controller: Strategy | SymbolicController | None = None
     timings: dict[str, float] = field(default_factory=dict)
     stats: dict[str, Any] = field(default_factory=dict)
     verified: bool | None = None
@@ -195,7 +204,7 @@ class Result:
         """
         if self.controller is None:
             raise StrategyError("the result has no controller")
-        return to_networkx(self.controller, self.game)
+        return to_networkx(explicit(self.controller, self.game), self.game)
 
     def write(self, path: PathLike) -> None:
         """Write the controller as slugs-style JSON (with the options it was made with).
@@ -207,11 +216,13 @@ class Result:
         """
         if self.controller is None:
             raise StrategyError("the result has no controller to write")
-
+        if isinstance(self.controller, SymbolicController):
+            write_symbolic(self.controller, path)
+            return
         Path(path).write_text(write_strategy_json(self.controller), encoding="utf-8")
 
     def _repr_png_(self) -> bytes | None:
-        if self.controller is None:
+        if self.controller is None or isinstance(self.controller, SymbolicController):
             return None
 
         return controller_png(self.controller, self.game)
@@ -225,7 +236,8 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
                region_encoding: str | None = None, fairness: str | None = None,
                at_most_one_completion: bool | None = None,
                robotics_semantics: bool | None = None, reply: str | None = None,
-               minimize: bool | str = True) -> Result:
+               minimize: bool | str = True, controller: str = "auto",
+               on_answer: Callable[[bool], None] | None = None) -> Result:
     """Decide realizability; build and check the strategy or counterstrategy.
 
     Parameters
@@ -235,7 +247,8 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     solver
         The back end (:data:`mrsynth.solvers.SOLVERS`).
     strategy
-        Build the controller (``False``: realizability only).
+        Build the controller (``False``: realizability only, in every back end; the command
+        line's ``--realizability``).
     check
         Verify the controller with the independent checker (:func:`verify`).
     bounded
@@ -259,6 +272,14 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     minimize
         Minimise the controller (:mod:`mrsynth.controller.minimize`): ``True`` (``keep-progress``), a mode,
         or ``False``.
+    controller
+        The strategy's form: ``auto`` (default: the explicit machine while the reachable game is
+        within :data:`mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET` moves, else symbolic; on
+        back ends without BDDs always explicit), ``explicit``, or ``symbolic`` (bdd back end
+        only); not with ``bounded``.
+    on_answer
+        Called with the answer (``True``: realizable) the moment the fixpoint decides it,
+        before the controller is built.
 
     Returns
     -------
@@ -289,7 +310,11 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
 
         if reply is not None:
             raise MrsynthError("the reply rule (--reply) does not apply to bounded synthesis")
+        if controller == "symbolic":
+            raise MrsynthError("bounded synthesis builds explicit controllers, not symbolic ones")
         solved = bounded_synthesize(game, solver=solver, max_states=max_states, timeout=timeout)
+        if on_answer is not None:
+            on_answer(solved.realizable)
         if minimize:
 
             minimize_result(game, solved, **({} if minimize is True else {"mode": minimize}))
@@ -299,20 +324,23 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
 
         solved = solve(game, solver, strategy=strategy, counterstrategy=strategy,
                        options=solver_options, monitor=monitor, reply=reply,
-                       minimize=minimize)
+                       minimize=minimize, controller=controller, on_answer=on_answer)
     timings["solve"] = solved.seconds
-    controller = solved.strategy if solved.realizable else solved.counterstrategy
+    timings.update(getattr(solved, "timings", {}))
+    made = solved.strategy if solved.realizable else solved.counterstrategy
+    if getattr(solved, "symbolic", None) is not None:
+        made = solved.symbolic
     result = Result(realizable=solved.realizable, solver=solved.solver, game=game,
-                    controller=controller, timings=timings, stats=solved.stats)
-    if controller is not None:
+                    controller=made, timings=timings, stats=solved.stats)
+    if made is not None:
 
-        controller.bitgame = game
-        stamp(controller, game)
+        made.bitgame = game
+        stamp(made, game)
         if check:
             monitor.check("verify")
             t0 = time.perf_counter()
-            result.report = verify(game, controller)
-            timings["verify"] = time.perf_counter() - t0
+            result.report = verify(game, made)
+            timings["verify"] = timings["verification"] = time.perf_counter() - t0
             result.verified = result.report.ok
             monitor.check("verify", done=True)
     timings["total"] = time.perf_counter() - start
@@ -345,9 +373,27 @@ def load_with_strategy(spec: PathLike, strategy: PathLike, *, motion: str | None
                            robotics_semantics), recorded, source=str(strategy))
     check_spec_hash(spec, digest, source=str(strategy))
     game = load_bitgame(spec, options)
-    controller = read_strategy_json(strategy, game)
+    controller = read_controller(strategy, game)
     controller.bitgame = game
     return game, controller
+
+
+def read_controller(path: PathLike, game: BitGame) -> Strategy | SymbolicController:
+    """A controller file for ``game``: a symbolic controller file
+    (:mod:`mrsynth.controller.symbolic`) or a strategy JSON file (slugs' explicit form)."""
+    if is_symbolic_file(path):
+        return read_symbolic(path, game)
+    return read_strategy_json(path, game)
+
+
+def explicit(controller: Strategy | SymbolicController, game: BitGame | None = None, *,
+             max_nodes: int = EXPAND_MAX_NODES) -> Strategy:
+    """``controller`` as an explicit machine: a symbolic one expanded from its initial states."""
+    if isinstance(controller, SymbolicController):
+        strategy = controller.expand(max_nodes=max_nodes)
+        strategy.bitgame = game if game is not None else controller.bitgame
+        return strategy
+    return controller
 
 
 def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -> "Report":
@@ -380,10 +426,16 @@ def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -
 
             if any(v is not None for v in options.values()):
                 raise MrsynthError("load options apply to a file, not to a game already built")
-            return check(game_or_path, read_strategy_json(controller, game_or_path))
+            return _check(game_or_path, read_controller(controller, game_or_path))
         game, strategy = load_with_strategy(game_or_path, controller, **options)
-        return check(game, strategy)
-    return check(_game(game_or_path, **options), controller)
+        return _check(game, strategy)
+    return _check(_game(game_or_path, **options), controller)
+
+
+def _check(game: BitGame, controller: Any) -> "Report":
+    if isinstance(controller, SymbolicController):
+        return verify_symbolic(game, controller)
+    return check(game, controller)
 
 
 def simulate(game_or_path: GameLike, controller: ControllerLike | None = None, *,
@@ -426,14 +478,15 @@ def simulate(game_or_path: GameLike, controller: ControllerLike | None = None, *
         if controller is None:
             solved = synthesize(game, solver)
             strategy = solved.controller
-        elif isinstance(controller, Strategy):
+        elif isinstance(controller, (Strategy, SymbolicController)):
             strategy = controller
         elif isinstance(controller, (str, os.PathLike)):
 
-            strategy = read_strategy_json(controller, game)
+            strategy = read_controller(controller, game)
         else:
 
             strategy = from_networkx(controller, game)
+    strategy = explicit(strategy, game)
     model = DiscreteModel(game)
     run_rng, env_rng = generators(seed)
     env = None

@@ -72,6 +72,12 @@ def load_with_strategy(args: argparse.Namespace, strategy_file: str):
     return api.load_with_strategy(args.spec, strategy_file, **given_options(args))
 
 
+def explicit_controller(controller, bitgame):
+    """``controller`` as an explicit machine (a symbolic controller file is expanded from its
+    initial states, relationally, see :meth:`mrsynth.controller.symbolic.SymbolicController.expand`)."""
+    return api.explicit(controller, bitgame)
+
+
 def game_summary(bitgame) -> dict[str, Any]:
     """Variable and bit counts of a game, for reports."""
     return api.game_summary(bitgame)

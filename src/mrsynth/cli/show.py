@@ -11,7 +11,7 @@ from ..pictures.controller import controller_dot, controller_png
 from ..pictures.workspace import workspace_png
 from ..spec.loading import is_task_file
 from ..task.taskfile import load_task
-from .options import add_spec_options, load_options, load_with_strategy
+from .options import add_spec_options, explicit_controller, load_options, load_with_strategy
 
 log = logging.getLogger(__name__)
 
@@ -36,7 +36,8 @@ def add_parser(sub) -> None:
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_spec_options(p)
     p.add_argument("strategy", metavar="STRATEGY", nargs="?",
-                   help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs)")
+                   help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs), or a "
+                        "symbolic controller file (drawn as its expansion)")
     p.add_argument("--png", metavar="FILE.png", help="write the picture")
     p.add_argument("--dot", metavar="FILE.dot", help="write the controller as Graphviz DOT")
     p.set_defaults(run=run)
@@ -57,6 +58,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"workspace written to {args.png}")
         return 0
     bitgame, strategy = load_with_strategy(args, args.strategy)
+    strategy = explicit_controller(strategy, bitgame)  # a symbolic file: expanded
     title = f"{Path(args.spec).name}: {strategy.kind}, {len(strategy)} nodes"
     if args.png:
         controller_png(strategy, bitgame, args.png, title=title)

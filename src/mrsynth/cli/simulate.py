@@ -13,7 +13,8 @@ from ..sim.render import render_gif, render_png
 from ..sim.report import summary_lines, unmeetable_goals
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES, synthesize
 from ..spec.loading import load_bitgame
-from .options import add_reply_option, add_spec_options, load_options, load_with_strategy
+from .options import (add_reply_option, add_spec_options, explicit_controller, load_options,
+                      load_with_strategy)
 
 log = logging.getLogger(__name__)
 
@@ -40,7 +41,8 @@ def add_parser(sub) -> None:
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_spec_options(p)
     p.add_argument("--strategy", metavar="FILE",
-                   help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs)")
+                   help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs), or a "
+                        "symbolic controller file (expanded)")
     p.add_argument("--solver", choices=SOLVER_CHOICES, default=DEFAULT_SOLVER,
                    help="back end used when synthesizing (default: auto, the one mrsynth picks for the "
                         "game)")
@@ -76,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
         raise MrsynthError("--steps must be >= 0")
     if args.strategy:  # the game as the strategy file records it was made
         bitgame, strategy = load_with_strategy(args, args.strategy)
+        strategy = explicit_controller(strategy, bitgame)  # a symbolic file: expanded
     else:
         bitgame = load_bitgame(args.spec, load_options(args))
         strategy = _strategy(args, bitgame)

@@ -1,7 +1,9 @@
 """``mrsynth synth``: decide realizability and build a strategy or counterstrategy.
 
 The first line printed is ``REALIZABLE`` or ``UNREALIZABLE`` and the exit status 10 or 20 (the
-SYNTCOMP convention); ``--json`` prints one object instead.
+SYNTCOMP convention); ``--json`` prints one object instead.  The answer is printed (and flushed)
+the moment the fixpoint decides it, before the controller is built; ``--realizability`` stops
+there.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from typing import Any
 
 from ..api import synthesize
 from ..controller.strategy_json import write_strategy_json
+from ..controller.symbolic import SymbolicController, write_symbolic
 from ..errors import MrsynthError, SynthesisTimeout
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
 from .options import (EXIT_ERROR, EXIT_REALIZABLE, EXIT_TIMEOUT, EXIT_UNREALIZABLE,
@@ -71,10 +74,22 @@ bounded synthesis (--bounded):
     p.add_argument("--no-minimize", action="store_true",
                    help="keep the strategy as extracted (default: minimised, see "
                         "mrsynth.controller.minimize)")
+    p.add_argument("--realizability", action="store_true",
+                   help="decide realizability only, build no controller (slugs' default; "
+                        "strategy=False in mrsynth.synthesize); any back end")
+    p.add_argument("--controller", choices=("auto", "explicit", "symbolic"), default="auto",
+                   help="the strategy's form: auto (default: the explicit machine while the game "
+                        "reachable from the initial states has at most "
+                        "mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET moves, else symbolic; "
+                        "--json and -v say which and why), explicit (a Mealy machine), symbolic "
+                        "(BDDs, as slugs' --symbolicStrategy; bdd back end only). -o writes a "
+                        "symbolic controller as a JSON header with DDDMP roots, read back by "
+                        "verify, simulate and show")
     p.add_argument("--json", action="store_true",
                    help="print exactly one JSON object (realizable, encoding, solver, "
                         "solver_reason, seconds, game, strategy_states, "
-                        "strategy_states_unminimized, stats, verified)")
+                        "strategy_states_unminimized, controller, controller_reason, timings "
+                        "(fixpoint, extraction, minimisation, verification), stats, verified)")
     p.add_argument("-o", "--output", metavar="FILE",
                    help="write the strategy or counterstrategy as slugs-style JSON")
     p.add_argument("--no-verify", action="store_true",
@@ -90,6 +105,11 @@ def synth_options(args: argparse.Namespace) -> dict[str, Any]:
     # --max-states is checked by bounded_synthesize; NaN passes a "<= 0" test, hence "not > 0"
     if args.timeout is not None and not args.timeout > 0:
         raise MrsynthError(f"--timeout must be a positive number of seconds, not {args.timeout}")
+    if args.realizability and (args.output or args.bounded):
+        raise MrsynthError("--realizability builds no controller: not with "
+                           + ("-o" if args.output else "--bounded"))
+    if args.bounded and args.controller == "symbolic":
+        raise MrsynthError("--bounded builds explicit controllers, not --controller symbolic")
     options: dict[str, Any] = {}
     if args.cpre_method:
         if args.bounded:
@@ -112,13 +132,23 @@ def run(args: argparse.Namespace) -> int:
     options = synth_options(args)
     load = load_options(args)
     with StatusLine(sys.stderr, enabled=not args.json) as status:
+
+        def answer_now(realizable: bool) -> None:
+            """The first line, the moment the fixpoint decides."""
+            if args.json:
+                return
+            status.close()
+            print("REALIZABLE" if realizable else "UNREALIZABLE", flush=True)
+
         try:
             result = synthesize(args.spec, args.solver, check=not args.no_verify,
                                 bounded=args.bounded, max_states=args.max_states,
                                 timeout=args.timeout, on_progress=status, solver_options=options,
                                 reply=args.reply,
                                 minimize=False if args.no_minimize else args.minimize,
-                                **given_options(args))
+                                strategy=not args.realizability,
+                                controller="explicit" if args.bounded else args.controller,
+                                on_answer=answer_now, **given_options(args))
         except SynthesisTimeout as err:
             status.close()
             print(f"mrsynth: timeout: {err}", file=sys.stderr)
@@ -129,8 +159,15 @@ def run(args: argparse.Namespace) -> int:
                                 "region_encoding": load.region_encoding})
         if verified is False:
             log.error("verification failed: %s", "; ".join(result.report.problems[:5]))
+    symbolic = isinstance(controller, SymbolicController)
     if args.output and controller is not None:
-        Path(args.output).write_text(write_strategy_json(controller))
+        if symbolic:
+            write_symbolic(controller, args.output)
+        else:
+            Path(args.output).write_text(write_strategy_json(controller))
+    if result.stats.get("controller"):
+        log.info("controller: %s (%s)", result.stats["controller"],
+                 result.stats.get("controller_reason"))
     answer = "REALIZABLE" if result.realizable else "UNREALIZABLE"
     record = {
         "realizable": result.realizable,
@@ -146,7 +183,13 @@ def run(args: argparse.Namespace) -> int:
         "stats": result.stats,
         "verified": verified,
     }
-    if controller is not None:
+    record["controller"] = result.stats.get("controller")
+    record["controller_reason"] = result.stats.get("controller_reason")
+    if symbolic:
+        record["strategy_kind"] = "strategy"
+        record["symbolic_bdd_nodes"] = controller.bdd_nodes
+        record["reachable_states"] = result.stats.get("reachable_nodes")
+    elif controller is not None:
         record["strategy_states"] = len(controller)
         record["strategy_states_unminimized"] = result.stats.get("strategy_states_unminimized",
                                                                  len(controller))
@@ -156,7 +199,6 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(record, sort_keys=True, default=str))
     else:
-        print(answer)
         g = record["game"]
         print(f"spec: {args.spec} ({load.motion}, {load.region_encoding} regions)")
         print(f"game: {g['variables']} variables, {g['bits']} state bits "
@@ -164,8 +206,11 @@ def run(args: argparse.Namespace) -> int:
         chosen = result.stats.get("auto")
         print(f"solver: {result.solver}, {result.seconds:.3f} s"
               + (f" (auto: {chosen['reason']})" if chosen else ""))
-        if controller is not None:
-            check = {True: "verified", False: "VERIFICATION FAILED", None: "not verified"}[verified]
+        check = {True: "verified", False: "VERIFICATION FAILED", None: "not verified"}[verified]
+        if symbolic:
+            print(f"strategy: symbolic, {controller.bdd_nodes} BDD nodes, {controller.n_goals} "
+                  f"goals, {check} ({result.stats.get('controller_reason')})")
+        elif controller is not None:
             before = record["strategy_states_unminimized"]
             size = f"{len(controller)} states" + (f" ({before} before minimisation)"
                                                   if before != len(controller) else "")

@@ -5,10 +5,12 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 from ..controller.minimize import minimize_result
 from ..controller.strategy import Strategy
+from ..controller.symbolic import SymbolicController
+from ..errors import SolverError
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
 from .auto import build
@@ -16,13 +18,20 @@ from .extract import RANKS, extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
 from .progress import Monitor
 from .registry import DEFAULT_SOLVER
+from .symbolic_extract import choose_controller, extract_symbolic_strategy
 
 log = logging.getLogger(__name__)
 
 
 @dataclass
 class SynthesisResult:
-    """What solving a game gives: the answer, the controller or counterstrategy, the work done."""
+    """What solving a game gives: the answer, the controller or counterstrategy, the work done.
+
+    ``symbolic`` is the symbolic strategy (:mod:`mrsynth.controller.symbolic`) when that form was
+    chosen (then ``strategy`` is ``None``); ``timings`` the seconds of each phase that ran:
+    ``fixpoint`` (the winning region and the answer), ``extraction`` (the controller, symbolic or
+    explicit, the environment's fixpoint of a counterstrategy included), ``minimisation``.
+    """
 
     realizable: bool
     solver: str
@@ -30,6 +39,8 @@ class SynthesisResult:
     strategy: Strategy | None = None
     counterstrategy: Strategy | None = None
     stats: dict[str, Any] = field(default_factory=dict)
+    symbolic: SymbolicController | None = None
+    timings: dict[str, float] = field(default_factory=dict)
 
 
 def initial_states_win(backend, z) -> bool:
@@ -53,6 +64,9 @@ def solve_fixpoint(backend, *, monitor: Monitor | None = None):
     return winning_region(backend, lost=lambda z: not initial_states_win(backend, z),
                           monitor=monitor)
 
+
+#: the forms of a strategy :func:`synthesize` builds
+CONTROLLERS = ("explicit", "symbolic", "auto")
 
 #: back ends that extract ``progress`` replies about as fast as ``canonical`` ones (a relational
 #: step or an array evaluation per target); pysat and z3 need one solver session per move
@@ -83,7 +97,8 @@ def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
 def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
                counterstrategy: bool = True, options: dict[str, Any] | None = None,
                monitor: Monitor | None = None, reply: str | None = None,
-               minimize: bool | str = True) -> SynthesisResult:
+               minimize: bool | str = True, controller: str = "explicit",
+               on_answer: Callable[[bool], None] | None = None) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
 
     Parameters
@@ -108,16 +123,52 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         Minimise the strategy (:func:`mrsynth.controller.minimize.minimize_result`): ``True`` or a mode of
         :data:`mrsynth.controller.minimize.MODES` (``True`` is ``keep-progress``), ``False`` to keep it as
         extracted; the size before is kept in ``stats['strategy_states_unminimized']``.
+    controller
+        The form of the strategy (:data:`CONTROLLERS`): ``explicit`` (a Mealy machine),
+        ``symbolic`` (BDDs, bdd back end only: :class:`SolverError` on another) or ``auto``
+        (symbolic past :data:`~mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET` moves of the
+        reachable game, counted on the BDDs; explicit on back ends without BDDs).  The choice and
+        its reason are in ``stats["controller"]`` and ``stats["controller_reason"]``.  A
+        counterstrategy is always explicit.
+    on_answer
+        Called with the answer the moment the fixpoint decides it, before any extraction.
     """
+    if controller not in CONTROLLERS:
+        raise SolverError(f"unknown controller form {controller!r} (choose from "
+                          f"{', '.join(CONTROLLERS)})")
     start = time.perf_counter()
     backend, solver, chosen = build(bitgame, solver, options)
+    if controller == "symbolic" and strategy and backend.name != "bdd":
+        raise SolverError(f"symbolic controllers need the bdd back end, not {backend.name} "
+                          "(use --solver bdd or --controller explicit)")
     fp = solve_fixpoint(backend, monitor=monitor)
     realizable = is_realizable(backend, fp)
     result = SynthesisResult(realizable=realizable, solver=solver, seconds=0.0)
+    result.timings["fixpoint"] = time.perf_counter() - start
+    if on_answer is not None:
+        on_answer(realizable)
     result.stats["fixpoint_iterations"] = dict(fp.iterations)
     if chosen is not None:
         result.stats["auto"] = {"solver": chosen.solver, "reason": chosen.reason}
-    if realizable and strategy:
+    t0 = time.perf_counter()
+    form = "explicit"
+    if realizable and strategy and controller != "explicit":
+        form, reason = "symbolic", "asked for (--controller symbolic)"
+        if backend.name != "bdd":
+            form, reason = "explicit", f"the {backend.name} back end keeps no BDDs"
+        else:
+            result.symbolic = extract_symbolic_strategy(backend, fp)
+            if controller == "auto":
+                form, reason = choose_controller(result.symbolic, result.stats)
+        result.stats["controller"], result.stats["controller_reason"] = form, reason
+        if form == "symbolic":
+            result.symbolic.meta["solver"] = solver
+            result.stats["symbolic_bdd_nodes"] = result.symbolic.bdd_nodes
+        else:
+            result.symbolic = None
+    elif realizable and strategy:
+        result.stats["controller"], result.stats["controller_reason"] = "explicit", "asked for"
+    if realizable and strategy and form == "explicit":
         rule = default_reply(bitgame, solver) if reply is None else reply
         result.strategy = extract_strategy(backend, fp, reply=rule, monitor=monitor)
         result.strategy.meta["reply"] = rule
@@ -126,9 +177,17 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         efp = env_winning_region(backend, monitor=monitor)
         result.stats["env_fixpoint_iterations"] = dict(efp.iterations)
         result.counterstrategy = extract_counterstrategy(backend, fp, efp, monitor=monitor)
+        result.stats["controller"] = "explicit"
+        result.stats["controller_reason"] = "counterstrategies are explicit"
+    if result.strategy is not None or result.counterstrategy is not None \
+            or result.symbolic is not None:
+        result.timings["extraction"] = time.perf_counter() - t0
     result.stats.update(backend.stats())
+    t0 = time.perf_counter()
     if minimize:
         minimize_result(bitgame, result, **({} if minimize is True else {"mode": minimize}))
+        if result.strategy is not None:
+            result.timings["minimisation"] = time.perf_counter() - t0
     elif result.strategy is not None:
         result.strategy.meta.pop(RANKS, None)
     result.seconds = time.perf_counter() - start
