@@ -173,6 +173,9 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
 
     # reachable (state, memory) pairs, by images on the relations (moves allowed by rho_e only)
     steps = [r & rho_e for r in relations]
+    and_exists = cudd.and_exists
+    advance = [s & g for s, g in zip(steps, sys_goals)]
+    keep_on = [s & ~g for s, g in zip(steps, sys_goals)]
     reach = [b.false] * m
     frontier = [b.false] * m
     frontier[0] = init
@@ -182,9 +185,8 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
             if f == b.false:
                 continue
             reach[j] |= f
-            step = f & steps[j]
-            new[(j + 1) % m] |= b.let(back, b.exist(cur, step & sys_goals[j]))
-            new[j] |= b.let(back, b.exist(cur, step & ~sys_goals[j]))
+            new[(j + 1) % m] |= b.let(back, and_exists(f, advance[j], cur))
+            new[j] |= b.let(back, and_exists(f, keep_on[j], cur))
         frontier = [u & ~r for u, r in zip(new, reach)]
 
     for j in range(m):
@@ -212,11 +214,12 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
         z = here
         while True:
             z_next = z
+            z_primed = b.let(forward, z)
             for je in env_goals:
                 y = b.false
                 while True:
-                    target = b.let(forward, z) & (je | b.let(forward, y))
-                    y_next = b.exist(nxt, keep & target)
+                    target = z_primed & (je | b.let(forward, y))
+                    y_next = and_exists(keep, target, nxt)
                     if y_next == y:
                         break
                     y = y_next
