@@ -297,3 +297,17 @@ def test_cli_realizability_and_errors():
     run = _cli("synth", SPEC, "--solver", "explicit", "--controller", "symbolic")
     assert run.returncode == 2 and "bdd back end" in run.stderr
     assert "Traceback" not in run.stderr
+
+
+def test_cli_show_and_simulate_expand_a_symbolic_file(tmp_path):
+    task = os.path.join(ROOT, "examples", "corridor.yaml")
+    out = tmp_path / "s.json"
+    run = _cli("synth", task, "--solver", "bdd", "--controller", "symbolic", "-o", str(out))
+    assert run.returncode == 10, run.stderr
+    dot = tmp_path / "s.dot"
+    run = _cli("show", task, str(out), "--dot", str(dot))
+    assert run.returncode == 0, run.stderr
+    assert "->" in dot.read_text()
+    run = _cli("simulate", task, "--strategy", str(out), "--steps", "10")
+    assert run.returncode == 0, run.stderr
+    assert "strategy of" in run.stdout
