@@ -24,7 +24,8 @@ state) by image computations on the BDDs, then lists its nodes and edges (no sol
 
 The file
 --------
-One JSON document (suffix ``.json`` by convention, ``.symbolic.json`` from ``mrsynth synth``)::
+One JSON document (what ``mrsynth synth --controller symbolic -o FILE`` writes; recognised by its
+``"format"`` key, whatever the suffix)::
 
     {"format": "mrsynth-symbolic-controller", "version": 1, "kind": "strategy",
      "variables": [...state bits, inputs first...], "n_inputs": n, "goals": m,
@@ -40,6 +41,9 @@ variables and order, the number of goals, and the game's provenance as strategy 
 record it (:mod:`mrsynth.spec.provenance` reads it from the same ``"mrsynth"`` key).  One file
 keeps ``-o FILE`` one file.  DDDMP text rather than dd's own JSON dump: smaller, and the standard
 of the BDD tools the users come from.
+
+Only strategies have a symbolic form so far; counterstrategies stay explicit
+(:func:`mrsynth.solvers.extract.extract_counterstrategy`).
 """
 
 from __future__ import annotations
