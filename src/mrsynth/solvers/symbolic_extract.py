@@ -18,6 +18,14 @@ input) only the least reply in the game's bit order is kept, as the explicit ext
 ``canonical`` rule chooses.  The memory is the goal counter (see
 :mod:`mrsynth.controller.symbolic`).
 
+Against slugs (``computeAndPrintSymbolicStrategy``): the same classes and ``casesCovered``, and
+the same memory update (the counter moves on when the transition satisfies the goal, slugs'
+``theseTrans``); slugs conjoins the goals' relations with a binary counter ``_jx_b*`` into one
+BDD and keeps every reply of a class, mrsynth keeps one BDD per goal (the counter is the index)
+and one reply per (state, input), so that :meth:`~mrsynth.controller.symbolic.SymbolicController.expand`
+is the explicit machine of these choices; slugs' initial states are all of
+``Z & theta_s & theta_e``, mrsynth's one per initial input under the default semantics.
+
 The construction is a few BDD operations per rank and goal; its cost does not depend on the
 number of states or moves.
 """
