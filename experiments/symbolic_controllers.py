@@ -166,8 +166,16 @@ def main(argv: list[str] | None = None) -> int:
                    help="expand to an explicit machine only up to this many moves")
     p.add_argument("--slugs", default=os.environ.get("SLUGS", DEFAULT_SLUGS))
     p.add_argument("--out", default=str(RESULTS / "symbolic_controllers.md"))
+    p.add_argument("--rerender", action="store_true",
+                   help="rewrite the table from the rows file (.json beside --out); run nothing")
     p.add_argument("--child", nargs=4, help=argparse.SUPPRESS)
     args = p.parse_args(argv)
+    rows_file = Path(args.out).with_suffix(".json")
+    if args.rerender:
+        saved = json.loads(rows_file.read_text(encoding="utf-8"))
+        Path(args.out).write_text(render(saved["rows"], saved["command"], args), encoding="utf-8")
+        print(f"written to {args.out}")
+        return 0
     if args.child:
         spec, mode, repeats, max_moves = args.child
         print(json.dumps(measure(spec, mode, int(repeats), int(max_moves)), default=str))
@@ -201,8 +209,11 @@ def main(argv: list[str] | None = None) -> int:
                         slugs_explicit_out.add(family)
                 rows.append(row)
                 print(json.dumps(row, default=str), flush=True)
-    text = render(rows, command_line("symbolic_controllers.py", argv), args)
+    command = command_line("symbolic_controllers.py", argv)
+    text = render(rows, command, args)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    rows_file.write_text(json.dumps({"command": command, "rows": rows}, indent=1, default=str),
+                         encoding="utf-8")
     Path(args.out).write_text(text, encoding="utf-8")
     print(f"written to {args.out}")
     return 0
@@ -248,8 +259,41 @@ def render(rows: list[dict], command: str, args) -> str:
                      f"{moves if moves is not None else ''} | {_cell(s)} | {phases} | "
                      f"{fmt_seconds(ss) if ss else '> limit'} | {fmt_ratio(rs)} | {_cell(e)} | "
                      f"{ephases} | {fmt_seconds(se) if se else '> limit'} | {fmt_ratio(re_)} |")
-    lines.append("")
+    lines += ["", *summary(rows), ""]
     return "\n".join(lines)
+
+
+def summary(rows: list[dict]) -> list[str]:
+    """The targets, as measured: a verified symbolic controller of arbiter12 and lift10 in 2 s,
+    verification never longer than the solve, within 3x of slugs."""
+    out = []
+    done = [r for r in rows if "total" in r["symbolic"]]
+    for name in ("arbiter12", "lift10"):
+        for r in done:
+            if r["spec"] == name:
+                t = r["symbolic"]["total"]
+                out.append(f"- {name}: a verified symbolic controller in {fmt_seconds(t)} s "
+                           f"(target 2 s: {'met' if t <= 2 else 'missed'}).")
+    slower = [r["spec"] for r in done
+              if r["symbolic"]["verification"] > r["symbolic"]["fixpoint"]
+              + r["symbolic"]["extraction"]]
+    out.append(f"- Symbolic verification longer than the solve (fixpoint and extraction): "
+               f"{', '.join(slower) if slower else 'on no instance'}.")
+    ratios = [(r["symbolic"]["total"] / r["slugs_symbolic"], r["spec"]) for r in done
+              if r.get("slugs_symbolic")]
+    if ratios:
+        worst = max(ratios)
+        out.append(f"- Symbolic, mrsynth / slugs: at most {fmt_ratio(worst[0])} ({worst[1]}); "
+                   f"{sum(1 for q, _ in ratios if q <= 3)} of {len(ratios)} instances within 3x "
+                   f"(slugs' --symbolicStrategy ran out of time on "
+                   f"{sum(1 for r in done if not r.get('slugs_symbolic'))}).")
+    explicit = [(r["explicit"]["total"] / r["slugs_explicit"], r["spec"]) for r in rows
+                if "total" in r["explicit"] and r.get("slugs_explicit")]
+    if explicit:
+        worst = max(explicit)
+        out.append(f"- Explicit, mrsynth / slugs: at most {fmt_ratio(worst[0])} ({worst[1]}); "
+                   f"{sum(1 for q, _ in explicit if q <= 3)} of {len(explicit)} within 3x.")
+    return out
 
 
 if __name__ == "__main__":
