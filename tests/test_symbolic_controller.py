@@ -52,6 +52,8 @@ def _all_checks(bitgame, controller: SymbolicController, tmp_path) -> None:
             x = expanded.input_part(target)
             assert controller.next_move(node.state, x, node.goal) == (
                 expanded.output_part(target), target.goal)
+    reach = controller.reachable()
+    assert controller._expand_dicts(reach) == expanded.nodes   # the wide-state path agrees
     path = tmp_path / "controller.json"
     write_symbolic(controller, path)
     back = read_symbolic(path, bitgame)

@@ -193,6 +193,55 @@ class SymbolicController:
         for a in self.bdd.pick_iter(u, care_vars=names):
             yield tuple(int(a[n]) for n in names)
 
+    def _minterms(self, u: Any, names: list[str]) -> list[tuple[int, ...]]:
+        """Every assignment of ``names`` in ``u`` as tuples, sorted (see :meth:`_minterm_table`)."""
+        return list(map(tuple, self._minterm_table(u, names).tolist()))
+
+    def _minterm_table(self, u: Any, names: list[str]) -> Any:
+        """Every assignment of ``names`` in ``u`` (whose support they contain), lexicographically
+        sorted, enumerated on the BDD's structure with numpy blocks (one array operation per
+        BDD node and level, not one Python step per assignment)."""
+        import numpy as np
+
+        b = self.bdd
+        order = sorted(names, key=b.level_of_var)
+        where = {v: k for k, v in enumerate(order)}
+        width = len(order)
+        memo: dict[tuple[int, int], Any] = {}
+        keep: list[Any] = []          # the nodes memoised, alive while their ids are keys
+
+        def free(m: int) -> Any:
+            return ((np.arange(1 << m, dtype=np.int64)[:, None]
+                     >> np.arange(m - 1, -1, -1)) & 1).astype(np.uint8)
+
+        def rows(node: Any, k: int) -> Any:
+            if node == b.false:
+                return np.zeros((0, width - k), dtype=np.uint8)
+            if node == b.true:
+                return free(width - k)
+            key = (int(node), k)
+            hit = memo.get(key)
+            if hit is not None:
+                return hit
+            top = where[node.var]
+            low = rows(b.let({order[top]: False}, node), top + 1)
+            high = rows(b.let({order[top]: True}, node), top + 1)
+            below = np.vstack([
+                np.hstack([np.zeros((len(low), 1), np.uint8), low]),
+                np.hstack([np.ones((len(high), 1), np.uint8), high])])
+            if top > k:
+                block = free(top - k)
+                below = np.hstack([np.repeat(block, len(below), axis=0),
+                                   np.tile(below, (len(block), 1))])
+            memo[key] = below
+            keep.append(node)
+            return below
+
+        table = rows(u, 0)[:, [where[v] for v in names]]
+        if len(table):
+            table = table[np.lexsort(table.T[::-1])]
+        return table
+
     # ------------------------------------------------------------------ expansion
     def reachable(self, from_state: tuple[int, ...] | None = None, goal: int = 0) -> list[Any]:
         """Per goal, the states reachable with that memory (BDDs over current bits), by images
@@ -245,10 +294,71 @@ class SymbolicController:
         total = sum(int(self.bdd.count(r, nvars=n)) for r in reach if r != self.bdd.false)
         if total > max_nodes:
             raise StrategyError(f"the expansion has {total} nodes, more than max_nodes={max_nodes}")
+        if n <= 62:
+            nodes = self._expand_arrays(reach)
+        else:
+            nodes = self._expand_dicts(reach)
+        ids = {(node.state, node.goal): nid for nid, node in nodes.items()}
+        if from_state is None:
+            initial = tuple(ids[(s, 0)] for s in self.initial_states())
+        else:
+            initial = (ids[(tuple(from_state), goal)],)
+        meta = dict(self.meta)
+        meta["expanded_from"] = "symbolic"
+        return Strategy(kind="strategy", variables=self.variables, n_inputs=self.n_inputs,
+                        nodes=nodes, initial=initial, meta=meta, bitgame=self.bitgame)
+
+    def _expand_arrays(self, reach: list[Any]) -> dict[int, StrategyNode]:
+        """The nodes of :meth:`expand`, states packed into integers and edges sorted by numpy."""
+        import numpy as np
+
+        n = len(self.variables)
+        cur, nxt = self._cur(), self._nxt()
+        weights = (1 << np.arange(n - 1, -1, -1, dtype=np.int64))
+        tables = [self._minterm_table(r, cur) for r in reach]
+        keys = [t.astype(np.int64) @ weights if len(t) else np.zeros(0, np.int64)
+                for t in tables]
+        offsets = np.cumsum([0] + [len(k) for k in keys])
+        src_all, dst_all, dkey_all, goal_all = [], [], [], []
+        for j, r in enumerate(reach):
+            if r == self.bdd.false:
+                continue
+            step = r & self.relations[j]
+            nj = (j + 1) % self.n_goals
+            for part, target in ((step & self.goals[j], nj), (step & ~self.goals[j], j)):
+                t = self._minterm_table(part, cur + nxt).astype(np.int64)
+                if not len(t):
+                    continue
+                skey, dkey = t[:, :n] @ weights, t[:, n:] @ weights
+                src_all.append(offsets[j] + np.searchsorted(keys[j], skey))
+                dst_all.append(offsets[target] + np.searchsorted(keys[target], dkey))
+                dkey_all.append(dkey)
+                goal_all.append(np.full(len(t), target, dtype=np.int64))
+        succ: list[list[int]] = [[] for _ in range(int(offsets[-1]))]
+        if src_all:
+            src, dst = np.concatenate(src_all), np.concatenate(dst_all)
+            dkey, goals = np.concatenate(dkey_all), np.concatenate(goal_all)
+            order = np.lexsort((goals, dkey, src))       # by source, then (next state, goal)
+            src, dst = src[order], dst[order]
+            bounds = np.searchsorted(src, np.arange(len(succ) + 1))
+            dst_list = dst.tolist()
+            for nid in range(len(succ)):
+                succ[nid] = dst_list[bounds[nid]:bounds[nid + 1]]
+        nodes = {}
+        nid = 0
+        for j, t in enumerate(tables):
+            for state in map(tuple, t.tolist()):
+                nodes[nid] = StrategyNode(nid, state, j, tuple(dict.fromkeys(succ[nid])))
+                nid += 1
+        return nodes
+
+    def _expand_dicts(self, reach: list[Any]) -> dict[int, StrategyNode]:
+        """The nodes of :meth:`expand` for states too wide to pack into an integer."""
+        n = len(self.variables)
         cur, nxt = self._cur(), self._nxt()
         ids: dict[tuple[tuple[int, ...], int], int] = {}
         for j, r in enumerate(reach):
-            for s in sorted(self._assignments(r, cur)):
+            for s in self._minterms(r, cur):
                 ids[(s, j)] = len(ids)
         succ: dict[int, list[tuple[tuple[int, ...], int]]] = {nid: [] for nid in ids.values()}
         both = cur + nxt
@@ -258,20 +368,13 @@ class SymbolicController:
             step = r & self.relations[j]
             nj = (j + 1) % self.n_goals
             for part, target in ((step & self.goals[j], nj), (step & ~self.goals[j], j)):
-                for a in self._assignments(part, both):
+                for a in self._minterms(part, both):
                     succ[ids[(a[:n], j)]].append((a[n:], target))
         nodes = {}
         for (s, j), nid in ids.items():
             targets = sorted(succ[nid])
             nodes[nid] = StrategyNode(nid, s, j, tuple(dict.fromkeys(ids[t] for t in targets)))
-        if from_state is None:
-            initial = tuple(ids[(s, 0)] for s in self.initial_states())
-        else:
-            initial = (ids[(tuple(from_state), goal)],)
-        meta = dict(self.meta)
-        meta["expanded_from"] = "symbolic"
-        return Strategy(kind="strategy", variables=self.variables, n_inputs=self.n_inputs,
-                        nodes=nodes, initial=initial, meta=meta, bitgame=self.bitgame)
+        return nodes
 
 
 # ---------------------------------------------------------------------- the file
