@@ -20,6 +20,7 @@ from ..controller.strategy_json import write_strategy_json
 from ..controller.symbolic import SymbolicController, write_symbolic
 from ..errors import MrsynthError, SynthesisTimeout
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
+from ..solvers.symbolic_extract import EXPLICIT_BUDGET
 from .options import (EXIT_ERROR, EXIT_REALIZABLE, EXIT_TIMEOUT, EXIT_UNREALIZABLE,
                       add_reply_option, add_spec_options, game_summary, given_options, load_options)
 from .statusline import StatusLine
@@ -79,8 +80,8 @@ bounded synthesis (--bounded):
                         "strategy=False in mrsynth.synthesize); any back end")
     p.add_argument("--controller", choices=("auto", "explicit", "symbolic"), default="auto",
                    help="the strategy's form: auto (default: the explicit machine while the game "
-                        "reachable from the initial states has at most "
-                        "mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET moves, else symbolic; "
+                        f"reachable from the initial states has at most {EXPLICIT_BUDGET:,} moves, "
+                        "counted on the BDDs, else symbolic; "
                         "--json and -v say which and why), explicit (a Mealy machine), symbolic "
                         "(BDDs, as slugs' --symbolicStrategy; bdd back end only). -o writes a "
                         "symbolic controller as a JSON header with DDDMP roots, read back by "
