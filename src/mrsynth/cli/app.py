@@ -14,8 +14,7 @@ from typing import Sequence
 
 from .. import __version__
 from ..errors import MrsynthError, SpecError
-from . import (compare, explain, export, export_controller, play, show, simulate, synth,
-               verify)
+from . import compare, explain, export, export_controller, play, show, simulate, synth, verify
 from .options import EXIT_ERROR
 
 log = logging.getLogger(__name__)

@@ -14,7 +14,8 @@ from ..pictures.workspace import workspace_figure
 from ..spec.loading import is_task_file
 from ..task.taskfile import load_task
 from ..workspace.ltlmop_regions import read_ltlmop_regions
-from .options import add_spec_options, check_outputs, load_options, load_with_strategy
+from .options import (add_spec_options, check_outputs, explicit_controller, load_options,
+                      load_with_strategy)
 
 log = logging.getLogger(__name__)
 
@@ -40,7 +41,8 @@ def add_parser(sub) -> None:
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_spec_options(p)
     p.add_argument("strategy", metavar="STRATEGY", nargs="?",
-                   help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs)")
+                   help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs), or a "
+                        "symbolic controller file (drawn as its expansion)")
     p.add_argument("--png", "-o", "--output", dest="png", metavar="FILE",
                    help="write the picture; its suffix gives the format: "
                         + ", ".join(FORMATS) + " (matplotlib)")
@@ -76,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"workspace written to {args.png}")
         return 0
     bitgame, strategy = load_with_strategy(args, args.strategy)
+    strategy = explicit_controller(strategy, bitgame)  # a symbolic file: expanded
     title = f"{Path(args.spec).name}: {strategy.kind}, {len(strategy)} nodes"
     if args.png:
         write_figure(controller_figure(strategy, bitgame, title=title), args.png, dpi=100,

@@ -16,8 +16,8 @@ from ..sim.render import render_gif, render_png
 from ..sim.report import summary_lines, unmeetable_goals
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES, synthesize
 from ..spec.loading import load_bitgame
-from .options import (add_reply_option, add_spec_options, check_outputs, load_options,
-                      load_with_strategy)
+from .options import (add_reply_option, add_spec_options, check_outputs, explicit_controller,
+                      load_options, load_with_strategy)
 
 log = logging.getLogger(__name__)
 
@@ -44,7 +44,8 @@ def add_parser(sub) -> None:
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_spec_options(p)
     p.add_argument("--strategy", metavar="FILE",
-                   help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs)")
+                   help="strategy or counterstrategy JSON (from mrsynth synth -o, or slugs), or a "
+                        "symbolic controller file (expanded)")
     p.add_argument("--solver", choices=SOLVER_CHOICES, default=DEFAULT_SOLVER,
                    help="back end used when synthesizing (default: auto, the one mrsynth picks for the "
                         "game)")
@@ -80,6 +81,7 @@ def run(args: argparse.Namespace) -> int:
     check_outputs(args)
     if args.strategy:  # the game as the strategy file records it was made
         bitgame, strategy = load_with_strategy(args, args.strategy)
+        strategy = explicit_controller(strategy, bitgame)  # a symbolic file: expanded
     else:
         bitgame, strategy = load_bitgame(args.spec, load_options(args)), None
     model = DiscreteModel(bitgame)
