@@ -63,7 +63,8 @@ def _given(motion, region_encoding, fairness, at_most_one_completion, robotics_s
 
 def load(path: PathLike, *, motion: str | None = None, region_encoding: str | None = None,
          fairness: str | None = None, at_most_one_completion: bool | None = None,
-         robotics_semantics: bool | None = None) -> BitGame:
+         robotics_semantics: bool | None = None,
+         check: Callable[..., None] | None = None) -> BitGame:
     """Read a task file (``.yaml``) or a slugs file and build its bit-level game.
 
     Parameters
@@ -81,6 +82,9 @@ def load(path: PathLike, *, motion: str | None = None, region_encoding: str | No
         The interleaving assumption (default ``True``).
     robotics_semantics
         Every state satisfying both initial conditions must be winning (default ``False``).
+    check
+        Called with counters during the construction; it may raise to stop it (as
+        :func:`synthesize` does with its timeout), see :func:`mrsynth.spec.loading.load_bitgame`.
 
     Returns
     -------
@@ -90,7 +94,9 @@ def load(path: PathLike, *, motion: str | None = None, region_encoding: str | No
     Raises
     ------
     SpecError
-        The file is malformed or of an unknown kind (with file, line and column).
+        The file is malformed or of an unknown kind (with file, line and column);
+        :class:`~mrsynth.errors.GameSizeError` when a task's game is over the size limit of
+        :mod:`mrsynth.task.size`.
     OSError
         The file cannot be read.
     """
@@ -98,16 +104,17 @@ def load(path: PathLike, *, motion: str | None = None, region_encoding: str | No
     options = merge(_given(motion, region_encoding, fairness, at_most_one_completion,
                            robotics_semantics), None)
 
-    return load_bitgame(path, options)
+    return load_bitgame(path, options, check=check)
 
 
-def _game(game_or_path: GameLike, **given: Any) -> BitGame:
+def _game(game_or_path: GameLike, check: Callable[..., None] | None = None,
+          **given: Any) -> BitGame:
     if isinstance(game_or_path, BitGame):
         if any(v is not None for v in given.values()):
             raise MrsynthError("load options apply to a file, not to a game already built "
                                "(pass the path, or load the game with them)")
         return game_or_path
-    return load(game_or_path, **given)
+    return load(game_or_path, check=check, **given)
 
 
 def game_summary(bitgame: BitGame) -> dict[str, Any]:
@@ -244,7 +251,8 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     timeout
         Seconds.  Without ``bounded``: for the whole call (loading, solving, checking), else
         :class:`~mrsynth.errors.SynthesisTimeout` (noticed between two inner iterations of the
-        solve; loading and checking are not interrupted).  With ``bounded``: for the search of the
+        solve, and between two formulas while building the game; checking is not
+        interrupted).  With ``bounded``: for the search of the
         smallest controller only, as :func:`mrsynth.bounded.bounded_synthesize` documents.
     on_progress
         Called with a :class:`~mrsynth.solvers.progress.Progress` at every inner iteration.
@@ -278,7 +286,8 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
         raise MrsynthError(f"the timeout must be a positive number of seconds, not {timeout}")
     monitor = Monitor(timeout=None if bounded else timeout, on_progress=on_progress)
     start = time.perf_counter()
-    game = _game(game_or_path, motion=motion, region_encoding=region_encoding,
+    game = _game(game_or_path, lambda **info: monitor.check("load", **info),
+                 motion=motion, region_encoding=region_encoding,
                  fairness=fairness, at_most_one_completion=at_most_one_completion,
                  robotics_semantics=robotics_semantics)
     timings = {"load": time.perf_counter() - start}

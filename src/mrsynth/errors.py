@@ -84,6 +84,11 @@ class UnsupportedError(SpecError):
     """The input uses a feature of another tool that mrsynth deliberately does not support."""
 
 
+class GameSizeError(SpecError):
+    """A task's game would be larger than the size limit allows building
+    (:mod:`mrsynth.task.size`)."""
+
+
 class SolverError(MrsynthError):
     """A back end cannot solve the game it was given."""
 

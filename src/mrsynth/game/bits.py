@@ -17,7 +17,7 @@ Boolean, plus the layout to translate states back to finite-domain values.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Iterable, Literal, Mapping, Sequence
+from typing import Callable, Iterable, Literal, Mapping, Sequence
 
 from ..errors import SpecError
 from ..logic import ast
@@ -139,8 +139,12 @@ class BitGame:
         return bits
 
 
-def bit_blast(game: Game, encoding: Encoding = "binary") -> BitGame:
+def bit_blast(game: Game, encoding: Encoding = "binary", *,
+              check: Callable[..., None] | None = None) -> BitGame:
     """Translate ``game`` to a Boolean game with the given integer encoding.
+
+    ``check``, when given, is called with ``formulas="k/n"`` before each formula is translated
+    (a deadline's check: it may raise to stop the translation).
 
     Raises
     ------
@@ -168,7 +172,15 @@ def bit_blast(game: Game, encoding: Encoding = "binary") -> BitGame:
         raise SpecError("two variables bit-blast to the same bit name")
 
     translator = _Translator(by_name)
-    tr = translator.formula
+    total = sum(len(part) for part in (game.env_init, game.sys_init, game.env_safety,
+                                       game.sys_safety, game.env_liveness, game.sys_liveness))
+    done = [0]
+
+    def tr(f: ast.Formula) -> ast.Formula:
+        if check is not None:
+            check(formulas=f"{done[0]:,}/{total:,}")
+        done[0] += 1
+        return translator.formula(f)
 
     def constraints(owner: str, primed: bool) -> list[ast.Formula]:
         out = []
@@ -200,6 +212,15 @@ class _Translator:
 
     def __init__(self, layouts: Mapping[str, VarLayout]) -> None:
         self.layouts = layouts
+        self.conditions: dict[tuple[str, int, bool], ast.Formula] = {}
+
+    def condition(self, lay: VarLayout, value: int, primed: bool) -> ast.Formula:
+        """``lay.value_condition(value, primed)``, made once per translation."""
+        key = (lay.variable.name, value, primed)
+        found = self.conditions.get(key)
+        if found is None:
+            found = self.conditions[key] = lay.value_condition(value, primed)
+        return found
 
     def formula(self, f: ast.Formula) -> ast.Formula:
         if isinstance(f, ast.Const):
@@ -226,7 +247,7 @@ class _Translator:
             return {t.value: ast.TRUE}
         if isinstance(t, ast.IntVar):
             lay = self.layouts[t.name]
-            return {v: lay.value_condition(v, t.primed) for v in lay.variable.domain.values()}
+            return {v: self.condition(lay, v, t.primed) for v in lay.variable.domain.values()}
         if isinstance(t, ast.Add):
             left, right = self.table(t.left), self.table(t.right)
             out: dict[int, list[ast.Formula]] = {}
@@ -237,6 +258,17 @@ class _Translator:
         raise SpecError(f"not an integer term: {t!r}")
 
     def compare(self, f: ast.Compare) -> ast.Formula:
+        if f.op in ("=", "!=") and {type(f.left), type(f.right)} == {ast.IntVar, ast.IntConst}:
+            # the table's one matching row, without listing the variable's domain
+            var, const = (f.left, f.right) if isinstance(f.left, ast.IntVar) else (f.right, f.left)
+            lay = self.layouts[var.name]
+            if lay.variable.domain.lo <= const.value <= lay.variable.domain.hi:
+                cond = self.condition(lay, const.value, var.primed)
+                pair = (cond, ast.TRUE) if var is f.left else (ast.TRUE, cond)
+                eq = ast.disj(ast.conj(*pair))
+            else:
+                eq = ast.disj()
+            return eq if f.op == "=" else ast.neg(eq)
         left, right = self.table(f.left), self.table(f.right)
         if f.op in ("=", "!="):
             eq = ast.disj(*(ast.conj(c, right[v]) for v, c in left.items() if v in right))

@@ -60,8 +60,8 @@ class Progress:
     def text(self) -> str:
         """One line: the stage and its counters."""
         names = {"z": "Z iteration", "goal": "goal", "rank": "rank", "env_goal": "env goal",
-                 "nodes": "nodes", "states": "states"}
-        parts = [f"{names.get(k, k)} {v}" for k, v in self.info.items() if v is not None]
+                 "nodes": "nodes", "states": "states", "step": ""}
+        parts = [f"{names.get(k, k)} {v}".strip() for k, v in self.info.items() if v is not None]
         head = STAGES.get(self.stage, self.stage)
         return head + (": " + ", ".join(parts) if parts else "")
 

@@ -11,6 +11,7 @@ import hashlib
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Callable
 
 from ..encodings import EncodingOptions, encode
 from ..errors import SpecError
@@ -48,8 +49,15 @@ def is_task_file(path: str | os.PathLike) -> bool:
     return Path(path).suffix.lower() in TASK_SUFFIXES
 
 
-def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) -> BitGame:
+def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions(), *,
+                 check: Callable[..., None] | None = None) -> BitGame:
     """Read ``path`` and build its bit-level game.
+
+    ``check``, when given, is called with counters (``step``, ``formulas``) between the steps
+    of the construction and before each formula is bit-blasted: a deadline's check
+    (:meth:`mrsynth.solvers.progress.Monitor.check` with the stage ``"load"``), which may
+    raise to stop the construction.  A task file is read with the size limit of
+    :mod:`mrsynth.task.size`.
 
     The game's ``meta`` records the file (``spec_file``), its SHA-256 (``spec_sha256``) and
     ``options`` (``load_options``), which strategies made from it carry into their files
@@ -64,6 +72,8 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
     if suffix in TASK_SUFFIXES:
 
         task = load_task(path)
+        if check is not None:
+            check(step="motion encoding")
         enc = EncodingOptions(region_encoding=options.region_encoding,
                               at_most_one_completion=options.at_most_one_completion,
                               fairness=options.fairness)
@@ -80,7 +90,9 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
     if options.robotics_semantics:
         game = replace(game, init_semantics=InitSemantics.ROBOTICS)
     try:
-        bitgame = bit_blast(game, options.region_encoding)
+        if check is not None:
+            check(step="bit-blasting")
+        bitgame = bit_blast(game, options.region_encoding, check=check)
     except SpecError as err:
         raise err.located(file=str(path))
     bitgame.meta.update({"spec_file": str(path), "load_options": options,

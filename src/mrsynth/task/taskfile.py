@@ -44,6 +44,7 @@ from ..workspace import Region, Workspace, check_polygon, find_overlap, grid_wor
 from ..workspace.regions import RELATIVE_TOLERANCE
 from ..logic import ast
 from ..logic.formula import Locator, parse_formula
+from .size import check as size_check, limit as size_limit
 from .task import SECTIONS, Robot, Task, check_name
 
 log = logging.getLogger(__name__)
@@ -61,8 +62,12 @@ _KINDS = {_STR: "a string", _INT: "an integer", _FLOAT: "a number", _BOOL: "true
           _NULL: "nothing"}
 
 
-def load_task(path: str | os.PathLike) -> Task:
+def load_task(path: str | os.PathLike, *, max_size: int | None = None) -> Task:
     """Read the task file at ``path``.
+
+    ``max_size`` bounds the game the task may become (:mod:`mrsynth.task.size`): ``None`` for
+    the limit of :func:`mrsynth.task.size.limit`, ``0`` for none.  A grid over it is refused
+    before its regions are made.
 
     Raises
     ------
@@ -79,26 +84,30 @@ def load_task(path: str | os.PathLike) -> Task:
     except OSError as err:
         raise SpecError(f"cannot read the task file: {err.strerror or err}",
                         file=filename) from None
-    return parse_task(text, filename)
+    return parse_task(text, filename, max_size=max_size)
 
 
-def parse_task(text: str, filename: str = "<task>") -> Task:
+def parse_task(text: str, filename: str = "<task>", *, max_size: int | None = None) -> Task:
     """Read a task from the text of a task file; ``filename`` is used in errors only.
+
+    ``max_size`` as for :func:`load_task`.
 
     Raises
     ------
     SpecError
         As :func:`load_task`.
     """
-    return _Reader(text, filename).task()
+    limit = size_limit() if max_size is None else (max_size or None)
+    return _Reader(text, filename, limit).task()
 
 
 class _Reader:
     """One reading of one task file: the text, its composed YAML nodes and the errors they give."""
 
-    def __init__(self, text: str, filename: str) -> None:
+    def __init__(self, text: str, filename: str, max_size: int | None = None) -> None:
         self.text = text
         self.filename = filename
+        self.max_size = max_size
         self.constructor = yaml.constructor.SafeConstructor()
 
     # ------------------------------------------------------------------ errors
@@ -235,7 +244,9 @@ class _Reader:
         proximity = True
         if "proximity" in top:
             proximity = self.scalar(top["proximity"][1], (_BOOL,), "proximity", "true or false")
-        workspace = self.workspace(top["workspace"][1])
+        robots_node = top["robots"][1]
+        count = len(robots_node.value) if isinstance(robots_node, yaml.SequenceNode) else 1
+        workspace = self.workspace(top["workspace"][1], count)
         robots = self.robots(top["robots"][1], workspace, proximity)
         sections = {s: self.section(top[s][1], s) if s in top else () for s in SECTIONS}
         task = Task(workspace=workspace, robots=robots, proximity=proximity, name=name,
@@ -244,7 +255,7 @@ class _Reader:
                   len(robots), len(workspace.regions))
         return task
 
-    def workspace(self, node: yaml.Node) -> Workspace:
+    def workspace(self, node: yaml.Node, robots: int = 1) -> Workspace:
         entries = self.mapping(node, "workspace", ("regions", "grid"))
         if len(entries) != 1:
             message = ("give either regions or grid in workspace, not both" if entries
@@ -266,6 +277,11 @@ class _Reader:
                 if not size > 0:
                     raise self.error(WorkspaceError, f"grid size must be positive, got {size}",
                                      spec["size"][1], "a number > 0")
+            try:
+                size_check(rows * cols, robots, what=f"a {rows} x {cols} grid",
+                           max_size=self.max_size)
+            except SpecError as err:
+                raise self.relocate(err, grid) from None
             try:
                 return grid_workspace(rows, cols, size=size)
             except WorkspaceError as err:

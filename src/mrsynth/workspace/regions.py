@@ -112,14 +112,14 @@ class Workspace:
 
     def region(self, name: str) -> Region:
         """The region called ``name`` (``KeyError`` when there is none)."""
-        for r in self.regions:
-            if r.name == name:
-                return r
-        raise KeyError(name)
+        return self.regions[self._positions[name]]
 
     def index(self, name: str) -> int:
         """The position of region ``name`` in workspace order (its enumeration value)."""
-        return self.names.index(name)
+        try:
+            return self._positions[name]
+        except KeyError:
+            raise ValueError(f"{name!r} is not a region") from None
 
     @cached_property
     def tolerance(self) -> float:
@@ -135,28 +135,38 @@ class Workspace:
 
     # ------------------------------------------------------------------ adjacency
     @cached_property
+    def _positions(self) -> dict[str, int]:
+        """Region name -> its position in workspace order."""
+        return {r.name: k for k, r in enumerate(self.regions)}
+
+    @cached_property
     def _shared(self) -> dict[frozenset[str], tuple[Segment, ...]]:
         """Region pair -> the merged boundary segments the two regions share."""
         eps = self.tolerance
-        boxes = [geometry.bbox(r.polygon) for r in self.regions]
         shared: dict[frozenset[str], tuple[Segment, ...]] = {}
-        for i, a in enumerate(self.regions):
-            for j in range(i + 1, len(self.regions)):
-                b = self.regions[j]
-                ba, bb = boxes[i], boxes[j]
-                if ba[0] > bb[2] + eps or bb[0] > ba[2] + eps or ba[1] > bb[3] + eps \
-                        or bb[1] > ba[3] + eps:
-                    continue
-                pieces = []
-                for s in geometry.edges(a.polygon):
-                    for t in geometry.edges(b.polygon):
-                        common = geometry.collinear_overlap(s, t, eps)
-                        if common is not None:
-                            pieces.append(common)
-                if pieces:
-                    shared[frozenset((a.name, b.name))] = tuple(
-                        geometry.merge_collinear(pieces, eps))
+        for i, j in box_pairs(self.regions, eps):
+            a, b = self.regions[i], self.regions[j]
+            pieces = []
+            for s in geometry.edges(a.polygon):
+                for t in geometry.edges(b.polygon):
+                    common = geometry.collinear_overlap(s, t, eps)
+                    if common is not None:
+                        pieces.append(common)
+            if pieces:
+                shared[frozenset((a.name, b.name))] = tuple(
+                    geometry.merge_collinear(pieces, eps))
         return shared
+
+    @cached_property
+    def _neighbours(self) -> dict[str, tuple[str, ...]]:
+        """Region name -> its adjacent regions, in workspace order."""
+        found: dict[str, list[str]] = {name: [] for name in self.names}
+        for key in self._shared:
+            a, b = tuple(key)
+            found[a].append(b)
+            found[b].append(a)
+        where = self._positions
+        return {name: tuple(sorted(ns, key=where.__getitem__)) for name, ns in found.items()}
 
     def adjacency(self) -> nx.Graph:
         """The region adjacency graph (nodes in region order); a fresh graph on every call.
@@ -167,11 +177,10 @@ class Workspace:
 
         graph = nx.Graph()
         graph.add_nodes_from(self.names)
-        names = self.names
-        for i, name_a in enumerate(names):
-            for name_b in names[i + 1:]:
-                key = frozenset((name_a, name_b))
-                if key in self._shared:
+        for name_a in self.names:
+            for name_b in self._neighbours[name_a]:
+                if self._positions[name_b] > self._positions[name_a]:
+                    key = frozenset((name_a, name_b))
                     length = sum(math.dist(p, q) for p, q in self._shared[key])
                     graph.add_edge(name_a, name_b, length=length)
         return graph
@@ -179,7 +188,7 @@ class Workspace:
     def neighbours(self, name: str) -> tuple[str, ...]:
         """The regions adjacent to ``name``, in workspace order."""
         self.region(name)
-        return tuple(n for n in self.names if n != name and frozenset((name, n)) in self._shared)
+        return self._neighbours[name]
 
     def adjacent(self, a: str, b: str) -> bool:
         """True when regions ``a`` and ``b`` share a boundary segment of positive length."""
@@ -283,17 +292,48 @@ def find_overlap(regions: Iterable[Region], eps: float) -> tuple[str, str] | Non
     """
     regions = list(regions)
     triangles = [geometry.triangulate(r.polygon, eps) for r in regions]
-    boxes = [geometry.bbox(r.polygon) for r in regions]
-    for i, a in enumerate(regions):
-        for j in range(i + 1, len(regions)):
-            ba, bb = boxes[i], boxes[j]
-            if not (ba[0] < bb[2] - eps and bb[0] < ba[2] - eps
-                    and ba[1] < bb[3] - eps and bb[1] < ba[3] - eps):
-                continue
-            area = geometry.overlap_area(triangles[i], triangles[j], eps)
-            if area > eps * max(math.sqrt(min(a.area, regions[j].area)), eps):
-                return (a.name, regions[j].name)
+    for i, j in box_pairs(regions, -eps):
+        a, b = regions[i], regions[j]
+        area = geometry.overlap_area(triangles[i], triangles[j], eps)
+        if area > eps * max(math.sqrt(min(a.area, b.area)), eps):
+            return (a.name, b.name)
     return None
+
+
+def box_pairs(regions: Sequence[Region], eps: float) -> list[tuple[int, int]]:
+    """The pairs ``(i, j)``, ``i < j`` in order, of regions whose bounding boxes, grown by ``eps``
+    on every side (shrunk when negative), overlap (strictly when ``eps`` < 0).
+
+    A sweep along the longer side of the whole (boxes sorted by their low end on that axis)
+    finds them in time about proportional to the number of pairs whose ranges on that axis
+    overlap, rather than to the square of the number of regions.
+    """
+    boxes = [geometry.bbox(r.polygon) for r in regions]
+    if not boxes:
+        return []
+    width = max(b[2] for b in boxes) - min(b[0] for b in boxes)
+    height = max(b[3] for b in boxes) - min(b[1] for b in boxes)
+    lo, hi = (0, 2) if width >= height else (1, 3)
+    order = sorted(range(len(boxes)), key=lambda k: boxes[k][lo])
+    pairs = []
+    active: list[int] = []
+    for k in order:
+        bk = boxes[k]
+        active = [m for m in active if not _apart(boxes[m][hi], bk[lo], eps)]
+        for m in active:
+            bm = boxes[m]
+            if not (_apart(bm[2], bk[0], eps) or _apart(bk[2], bm[0], eps)
+                    or _apart(bm[3], bk[1], eps) or _apart(bk[3], bm[1], eps)):
+                pairs.append((min(k, m), max(k, m)))
+        active.append(k)
+    pairs.sort()
+    return pairs
+
+
+def _apart(high: float, low: float, eps: float) -> bool:
+    """Whether an interval ending at ``high`` lies before one starting at ``low`` (grown by eps);
+    with a negative ``eps``, touching counts as apart too."""
+    return high < low - eps if eps >= 0 else not high > low - eps
 
 
 def grid_workspace(rows: int, cols: int, *, size: float = 1.0) -> Workspace:
