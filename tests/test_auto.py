@@ -69,3 +69,35 @@ def test_auto_answers_and_records_its_choice(motion):
     assert result.stats["auto"]["solver"] == result.solver == "explicit"
     produced = result.strategy or result.counterstrategy
     assert verify(game, produced).ok
+
+
+def test_sparse_game_is_listed_beyond_the_small_limit(monkeypatch):
+    """A game over the small limit stays explicit when it is sparse for its state bits."""
+    game = _game(str(ROOT / "examples" / "example2.yaml"))      # 530 transitions, 13 bits
+    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)
+    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)         # 2**13 / 8 = 1,024 >= 530
+    backend, name, choice = auto.build(game, "auto")
+    assert name == "explicit" and "sparse" in choice.reason and "530 transitions" in choice.reason
+    assert len(backend.triple_pair) == 530
+    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 16)        # 512 < 530: dense, bdd
+    assert auto.choose_backend(game).solver == "bdd"
+    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)
+    monkeypatch.setattr(auto, "SPARSE_TRANSITIONS", 500)        # the cap bounds the listing
+    assert auto.choose_backend(game).solver == "bdd"
+
+
+@pytest.mark.parametrize("spec, solver", [("patrol:2:4x4", "bdd"), ("patrol:2:5x5", "bdd"),
+                                          ("patrol:3:2x3", "explicit")])
+def test_benchmark_picks(spec, solver):
+    """The per-region benchmark's picks (auto_rule.md) that do not take long to decide."""
+    game = Spec.parse(spec).bitgame("interleaved", "binary", LoadOptions(fairness="per-region"))
+    assert auto.choose_backend(game).solver == solver
+
+
+@pytest.mark.slow
+def test_three_robots_on_3x3_per_region_is_explicit():
+    """910,536 transitions over 24 bits: sparse, explicit (19.7 s against bdd's 27.5 s)."""
+    game = Spec.parse("patrol:3:3x3").bitgame("interleaved", "binary",
+                                              LoadOptions(fairness="per-region"))
+    choice = auto.choose_backend(game)
+    assert choice.solver == "explicit" and "910,536 transitions over 24 state bits" in choice.reason

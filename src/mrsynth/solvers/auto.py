@@ -10,7 +10,11 @@ first lists the game explicitly with a small transition limit (:data:`EXPLICIT_T
 and a limit on the work of listing (:data:`EXPLICIT_LISTING_WORK`: games with large formulas,
 such as big grids' topologies, are slow to list however few their transitions), which together
 bound what the attempt can cost, and keeps that back end when the game fits; otherwise it takes
-``bdd``.  Both limits count the game, not the clock, so the choice is the same on every run.  Without CUDD (``dd.autoref`` is pure Python and slow) it takes the explicit
+``bdd``.  A sparse game, with few transitions for its state bits (at most :data:`SPARSE_FRACTION`
+of ``2**bits``), is listed up to :data:`SPARSE_TRANSITIONS` transitions and
+:data:`SPARSE_LISTING_WORK`: on 3 robots on 3x3 interleaved (per-region fairness, 910,536
+transitions over 24 bits) the explicit reference took 19.7 s and bdd 27.5 s, while on the denser
+games of more than 60,000 transitions bdd was the faster.  Both limits count the game, not the clock, so the choice is the same on every run.  Without CUDD (``dd.autoref`` is pure Python and slow) it takes the explicit
 reference while the game is small enough to list (:data:`EXPLICIT_BITS` state bits), and the
 SAT back end otherwise.
 """
@@ -43,6 +47,20 @@ EXPLICIT_TRANSITIONS = 60_000
 #: in 0.15 s
 EXPLICIT_LISTING_WORK = 300_000_000
 
+#: sparse games: the explicit back end also takes games of up to this many transitions when they
+#: have at most :data:`SPARSE_FRACTION` times ``2**bits`` (few transitions for their state bits):
+#: 3 robots on 3x3 interleaved with per-region fairness, 910,536 transitions over 24 bits (0.05
+#: per bit pattern), explicit 19.7 s against bdd 27.5 s, whereas the denser games bdd wins on
+#: (2 robots on 5x5: 426,688 over 20 bits, 0.41; Example 1 interleaved: 4.4M over 16 bits, 68)
+SPARSE_TRANSITIONS = 1_500_000
+
+#: ... the largest ratio of transitions to ``2**bits`` counted as sparse
+SPARSE_FRACTION = 1 / 16
+
+#: ... and their listing may evaluate this many formula nodes (3 robots on 3x3: 6.9e9, 6.9 s of
+#: CPU to list, a third of the explicit solve)
+SPARSE_LISTING_WORK = 10_000_000_000
+
 
 @dataclass(frozen=True)
 class Choice:
@@ -65,17 +83,24 @@ def _choose(bitgame: BitGame) -> tuple[Choice, Backend | None]:
     bits = len(bitgame.state_bits)
     if _cudd_available():
 
+        sparse = min(SPARSE_TRANSITIONS, int(SPARSE_FRACTION * 2 ** bits))
+        limit, work = ((sparse, SPARSE_LISTING_WORK) if sparse > EXPLICIT_TRANSITIONS
+                       else (EXPLICIT_TRANSITIONS, EXPLICIT_LISTING_WORK))
         try:
-            listed = ExplicitBackend(bitgame, max_transitions=EXPLICIT_TRANSITIONS,
-                                     max_listing_work=EXPLICIT_LISTING_WORK)
+            listed = ExplicitBackend(bitgame, max_transitions=limit, max_listing_work=work)
         except GameTooLargeError as err:
             why = str(err).split(";")[0]
             return Choice("bdd", f"{bits} state bits, not for the explicit back end ({why}): "
                                  "BDDs on CUDD are the fastest back end on such games"), None
         transitions = len(listed.triple_pair)
-        return Choice("explicit", f"{transitions:,} transitions (at most "
-                                  f"{EXPLICIT_TRANSITIONS:,}): the explicit reference is the "
-                                  "fastest back end on games this small"), listed
+        if transitions <= EXPLICIT_TRANSITIONS and listed.listing_work <= EXPLICIT_LISTING_WORK:
+            return Choice("explicit", f"{transitions:,} transitions (at most "
+                                      f"{EXPLICIT_TRANSITIONS:,}): the explicit reference is the "
+                                      "fastest back end on games this small"), listed
+        return Choice("explicit", f"{transitions:,} transitions over {bits} state bits (at most "
+                                  f"{limit:,}, 1/{round(1 / SPARSE_FRACTION)} of 2^{bits}): the "
+                                  "explicit reference is the fastest back end on games this "
+                                  "sparse"), listed
     if bits <= EXPLICIT_BITS:
         return Choice("explicit", f"dd.cudd is not available and {bits} state bits "
                                   f"(<= {EXPLICIT_BITS}) can be listed"), None
