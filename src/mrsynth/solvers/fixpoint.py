@@ -93,7 +93,7 @@ def care_formula(game) -> ast.Formula:
 
 def winning_region(backend: Backend, *, recycle: bool = True,
                    lost: Callable[[Any], bool] | None = None,
-                   monitor: Monitor | None = None) -> Fixpoint:
+                   monitor: Monitor | None = None, keep_ranks: bool = True) -> Fixpoint:
     """Compute the system's winning region Z of ``backend``'s game.
 
     Parameters
@@ -112,6 +112,10 @@ def winning_region(backend: Backend, *, recycle: bool = True,
     monitor
         Told each (Z iteration, goal, rank, env goal) before its ``nu X``; it may stop the
         computation (:class:`~mrsynth.errors.SynthesisTimeout`).
+    keep_ranks
+        Keep every rank's ``Y`` and ``X`` sets (what strategy extraction reads).  ``False``:
+        realizability only, without strategy memory; the result's ``goals`` are then empty and
+        only the sets recycling needs are held.
     """
     monitor = monitor or unlimited()
     game = backend.game
@@ -147,12 +151,14 @@ def winning_region(backend: Backend, *, recycle: bool = True,
                 if backend.equal(y_next, y):
                     break
                 y = y_next
-                ranks.y.append(y)
-                ranks.x.append(xs)
+                if keep_ranks:
+                    ranks.y.append(y)
+                    ranks.x.append(xs)
                 k += 1
                 if backend.equal(y, z):  # Y cannot grow past Z: the next rank would repeat it
                     break
-            goals.append(ranks)
+            if keep_ranks:
+                goals.append(ranks)
             if not backend.subset(z, y):
                 z = backend.conj(z, y)
                 changed = True
