@@ -25,7 +25,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _common import RESULTS, command_line, fmt_ratio, fmt_seconds, header  # noqa: E402
 
-from mrsynth.solvers.auto import EXPLICIT_LISTING_WORK, EXPLICIT_TRANSITIONS  # noqa: E402
+from mrsynth.solvers.auto import (EXPLICIT_LISTING_WORK, EXPLICIT_TRANSITIONS,  # noqa: E402
+                                  SPARSE_FRACTION, SPARSE_LISTING_WORK, SPARSE_TRANSITIONS)
 
 SOLVED = ("realizable", "unrealizable")
 
@@ -40,7 +41,10 @@ def collect(path: Path) -> dict[str, dict]:
     """Per instance: the median time of each back end and what auto chose."""
     out: dict[str, dict] = {}
     for row in csv.DictReader(path.open()):
-        case = out.setdefault(_label(row), {"times": {}, "transitions": None, "pick": None})
+        case = out.setdefault(_label(row), {"times": {}, "transitions": None, "pick": None,
+                                            "bits": None})
+        if row.get("state_bits"):
+            case["bits"] = int(row["state_bits"])
         if row["status"] not in SOLVED or row["verified"] != "True":
             continue
         seconds = float(row["seconds"]) + float(row["verify_seconds"] or 0.0)
@@ -55,7 +59,9 @@ def collect(path: Path) -> dict[str, dict]:
 
 def table(cases: dict[str, dict]) -> tuple[str, list[str]]:
     lines = ["| instance | transitions | auto picked | explicit s | bdd s | auto s | "
-             "auto / faster of the two |", "|---|---|---|---|---|---|---|"]
+             "auto / faster of the two | the rule now picks | its pick / faster |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    now_ratios = []
     totals = {"explicit": 0.0, "bdd": 0.0, "auto": 0.0, "best": 0.0}
     ratios, counted = [], 0
     for label, case in cases.items():
@@ -70,9 +76,14 @@ def table(cases: dict[str, dict]) -> tuple[str, list[str]]:
                 totals[b] += med[b]
             totals["best"] += best
         tr = case["transitions"]
+        now = rule_pick(tr, case["bits"]) if case["pick"] else None
+        now_ratio = med[now] / best if now in med and best else None
+        if now_ratio is not None:
+            now_ratios.append(now_ratio)
         lines.append(f"| {label} | {'-' if tr is None else f'{tr:,}'} | {case['pick'] or '-'} | "
                      f"{fmt_seconds(med.get('explicit'))} | {fmt_seconds(med.get('bdd'))} | "
-                     f"{fmt_seconds(med.get('auto'))} | {fmt_ratio(ratio)} |")
+                     f"{fmt_seconds(med.get('auto'))} | {fmt_ratio(ratio)} | {now or '-'} | "
+                     f"{fmt_ratio(now_ratio)} |")
     words = []
     if counted:
         words.append(f"Over the {counted} instances all three finished: explicit "
@@ -82,7 +93,20 @@ def table(cases: dict[str, dict]) -> tuple[str, list[str]]:
     if ratios:
         words.append(f"auto / faster of the two: median {statistics.median(ratios):.2f}, worst "
                      f"{max(ratios):.2f} ({len(ratios)} instances).")
+    if now_ratios:
+        words.append(f"The rule now, on the same times (its pick's median over the faster of the "
+                     f"two; no new runs): median {statistics.median(now_ratios):.2f}, worst "
+                     f"{max(now_ratios):.2f} ({len(now_ratios)} instances).")
     return "\n".join(lines) + "\n", words
+
+
+def rule_pick(transitions: int | None, bits: int | None) -> str:
+    """What :func:`mrsynth.solvers.auto.choose_backend` picks from the counts (transitions, bits;
+    the listing-work limits aside): explicit for small or sparse games, bdd otherwise."""
+    if transitions is None or bits is None:
+        return "bdd"
+    sparse = min(SPARSE_TRANSITIONS, int(SPARSE_FRACTION * 2 ** bits))
+    return "explicit" if transitions <= max(EXPLICIT_TRANSITIONS, sparse) else "bdd"
 
 
 def main(argv=None) -> int:
@@ -98,8 +122,12 @@ def main(argv=None) -> int:
     text = header("How auto picks a back end", command_line("auto_rule.py", argv), [
         f"Read from `{args.runs.name}`.  auto lists a game with the explicit back end when it "
         f"has at most {EXPLICIT_TRANSITIONS:,} transitions and listing it evaluates at most "
-        f"{EXPLICIT_LISTING_WORK:,} formula nodes, and takes bdd otherwise.  Seconds: "
-        "median of the benchmark's repeats, realizability, strategy and verification.", ""])
+        f"{EXPLICIT_LISTING_WORK:,} formula nodes, or when it is sparse: at most "
+        f"{SPARSE_TRANSITIONS:,} transitions and 1/{round(1 / SPARSE_FRACTION)} of 2^bits (listing "
+        f"work at most {SPARSE_LISTING_WORK:,}); it takes bdd otherwise.  'auto picked' is what "
+        "auto picked in the benchmark's runs, 'the rule now picks' what the present rule picks "
+        "from the same counts.  Seconds: median of the benchmark's repeats, realizability, "
+        "strategy and verification.", ""])
     args.out.write_text(text + body + "\n" + "\n".join(words) + "\n")
     print("\n".join(words))
     print(f"written: {args.out}")

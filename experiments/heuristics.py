@@ -148,12 +148,18 @@ def main(argv=None) -> int:
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args(argv)
     games = [g for g in GAMES if args.match in g[0]]
-    rows = []
-    for game in games:
+    rows: list[dict] = []
+    for n, game in enumerate(games):
         for config in args.configs:
             result = run_isolated(game, config, args.timeout)
             rows.append({"game": game[0], "config": config, **result})
             print(f"{game[0]:28s} {config:26s} {_cell(result)}", file=sys.stderr, flush=True)
+        write(args, argv, games[:n + 1], rows)       # after every game: a partial table
+    return 0
+
+
+def write(args, argv, games, rows) -> None:
+    """``heuristics.csv`` and ``heuristics.md`` of the games run so far."""
     args.out.mkdir(parents=True, exist_ok=True)
     with (args.out / "heuristics.csv").open("w", newline="") as fh:
         writer = csv.DictWriter(fh, ["game", "config", "status", "seconds", "error"],
@@ -173,7 +179,6 @@ def main(argv=None) -> int:
         lines.append(f"| {game[0]} | {answer} | "
                      + " | ".join(_cell(cells[c]) for c in args.configs) + " |")
     (args.out / "heuristics.md").write_text("\n".join(lines) + "\n")
-    return 0
 
 
 if __name__ == "__main__":
