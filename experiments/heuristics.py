@@ -30,6 +30,7 @@ import argparse
 import csv
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -110,6 +111,8 @@ def run_isolated(game: tuple, config: str, timeout: float) -> dict:
                               env=dict(os.environ, MRSYNTH_HEURISTICS_LIMIT=str(timeout)))
     except subprocess.TimeoutExpired:
         return {"status": "timeout"}
+    if proc.returncode == -signal.SIGALRM:         # the child's own limit (construction included)
+        return {"status": "timeout"}
     if proc.returncode != 0:
         tail = (proc.stderr.strip().splitlines() or ["?"])[-1]
         return {"status": "error", "error": tail[:200]}
@@ -122,8 +125,6 @@ def run_isolated(game: tuple, config: str, timeout: float) -> dict:
 
 def _child(argv: list[str]) -> int:
     spec, motion, fairness, config = argv
-    import signal
-
     limit = float(os.environ.get("MRSYNTH_HEURISTICS_LIMIT", "60"))
     signal.alarm(int(limit) + 20)          # the whole child, game construction included
     out = run_one(spec, motion, fairness, config)

@@ -38,3 +38,23 @@ def test_options_keep_the_answer_and_the_region(solver, game):
             assert len(fp.goals) == len(game.sys_goals)
     early, fp = _answer(backend, lost=lambda z: not initial_states_win(backend, z))
     assert early == reference and (fp.complete or not reference)
+
+
+def test_heuristics_experiment_smallest(tmp_path):
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    folder = Path(__file__).resolve().parents[1] / "experiments"
+    if str(folder) not in sys.path:
+        sys.path.insert(0, str(folder))
+    spec = importlib.util.spec_from_file_location("experiment_heuristics", folder / "heuristics.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    assert module.main(["--match", "example2", "--configs", "default", "no-ranks",
+                        "no-recycling", "--timeout", "60", "--out", str(tmp_path)]) == 0
+    table = (tmp_path / "heuristics.md").read_text()
+    row = next(line for line in table.splitlines() if line.startswith("| example2 |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert cells[1] == "realizable" and all(float(c) > 0 for c in cells[2:])
