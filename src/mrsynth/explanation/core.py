@@ -56,8 +56,8 @@ def decide(bitgame: BitGame, solver: str = DEFAULT_SOLVER,
     (:func:`~mrsynth.solvers.synthesis.solve_fixpoint`)."""
     backend = build(bitgame, solver, options)[0]
     try:
-        fp = solve_fixpoint(backend, ranks=False) if early else \
-            winning_region(backend, ranks=False)
+        fp = solve_fixpoint(backend, keep_ranks=False) if early else \
+            winning_region(backend, keep_ranks=False)
         return is_realizable(backend, fp)
     finally:
         close = getattr(backend, "close", None)

@@ -58,12 +58,12 @@ def is_realizable(backend, fp) -> bool:
     return initial_states_win(backend, fp.z)
 
 
-def solve_fixpoint(backend, *, monitor: Monitor | None = None, ranks: bool = True):
+def solve_fixpoint(backend, *, monitor: Monitor | None = None, keep_ranks: bool = True):
     """The winning region, stopped early once an initial state is lost (see ``lost`` of
-    :func:`~mrsynth.solvers.fixpoint.winning_region`); ``ranks=False`` keeps no strategy
+    :func:`~mrsynth.solvers.fixpoint.winning_region`); ``keep_ranks=False`` keeps no strategy
     memory (realizability only)."""
     return winning_region(backend, lost=lambda z: not initial_states_win(backend, z),
-                          monitor=monitor, ranks=ranks)
+                          monitor=monitor, keep_ranks=keep_ranks)
 
 
 #: the forms of a strategy :func:`synthesize` builds

@@ -11,6 +11,7 @@ import hashlib
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Callable
 
 from ..encodings import EncodingOptions, encode
 from ..errors import SpecError
@@ -53,11 +54,13 @@ def _encode(task, options: LoadOptions, where: str):
         raise err.located(file=where)
 
 
-def _bits(game, options: LoadOptions, where: str) -> BitGame:
+def _bits(game, options: LoadOptions, where: str, check=None) -> BitGame:
     if options.robotics_semantics:
         game = replace(game, init_semantics=InitSemantics.ROBOTICS)
     try:
-        return bit_blast(game, options.region_encoding)
+        if check is not None:
+            check(step="bit-blasting")
+        return bit_blast(game, options.region_encoding, check=check)
     except SpecError as err:
         raise err.located(file=where)
 
@@ -83,8 +86,15 @@ def is_task_file(path: str | os.PathLike) -> bool:
     return Path(path).suffix.lower() in TASK_SUFFIXES
 
 
-def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) -> BitGame:
+def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions(), *,
+                 check: Callable[..., None] | None = None) -> BitGame:
     """Read ``path`` and build its bit-level game.
+
+    ``check``, when given, is called with counters (``step``, ``formulas``) between the steps
+    of the construction and before each formula is bit-blasted: a deadline's check
+    (:meth:`mrsynth.solvers.progress.Monitor.check` with the stage ``"load"``), which may
+    raise to stop the construction.  A task file is read with the size limit of
+    :mod:`mrsynth.task.size`.
 
     The game's ``meta`` records the file (``spec_file``), its SHA-256 (``spec_sha256``) and
     ``options`` (``load_options``), which strategies made from it carry into their files
@@ -97,14 +107,17 @@ def load_bitgame(path: str | os.PathLike, options: LoadOptions = LoadOptions()) 
     """
     suffix = Path(path).suffix.lower()
     if suffix in TASK_SUFFIXES:
-        game = _encode(load_task(path), options, str(path))
+        task = load_task(path)
+        if check is not None:
+            check(step="motion encoding")
+        game = _encode(task, options, str(path))
     else:
         if suffix not in READERS:
             raise SpecError(f"unknown kind of specification file {Path(path).name!r}",
                             file=str(path), expected="a task file (.yaml), a slugs file "
                             "(.structuredslugs, .slugsin) or a gr1c file (.spc)")
         game = read_game_file(path)
-    bitgame = _bits(game, options, str(path))
+    bitgame = _bits(game, options, str(path), check=check)
     bitgame.meta.update({"spec_file": str(path), "load_options": options,
                          "spec_sha256": file_sha256(path)})
     return bitgame
