@@ -83,7 +83,7 @@ def test_the_checks_see_the_package():
     mods = modules()
     assert {"mrsynth", "mrsynth.api", "mrsynth.solvers.fixpoint"} <= set(mods)
     edges = list(import_edges(mods))
-    assert ("mrsynth.cli.app", "mrsynth.cli.synth", ("synth",), True) in edges
+    assert ("mrsynth.cli.__main__", "mrsynth.cli.app", ("main",), True) in edges
 
 
 def test_no_import_circle():

@@ -8,16 +8,19 @@ exits 2.  Every subcommand explains itself with ``--help``.
 from __future__ import annotations
 
 import argparse
+import importlib
 import logging
 import sys
 from typing import Sequence
 
 from .. import __version__
 from ..errors import MrsynthError, SpecError
-from . import compare, explain, export, show, simulate, synth, verify
-from .options import EXIT_ERROR
 
 log = logging.getLogger(__name__)
+
+#: exit status of bad input (as :data:`mrsynth.cli.options.EXIT_ERROR`, which this module does
+#: not import: ``options`` loads the API)
+EXIT_ERROR = 2
 
 DESCRIPTION = """\
 Synthesize correct-by-construction controllers for robot teams from GR(1) tasks
@@ -36,12 +39,29 @@ examples:
   mrsynth show examples/example2.yaml ex2.json --png ex2-controller.png"""
 
 
-#: the subcommands, in the order of ``--help``: each module adds its parser (and sets ``run``)
-COMMANDS = (synth, verify, export, compare, simulate, show, explain)
+#: the subcommands, in the order of ``--help``, with the one line ``mrsynth --help`` gives each:
+#: the module ``mrsynth.cli.<name>`` adds its parser (and sets ``run``), and is imported only when
+#: its command runs, so that ``mrsynth --help`` and each command load only what they use
+COMMANDS = {
+    "synth": "decide realizability; build a strategy or counterstrategy",
+    "verify": "check a strategy or counterstrategy against a specification",
+    "export": "write a specification as a slugs file",
+    "compare": "compare encodings and back ends on the same specs",
+    "simulate": "replay a strategy or counterstrategy in a pymunk physics world",
+    "show": "draw a task's workspace or a controller (PNG, DOT)",
+    "explain": "name the lines that make a specification unrealizable, or warn",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``mrsynth`` argument parser with every subcommand."""
+def build_parser(commands: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The ``mrsynth`` argument parser.
+
+    Parameters
+    ----------
+    commands
+        The subcommands whose modules are imported to add their full parsers (all of them when
+        None); the others are listed with their line of :data:`COMMANDS` only.
+    """
     parser = argparse.ArgumentParser(
         prog="mrsynth", description=DESCRIPTION, epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -49,15 +69,30 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("-v", "--verbose", action="count", default=0,
                         help="log progress (-v) or details (-vv) on stderr")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for command in COMMANDS:
-        command.add_parser(sub)
+    full = set(COMMANDS if commands is None else commands)
+    for name, summary in COMMANDS.items():
+        if name in full:
+            importlib.import_module(f"{__package__}.{name}").add_parser(sub)
+        else:
+            sub.add_parser(name, help=summary)
     return parser
+
+
+def command_named(argv: Sequence[str]) -> str | None:
+    """The subcommand ``argv`` runs: its first word that is not an option (the options before
+    the subcommand take no value), when it names one."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in COMMANDS else None
+    return None
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = sys.argv[1:] if argv is None else list(argv)
+    name = command_named(words)
+    parser = build_parser([] if name is None else [name])
+    args = parser.parse_args(words)
     logging.basicConfig(level=[logging.WARNING, logging.INFO, logging.DEBUG][min(args.verbose, 2)],
                         format="%(levelname)s %(name)s: %(message)s")
     if not getattr(args, "run", None):

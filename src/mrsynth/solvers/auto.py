@@ -17,7 +17,11 @@ SAT back end otherwise.
 
 from __future__ import annotations
 
+import importlib.machinery
+import importlib.util
 import logging
+import os
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -53,11 +57,19 @@ class Choice:
 
 
 def _cudd_available() -> bool:
+    """Whether dd's CUDD module is installed: found on disk, not imported (importing it loads dd
+    and networkx, a second's start-up on a small game that the explicit back end solves)."""
+    if "dd.cudd" in sys.modules:
+        return True
     try:
-        import dd.cudd  # noqa: F401
-    except ImportError:
+        spec = importlib.util.find_spec("dd")
+    except (ImportError, ValueError):
         return False
-    return True
+    if spec is None or not spec.submodule_search_locations:
+        return False
+    return any(os.path.isfile(os.path.join(folder, "cudd" + suffix))
+               for folder in spec.submodule_search_locations
+               for suffix in importlib.machinery.EXTENSION_SUFFIXES)
 
 
 def _choose(bitgame: BitGame) -> tuple[Choice, Backend | None]:
