@@ -182,3 +182,76 @@ def test_bit_set_searches_agree_with_networkx(graph):
     assert {10 + k for k in range(n) if ahead >> k & 1} == nx.descendants(g, s) | {s}
     back = rewirer._reach(s, 0, forward=False)
     assert {10 + k for k in range(n) if back >> k & 1} == nx.ancestors(g, s) | {s}
+
+
+def _classes(block: dict) -> list[list[int]]:
+    out: dict = {}
+    for n, b in block.items():
+        out.setdefault(b, []).append(n)
+    return sorted(sorted(c) for c in out.values())
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(1, 14).flatmap(lambda n: st.tuples(
+    st.lists(st.integers(0, 3), min_size=n, max_size=n),
+    st.lists(st.lists(st.integers(0, n - 1), max_size=4), min_size=n, max_size=n))),
+    st.booleans())
+def test_hopcroft_refinement_is_moores(graph, one_per_state):
+    """Hopcroft's refinement gives Moore's classes on graphs with one successor per state (as a
+    strategy's, one per environment move), and never coarser ones on any graph."""
+    labels, successors = graph
+    states = {n: (label,) for n, label in enumerate(labels)}
+    succ = {}
+    for n, ts in enumerate(successors):
+        if one_per_state:
+            ts = list({states[t]: t for t in ts}.values())
+        succ[n] = ts
+    fast, slow = _classes(refine(states, succ)), _classes(minimize_module.refine_moore(states, succ))
+    if one_per_state:
+        assert fast == slow
+    assert all(any(set(c) <= set(d) for d in slow) for c in fast)
+
+
+def test_retargeting_skipped_when_it_cannot_pay():
+    """A budget below the set-up cost: step 2 is skipped, with a note, and the result is that
+    of the partition refinement alone."""
+    bitgame = bit_blast(hand_solved.two_goals_need_memory())
+    strategy = _doubled(synthesize(bitgame, "explicit", minimize=False).strategy)
+    notes: dict = {}
+    small = minimize(bitgame, strategy, merge_budget=1, stats=notes)
+    assert notes["retarget"] == "skipped: budget" and notes["removed"] == 0
+    assert notes["refine"] == "hopcroft"
+    assert len(small) == len(minimize(bitgame, strategy, merge=False))
+    assert verify(bitgame, small).ok
+    full: dict = {}
+    minimize(bitgame, strategy, stats=full)
+    assert full["retarget"] == "done" and 0 < full["work"] <= full["budget"]
+    off: dict = {}
+    minimize(bitgame, strategy, merge=False, stats=off)
+    assert off["retarget"] == "off"
+
+
+def test_retargeting_stops_when_the_budget_is_spent():
+    """A budget that pays for the set-up and a little more: step 2 stops, says so, and the
+    strategy still verifies, between the refined and the fully minimised sizes."""
+    bitgame = bit_blast(hand_solved.two_goals_need_memory())
+    strategy = _doubled(synthesize(bitgame, "explicit", minimize=False).strategy)
+    full: dict = {}
+    smallest = minimize(bitgame, strategy, stats=full)
+    refined = minimize(bitgame, strategy, merge=False)
+    setup = minimize_module.construction_cost(
+        full["nodes_refined"], sum(len(n.successors) for n in refined.nodes.values()),
+        len(bitgame.game.sys_goals), len(bitgame.game.env_goals))
+    notes: dict = {}
+    small = minimize(bitgame, strategy, merge_budget=setup + 1, stats=notes)
+    assert notes["retarget"] == "stopped: budget"
+    assert verify(bitgame, small).ok
+    assert len(smallest) <= len(small) <= len(refined)
+
+
+def test_minimize_result_reports_what_it_did():
+    bitgame = bit_blast(hand_solved.two_goals_need_memory())
+    result = synthesize(bitgame, "explicit")
+    notes = result.stats["minimize"]
+    assert notes["retarget"] in {"done", "stopped: budget", "skipped: budget"}
+    assert result.stats["strategy_states_minimized"] == len(result.strategy)

@@ -5,8 +5,9 @@ memory value; its successors give, for every environment move, the state the sys
 with.  Two steps make the machine smaller without changing what the verifier
 (:func:`mrsynth.verifier.verify`) accepts:
 
-1. **Partition refinement** (Moore's algorithm): nodes are first split by their state, then by
-   the classes of their successors, until no class splits.  Nodes of one class have the same
+1. **Partition refinement** (Hopcroft's algorithm, O(m log n) for m edges and n nodes): nodes
+   are first split by their state, then by the classes of their successors, until no class
+   splits (the classes Moore's rounds find, :func:`refine`).  Nodes of one class have the same
    future play by play (a bisimulation), so the quotient has exactly the plays of the original,
    read through the classes: the same edges between states, the same cycles up to renaming.
 2. **Removing nodes by choosing other replies** (the don't-cares of a strategy): a node's
@@ -37,8 +38,12 @@ reference semantics, compiled once per formula); every edge is counted in the li
 is conservative (the verifier leaves out edges violating rho_e).  The graphs are bit sets (one
 integer per node), and whether a new edge ``u -> b`` closes a cycle is searched from ``b`` and
 from ``u`` at once, so that the search stops when either side runs out; the strongly connected
-component is computed only when it does close one.  The second step stops when its searches have
-expanded ``merge_budget`` nodes (deterministically: the result depends on the strategy only).  Only
+component is computed only when it does close one.  The second step is bounded by
+``merge_budget`` work units, counted, not timed (the result depends on the strategy only): its
+set-up costs one unit per goal read on an edge and one per 64-bit word of each bit set an edge is
+entered into; each node a search expands, one per word of the bit sets.  It is skipped when the
+set-up alone would exceed the budget, and stops when the budget is spent (``stats`` of
+:func:`minimize` say which).  Only
 the part reachable from the initial nodes is kept; the initial nodes stay.  Counterstrategies are
 returned as they are.
 
@@ -46,6 +51,8 @@ References
 ----------
 E. F. Moore. Gedanken-experiments on sequential machines. Automata Studies, 1956.
 J. E. Hopcroft. An n log n algorithm for minimizing states in a finite automaton. 1971.
+S. Derisavi, H. Hermanns, W. H. Sanders. Optimal state-space lumping in Markov chains.
+Information Processing Letters 87(6), 2003.
 """
 
 from __future__ import annotations
@@ -67,11 +74,12 @@ MODES = ("keep-progress", "smallest")
 
 #: ``Strategy.meta`` key of the nodes' ranks (as :data:`mrsynth.solvers.extract.RANKS`)
 RANKS = "ranks"
-#: nodes the second step's searches may expand before it stops trying (the result stays valid);
-#: to run to the end, Example 1 interleaved needs 4.6 million with progress replies (2.5 s) and
-#: the patrols of ``experiments/interleaving_speedup.py`` up to 12 million (2 robots on 4x4 with
-#: alarms, 3,488 nodes); 3 robots on 3x3 with alarms (26,215 nodes) spent 200 million in 350 s
-DEFAULT_MERGE_BUDGET = 50_000_000
+#: work units the second step may spend (:func:`construction_cost`, and one per 64-bit word of
+#: a bit set its searches operate on): run to the end, Example 1 interleaved (1,924 nodes after
+#: refinement) needs 1.7e8; a patrol of 2 robots on 4x4 with alarms (3,488 nodes) more than this
+#: budget, and the arbiter of 8 clients (18,432 nodes) 1e10 for the set-up alone, so that it is
+#: skipped there
+DEFAULT_MERGE_BUDGET = 300_000_000
 
 
 def reachable(strategy: Strategy) -> list[int]:
@@ -88,7 +96,76 @@ def reachable(strategy: Strategy) -> list[int]:
 
 def refine(states: dict[int, tuple[int, ...]], succ: dict[int, list[int]]) -> dict[int, int]:
     """The coarsest partition of the nodes into classes of equal state and equal successor
-    classes (Moore's partition refinement); node -> class number, numbered by first node."""
+    classes; node -> class number, numbered by first node.
+
+    Hopcroft's partition refinement, counting edges as the lumping of Markov chains does
+    (Derisavi, Hermanns and Sanders 2003): a class splits by how many successors its nodes have
+    in a splitter class, and when a class splits, its parts but the largest become splitters
+    (all of them when the class was waiting itself), so that each edge is looked at O(log n)
+    times: O(m log n) for m edges, where Moore's rounds (:func:`refine_moore`) cost O(m n).  A
+    strategy's node has one successor per environment move, and those have distinct states,
+    so at most one in a class: counting is then the same as Moore's sets, and the classes are
+    his (for a graph with two successors of one state, possibly finer, never coarser).
+    """
+    order = list(states)
+    pred: dict[int, list[int]] = {n: [] for n in order}
+    for n in order:
+        for t in dict.fromkeys(succ[n]):
+            if t in pred:
+                pred[t].append(n)
+    members: list[set[int]] = []
+    block: dict[int, int] = {}
+    by_state: dict[tuple[int, ...], int] = {}
+    for n in order:
+        b = by_state.get(states[n])
+        if b is None:
+            b = by_state[states[n]] = len(members)
+            members.append(set())
+        members[b].add(n)
+        block[n] = b
+    waiting = list(range(len(members)))
+    queued = [True] * len(members)
+    while waiting:
+        splitter = waiting.pop()
+        queued[splitter] = False
+        # per class, how many successors each of its nodes has in the splitter: a class splits
+        # by this count (0 for the nodes not met), the same count for all nodes once stable
+        counts: dict[int, dict[int, int]] = {}
+        for t in members[splitter]:
+            for p in pred[t]:
+                seen = counts.setdefault(block[p], {})
+                seen[p] = seen.get(p, 0) + 1
+        for x, seen in counts.items():
+            groups: dict[int, set[int]] = {}
+            for p, k in seen.items():
+                groups.setdefault(k, set()).add(p)
+            if len(seen) == len(members[x]) and len(groups) == 1:
+                continue  # every node of x meets the splitter alike
+            parts = list(groups.values())
+            if len(seen) < len(members[x]):
+                rest = members[x]
+                for part in parts:
+                    rest -= part
+                parts.append(rest)
+            # x keeps its largest part; the others are new classes, and new splitters: if x is
+            # waiting, it and they split as x would have; if not, x was a splitter (or split
+            # nothing) and its counts are known, so the largest part's follow from the others'
+            parts.sort(key=len, reverse=True)
+            members[x] = parts[0]
+            for part in parts[1:]:
+                b = len(members)
+                members.append(part)
+                for n in part:
+                    block[n] = b
+                queued.append(True)
+                waiting.append(b)
+    return _number({n: block[n] for n in order})
+
+
+def refine_moore(states: dict[int, tuple[int, ...]], succ: dict[int, list[int]]
+                 ) -> dict[int, int]:
+    """:func:`refine` by Moore's algorithm (signatures recomputed until no class splits; up to
+    n rounds of O(m)): the reference the tests compare :func:`refine` with."""
     block: dict[int, int] = _number(states)
     while True:
         signature = {n: (block[n], tuple(sorted({block[t] for t in succ[n]}))) for n in states}
@@ -120,6 +197,18 @@ class _EdgeGoals:
             out = self.memo[key] = (tuple(g(source, target) for g in self.sys_goals),
                                     tuple(g(source, target) for g in self.env_goals))
         return out
+
+
+def bit_set_words(nodes: int) -> int:
+    """The work units of one operation on a bit set over ``nodes`` nodes: its 64-bit words."""
+    return 1 + nodes // 64
+
+
+def construction_cost(nodes: int, edges: int, n_sys: int, n_env: int) -> int:
+    """The work units of setting up the re-targeting step before it tries anything: per edge,
+    its goals read (one unit each) and its bit in the graphs of each system goal's avoiding
+    edges and of their environment goals (one bit-set operation each)."""
+    return edges * (n_sys + n_env + n_sys * (1 + n_env) * bit_set_words(nodes))
 
 
 class _Rewirer:
@@ -158,6 +247,7 @@ class _Rewirer:
         self.bit = {n: k for k, n in enumerate(states)}
         self.node_at = list(states)
         size = len(states)
+        self.width = bit_set_words(size)
         self.avoid_out = [[0] * size for _ in range(self.n_sys)]
         self.avoid_in = [[0] * size for _ in range(self.n_sys)]
         self.env_out = [[[0] * size for _ in range(self.n_env)] for _ in range(self.n_sys)]
@@ -168,8 +258,10 @@ class _Rewirer:
         self.by_input: dict[tuple[int, ...], list[int]] = {}
         for n in states:
             self.by_input.setdefault(states[n][: self.n_in], []).append(n)
-        self.budget = budget
+        self.budget = budget - construction_cost(len(states), sum(len(ts) for ts in succ.values()),
+                                                 self.n_sys, self.n_env)
         self.tried = self.removed = 0
+        self.stopped = self.budget < 0
 
     def _allowed(self, u: int, b: int) -> bool:
         """``rho_s`` on the step from ``u``'s state to ``b``'s (memoised by the two states)."""
@@ -191,7 +283,7 @@ class _Rewirer:
 
     def _layer(self, frontier: int, nbrs: list[int]) -> int:
         """The nodes one edge away from the bit set ``frontier`` along ``nbrs``."""
-        self.budget -= frontier.bit_count()
+        self.budget -= frontier.bit_count() * self.width
         reached = 0
         while frontier:
             low = frontier & -frontier
@@ -264,21 +356,22 @@ class _Rewirer:
         """Add or drop the edge ``u -> t`` in the per-goal graphs of avoiding edges."""
         js, je = self._masks(u, t)
         ku, kt = self.bit[u], self.bit[t]
+        to, fro = 1 << kt, 1 << ku
+        met = [i for i in range(self.n_env) if je >> i & 1]
         for j in range(self.n_sys):
             if js >> j & 1:
                 continue
+            outs = self.env_out[j]
             if add:
-                self.avoid_out[j][ku] |= 1 << kt
-                self.avoid_in[j][kt] |= 1 << ku
+                self.avoid_out[j][ku] |= to
+                self.avoid_in[j][kt] |= fro
+                for i in met:
+                    outs[i][ku] |= to
             else:
-                self.avoid_out[j][ku] &= ~(1 << kt)
-                self.avoid_in[j][kt] &= ~(1 << ku)
-            for i, out in enumerate(self.env_out[j]):
-                if je >> i & 1:
-                    if add:
-                        out[ku] |= 1 << kt
-                    else:
-                        out[ku] &= ~(1 << kt)
+                self.avoid_out[j][ku] &= ~to
+                self.avoid_in[j][kt] &= ~fro
+                for i in met:
+                    outs[i][ku] &= ~to
 
     def _redirect(self, u: int, a: int, b: int) -> None:
         self.succ[u][self.states[a][: self.n_in]] = b
@@ -319,10 +412,12 @@ class _Rewirer:
             if a not in self.succ or a in self.initial:
                 continue
             done: list[tuple[int, int]] = []
+            candidates = self._candidates(a)
+            self.budget -= len(candidates)
             for u in sorted(self.pred[a]):
                 if u == a:
                     continue
-                for b in self._candidates(a):
+                for b in candidates:
                     if not self._allowed(u, b):
                         continue
                     self.tried += 1
@@ -344,6 +439,7 @@ class _Rewirer:
                 self._remove(a)
             if self.budget < 0:
                 log.debug("rewiring stopped: budget spent")
+                self.stopped = True
                 return
 
     def graph(self) -> tuple[dict[int, tuple[int, ...]], dict[int, list[int]]]:
@@ -353,7 +449,8 @@ class _Rewirer:
 
 
 def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
-             merge_budget: int = DEFAULT_MERGE_BUDGET, mode: str = "keep-progress") -> Strategy:
+             merge_budget: int = DEFAULT_MERGE_BUDGET, mode: str = "keep-progress",
+             stats: dict[str, Any] | None = None) -> Strategy:
     """A strategy the verifier accepts whenever it accepts ``strategy``, with at most as many
     nodes.
 
@@ -367,8 +464,10 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
         Also remove nodes by choosing other replies where ``rho_s`` and the liveness check allow
         (step 2 of the module docstring); otherwise only the partition refinement.
     merge_budget
-        Nodes step 2's searches may expand in all; when spent it stops (the result stays
-        valid).
+        Work units step 2 may spend in all (:data:`DEFAULT_MERGE_BUDGET`): setting it up costs
+        :func:`construction_cost`, and each node its searches expand one operation on a bit set
+        over the nodes (:func:`bit_set_words`).  Step 2 is skipped when setting it up would
+        spend the budget alone, and stops when it is spent (the result stays valid either way).
     mode
         One of :data:`MODES`.  ``keep-progress``: when the strategy carries its nodes' ranks
         (``meta['ranks']``, from :func:`mrsynth.solvers.extract.extract_strategy`), step 2 sends
@@ -377,6 +476,11 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
         (without ranks, as bounded synthesis' controllers, there is no such restriction).
         ``smallest``: to any node the checks allow; the controller is smaller, and its robots
         may take longer to meet their goals.
+    stats
+        When given, filled with what was done: ``refine`` (the algorithm), ``nodes_refined``
+        (after step 1), ``retarget`` (``"done"``, ``"off"``, ``"skipped: budget"`` or
+        ``"stopped: budget"``), ``work`` and ``budget`` (units), ``removed`` (nodes step 2
+        removed).
 
     Raises
     ------
@@ -400,7 +504,16 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
     initial = [n for n in dict.fromkeys(strategy.initial) if n in strategy.nodes]
     block = refine(states, succ)
     states, succ, initial, order = _quotient(block, states, succ, initial, order)
-    if merge:
+    notes: dict[str, Any] = {"refine": "hopcroft", "nodes_refined": len(states),
+                             "retarget": "off", "budget": merge_budget, "work": 0, "removed": 0}
+    setup = construction_cost(len(states), sum(len(ts) for ts in succ.values()),
+                              len(bitgame.game.sys_goals), len(bitgame.game.env_goals))
+    if merge and setup > merge_budget:
+        notes["retarget"] = "skipped: budget"
+        notes["work"] = setup
+        log.info("minimize: re-targeting skipped: setting it up costs %d work units, the budget "
+                 "is %d", setup, merge_budget)
+    elif merge:
         ranks = strategy.meta.get(RANKS) if mode == "keep-progress" else None
         progress = None
         if ranks:
@@ -409,6 +522,8 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
         rewirer.run(order)
         log.debug("rewiring: %d nodes removed in %d tries; budget left %d", rewirer.removed,
                   rewirer.tried, rewirer.budget)
+        notes.update(retarget="stopped: budget" if rewirer.stopped else "done",
+                     work=merge_budget - rewirer.budget, removed=rewirer.removed)
         if rewirer.removed:
             states, succ = rewirer.graph()
             order = [n for n in order if n in states]
@@ -426,6 +541,8 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
     nodes = {new[n]: StrategyNode(new[n], states[n], goal[n],
                                   tuple(dict.fromkeys(new[t] for t in succ[n])))
              for n in new}
+    if stats is not None:
+        stats.update(notes)
     meta = {k: v for k, v in strategy.meta.items() if k != RANKS}  # ids have changed
     meta["strategy_states_unminimized"] = len(strategy)
     return Strategy(strategy.kind, strategy.variables, strategy.n_inputs,
@@ -447,12 +564,14 @@ def _quotient(block, states, succ, initial, order):
 
 def minimize_result(bitgame: BitGame, result: Any, **options: Any) -> None:
     """Minimise ``result.strategy`` in place (a :class:`~mrsynth.solvers.SynthesisResult` or the
-    like); ``result.stats`` gets ``strategy_states_unminimized`` and
-    ``strategy_states_minimized``."""
+    like); ``result.stats`` gets ``strategy_states_unminimized``, ``strategy_states_minimized``
+    and ``minimize`` (what :func:`minimize` did, its ``stats``)."""
     strategy = getattr(result, "strategy", None)
     if strategy is None or strategy.kind != "strategy":
         return
-    small = minimize(bitgame, strategy, **options)
+    notes: dict[str, Any] = {}
+    small = minimize(bitgame, strategy, stats=notes, **options)
     result.strategy = small
+    result.stats["minimize"] = notes
     result.stats["strategy_states_unminimized"] = len(strategy)
     result.stats["strategy_states_minimized"] = len(small)

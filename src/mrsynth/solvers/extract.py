@@ -48,6 +48,7 @@ from ..controller.strategy import NodeNumbering, Strategy
 from ..errors import SolverError
 from ..game.game import InitSemantics
 from ..logic import ast
+from ..logic.predicate import step_predicate
 from .base import Backend, InSet, State
 from .fixpoint import EnvFixpoint, Fixpoint
 from .progress import Monitor, unlimited
@@ -211,6 +212,8 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
     monitor = monitor or unlimited()
     game = backend.game
     sys_goals, env_goals = game.sys_goals, game.env_goals
+    # the environment goals on a concrete step, compiled once (read on every system reply)
+    env_goal_holds = [step_predicate(g, backend.bitgame.state_bits) for g in env_goals]
     n_env = len(env_goals)
     meta: dict[str, Any] = {"dead_end_moves": {}}
     numbering: NodeNumbering[tuple[State, int, int, int]] = NodeNumbering("counterstrategy",
@@ -277,7 +280,7 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
             if backend.contains(layer.below, nxt):
                 out.append(fresh(nxt))
                 continue
-            met = _holds(env_goals[i], backend.bitgame.state_bits, state, nxt)
+            met = env_goal_holds[i](state, nxt)
             i_next = (i + 1) % n_env if met else i
             out.append(node(nxt, m, j, i_next))
         if not out:
@@ -325,10 +328,3 @@ def _progress_order(goals: tuple[ast.Formula, ...]) -> list[list[tuple[int, str]
                 rest.append((other, "rest"))
         order.append(free + same + rest)
     return order
-
-
-def _holds(formula: ast.Formula, names: tuple[str, ...], state: State, nxt: State) -> bool:
-    """Evaluate a transition formula on the concrete step ``state -> nxt``."""
-    env = {(n, False): bool(v) for n, v in zip(names, state)}
-    env.update({(n, True): bool(v) for n, v in zip(names, nxt)})
-    return bool(ast.evaluate(formula, env))

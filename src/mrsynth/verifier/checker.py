@@ -5,8 +5,11 @@ form are reported, never raised), checks that the initial nodes satisfy both ini
 (check 1, the part common to both kinds), evaluates the safety formulas on every edge (check 2)
 and finds the cycles the liveness checks look at (check 4).  The kind-specific checks are in
 :mod:`.strategy_checks` and :mod:`.counterstrategy_checks`; the numbering is the one of
-:mod:`mrsynth.verifier`.  Formulas are evaluated with the reference semantics
-:func:`mrsynth.logic.ast.evaluate`, moves enumerated with :mod:`.three_valued`.
+:mod:`mrsynth.verifier`.  Formulas are compiled once each (:mod:`.compiled`, the verifier's own
+compiler) and evaluated on all edges at once; the moves (or replies) of a node are listed at once
+from its compiled safety formula when they have at most
+:data:`~mrsynth.verifier.compiled.MAX_LISTED_BITS` bits, and enumerated with the Kleene search of
+:mod:`.three_valued` beyond.
 """
 
 from __future__ import annotations
@@ -22,8 +25,9 @@ from ..errors import StrategyError
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
 from ..logic import ast
+from .compiled import MAX_LISTED_BITS, Compiled, assignment_at, compile_formula, index_of
 from .report import Problems, Report
-from .three_valued import Key, short_text, variable_keys
+from .three_valued import Key, allowed_assignments, short_text
 
 
 logger = logging.getLogger(__name__)
@@ -85,6 +89,10 @@ class Checker:
         self.next: dict[int, dict[Key, bool]] = {}     # node -> primed assignment
         self.rho_e_ok: dict[tuple[int, int], bool] = {}
         self.rho_s_ok: dict[tuple[int, int], bool] = {}
+        self.compiled: dict[int, Compiled] = {}        # id(formula) -> its compiled form
+        self.listed: dict[tuple, list[int]] = {}       # memo of _gaps' allowed assignments
+        #: the most free bits whose assignments a node's check lists at once
+        self.max_listed_bits = MAX_LISTED_BITS
 
     # ------------------------------------------------------------------ driver
     def run(self) -> Report:
@@ -179,7 +187,7 @@ class Checker:
         good: list[int] = []
         for nid in self.initial:
             env = self.now[nid]
-            te, ts = ast.evaluate(theta_e, env), ast.evaluate(theta_s, env)
+            te, ts = self._holds(theta_e, env), self._holds(theta_s, env)
             if te and ts:
                 good.append(nid)
             else:
@@ -220,26 +228,65 @@ class Checker:
             yield gap
 
     # ------------------------------------------------------------------ (2) edges
+    def _compiled(self, formula: ast.Formula) -> Compiled:
+        """``formula`` compiled, once per run."""
+        out = self.compiled.get(id(formula))
+        if out is None or out.formula is not formula:
+            out = self.compiled[id(formula)] = compile_formula(formula)
+        return out
+
     def _on_edges(self, formula: ast.Formula, edges: Iterable[tuple[int, int]]) -> dict:
         """``formula`` on each edge ``(s, t)``: unprimed variables from ``s``, primed from ``t``.
 
-        Evaluated with the reference semantics :func:`ast.evaluate`, once per distinct pair of
-        values of the variables the formula mentions (a local memo: a safety formula that reads
-        few current bits is evaluated far fewer times than there are edges).
+        Compiled once (:mod:`.compiled`) and evaluated on all edges at once, each variable a
+        column of the edges' source or target states.
         """
-        mentioned = variable_keys(formula)
-        now = [k for k, b in enumerate(self.bits) if (b, False) in mentioned]
-        nxt = [k for k, b in enumerate(self.bits) if (b, True) in mentioned]
-        memo: dict[tuple, bool] = {}
-        values: dict[tuple[int, int], bool] = {}
-        for s, t in edges:
-            source, target = self.states[s], self.states[t]
-            key = (tuple(source[k] for k in now), tuple(target[k] for k in nxt))
-            value = memo.get(key)
-            if value is None:
-                value = memo[key] = bool(ast.evaluate(formula, {**self.now[s], **self.next[t]}))
-            values[(s, t)] = value
-        return values
+        import numpy as np
+
+        edges = list(edges)
+        compiled = self._compiled(formula)
+        position = {b: k for k, b in enumerate(self.bits)}
+        missing = [k for k in compiled.keys if k[0] not in position]
+        if missing:
+            raise StrategyError("formula mentions variables that are not state bits: "
+                                + ", ".join(sorted(f"{n}'" if p else n for n, p in missing)))
+        shape = (len(edges), len(self.bits))
+        source = np.array([self.states[s] for s, _ in edges], dtype=bool).reshape(shape)
+        target = np.array([self.states[t] for _, t in edges], dtype=bool).reshape(shape)
+        columns = {(b, primed): (target if primed else source)[:, position[b]]
+                   for b, primed in compiled.keys}
+        return dict(zip(edges, compiled.on_columns(columns, len(edges)).tolist()))
+
+    def _holds(self, formula: ast.Formula, values: Mapping[Key, bool]) -> bool:
+        """``formula`` under ``values``, which give every variable it mentions (compiled)."""
+        return bool(self._compiled(formula)(values))
+
+    def _gaps(self, formula: ast.Formula, fixed: Mapping[Key, bool], free: Sequence[Key],
+              exclude: Iterable[Sequence[bool]]) -> Iterator[dict[Key, bool]]:
+        """The assignments of ``free`` that satisfy ``formula`` with ``fixed``, except those of
+        ``exclude`` (in ``free`` order).
+
+        Listed at once from the compiled formula, memoised by the fixed bits it reads, when
+        ``free`` has at most :attr:`max_listed_bits` bits (in the order of the assignments read
+        as binary words, the first free bit the most significant); else enumerated with the
+        Kleene search :func:`~mrsynth.verifier.three_valued.allowed_assignments`, which skips
+        the subtrees ``exclude`` covers.
+        """
+        free = list(free)
+        if len(free) > self.max_listed_bits:
+            yield from allowed_assignments(formula, fixed, free, exclude=list(exclude))
+            return
+        compiled = self._compiled(formula)
+        reads = tuple(k for k in compiled.keys if k in fixed)
+        memo_key = (id(formula), tuple(free), reads, tuple(fixed[k] for k in reads))
+        allowed = self.listed.get(memo_key)
+        if allowed is None:
+            allowed = self.listed[memo_key] = compiled.allowed(
+                {k: fixed[k] for k in reads}, free).tolist()
+        covered = {index_of(t) for t in exclude if len(t) == len(free)}
+        for index in allowed:
+            if index not in covered:
+                yield assignment_at(index, free)
 
     def _check_edges(self) -> None:
         self.rho_e_ok = self._on_edges(self.game.rho_e, self.edges)

@@ -111,7 +111,7 @@ class CounterstrategyChecker(Checker):
                 fixed = {**self.now[s], **{(b, True): v for b, v in zip(self.inputs, move)}}
                 covered = {self.states[t][self.n_in:] for t in self.succ[s]}
                 replies += sum(1 for t in self.succ[s] if self.rho_s_ok[(s, t)])
-                gaps = allowed_assignments(rho_s, fixed, free_out, exclude=covered)
+                gaps = self._gaps(rho_s, fixed, free_out, covered)
                 for reply in self._named_gaps("reply", gaps, s, "system replies"):
                     replies += 1
                     self.problems.add("reply", f"{self._node(s)}: after the environment move "
@@ -123,7 +123,7 @@ class CounterstrategyChecker(Checker):
             dead_ends += 1
             move = self._dead_end_move(s)
             if move is None:
-                if next(allowed_assignments(rho_e, self.now[s], free_in), None) is None:
+                if next(self._gaps(rho_e, self.now[s], free_in, ()), None) is None:
                     self.problems.add("dead-end", f"the environment has no move allowed by "
                                       f"rho_e at {self._node(s)} (it loses there)")
                 else:
@@ -131,10 +131,10 @@ class CounterstrategyChecker(Checker):
                                       "meta['dead_end_moves'] gives no environment move for it")
                 continue
             fixed = {**self.now[s], **{(b, True): v for b, v in zip(self.inputs, move)}}
-            if not ast.evaluate(rho_e, fixed):
+            if not self._holds(rho_e, fixed):
                 self.problems.add("dead-end", f"the dead-end move {self._move_text(move, 'env')} "
                                   f"at {self._node(s)} violates rho_e")
-            reply = next(allowed_assignments(rho_s, fixed, free_out), None)
+            reply = next(self._gaps(rho_s, fixed, free_out, ()), None)
             if reply is not None:
                 self.problems.add("dead-end", f"{self._node(s)} has no successors, but after the "
                                   f"dead-end move {self._move_text(move, 'env')} the system may "

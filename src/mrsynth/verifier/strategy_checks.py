@@ -98,7 +98,7 @@ class StrategyChecker(Checker):
                                       f"{targets} for the environment move "
                                       f"{self._move_text(move, 'env')} (expected one)")
             moves += sum(1 for t in (ts[0] for ts in by_move.values()) if self.rho_e_ok[(s, t)])
-            gaps = allowed_assignments(rho_e, self.now[s], free, exclude=by_move.keys())
+            gaps = self._gaps(rho_e, self.now[s], free, by_move.keys())
             for move in self._named_gaps("env-move", gaps, s, "environment moves"):
                 moves += 1
                 self.problems.add("env-move", f"{self._node(s)} has no successor for the "
