@@ -174,6 +174,7 @@ def test_bit_set_searches_agree_with_networkx(graph):
     rewirer = object.__new__(minimize_module._Rewirer)
     rewirer.bit = {10 + k: k for k in range(n)}
     rewirer.budget = 10 ** 9
+    rewirer.width = minimize_module.bit_set_words(n)
     rewirer.avoid_out = [[sum(1 << (t - 10) for t in g.successors(10 + k)) for k in range(n)]]
     rewirer.avoid_in = [[sum(1 << (t - 10) for t in g.predecessors(10 + k)) for k in range(n)]]
     s, t = 10 + source, 10 + target

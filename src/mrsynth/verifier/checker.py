@@ -19,6 +19,7 @@ import time
 from collections import defaultdict
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from itertools import islice
+from typing import TYPE_CHECKING
 
 from ..controller.strategy import Strategy
 from ..errors import StrategyError
@@ -28,6 +29,9 @@ from ..logic import ast
 from .compiled import MAX_LISTED_BITS, Compiled, assignment_at, compile_formula, index_of
 from .report import Problems, Report
 from .three_valued import Key, allowed_assignments, short_text
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 logger = logging.getLogger(__name__)
@@ -91,6 +95,9 @@ class Checker:
         self.rho_s_ok: dict[tuple[int, int], bool] = {}
         self.compiled: dict[int, Compiled] = {}        # id(formula) -> its compiled form
         self.listed: dict[tuple, list[int]] = {}       # memo of _gaps' allowed assignments
+        self._matrix = None                            # node states, one row per node
+        self._row: dict[int, int] = {}
+        self._last_edges: tuple | None = None
         #: the most free bits whose assignments a node's check lists at once
         self.max_listed_bits = MAX_LISTED_BITS
 
@@ -241,8 +248,6 @@ class Checker:
         Compiled once (:mod:`.compiled`) and evaluated on all edges at once, each variable a
         column of the edges' source or target states.
         """
-        import numpy as np
-
         edges = list(edges)
         compiled = self._compiled(formula)
         position = {b: k for k, b in enumerate(self.bits)}
@@ -250,12 +255,28 @@ class Checker:
         if missing:
             raise StrategyError("formula mentions variables that are not state bits: "
                                 + ", ".join(sorted(f"{n}'" if p else n for n, p in missing)))
-        shape = (len(edges), len(self.bits))
-        source = np.array([self.states[s] for s, _ in edges], dtype=bool).reshape(shape)
-        target = np.array([self.states[t] for _, t in edges], dtype=bool).reshape(shape)
+        source, target = self._edge_states(edges)
         columns = {(b, primed): (target if primed else source)[:, position[b]]
                    for b, primed in compiled.keys}
         return dict(zip(edges, compiled.on_columns(columns, len(edges)).tolist()))
+
+    def _edge_states(self, edges: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
+        """The states at the sources and at the targets of ``edges``, one row per edge (the
+        last list asked for is kept: the checks ask for the same edges formula after formula)."""
+        import numpy as np
+
+        if self._last_edges is not None and self._last_edges[0] == edges:
+            return self._last_edges[1]
+        if self._matrix is None:
+            self._row = {nid: k for k, nid in enumerate(self.states)}
+            self._matrix = np.array(list(self.states.values()), dtype=bool).reshape(
+                len(self.states), len(self.bits))
+        row = self._row
+        heads = np.fromiter((row[s] for s, _ in edges), dtype=np.int64, count=len(edges))
+        tails = np.fromiter((row[t] for _, t in edges), dtype=np.int64, count=len(edges))
+        out = (self._matrix[heads], self._matrix[tails])
+        self._last_edges = (edges, out)
+        return out
 
     def _holds(self, formula: ast.Formula, values: Mapping[Key, bool]) -> bool:
         """``formula`` under ``values``, which give every variable it mentions (compiled)."""
