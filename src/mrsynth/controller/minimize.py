@@ -479,8 +479,8 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
     stats
         When given, filled with what was done: ``refine`` (the algorithm), ``nodes_refined``
         (after step 1), ``retarget`` (``"done"``, ``"off"``, ``"skipped: budget"`` or
-        ``"stopped: budget"``), ``work`` and ``budget`` (units), ``removed`` (nodes step 2
-        removed).
+        ``"stopped: budget"``), ``work`` and ``budget`` (units; when skipped, ``setup`` is the
+        set-up cost that did not fit), ``removed`` (nodes step 2 removed).
 
     Raises
     ------
@@ -509,8 +509,7 @@ def minimize(bitgame: BitGame, strategy: Strategy, *, merge: bool = True,
     setup = construction_cost(len(states), sum(len(ts) for ts in succ.values()),
                               len(bitgame.game.sys_goals), len(bitgame.game.env_goals))
     if merge and setup > merge_budget:
-        notes["retarget"] = "skipped: budget"
-        notes["work"] = setup
+        notes.update(retarget="skipped: budget", setup=setup)
         log.info("minimize: re-targeting skipped: setting it up costs %d work units, the budget "
                  "is %d", setup, merge_budget)
     elif merge:
