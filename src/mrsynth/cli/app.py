@@ -40,7 +40,7 @@ examples:
 
 
 #: the subcommands, in the order of ``--help``, with the one line ``mrsynth --help`` gives each:
-#: the module ``mrsynth.cli.<name>`` adds its parser (and sets ``run``), and is imported only when
+#: the module ``mrsynth.cli.<name>`` (``-`` as ``_``) adds its parser (and sets ``run``), and is imported only when
 #: its command runs, so that ``mrsynth --help`` and each command load only what they use
 COMMANDS = {
     "synth": "decide realizability; build a strategy or counterstrategy",
@@ -72,10 +72,16 @@ def build_parser(commands: Sequence[str] | None = None) -> argparse.ArgumentPars
     full = set(COMMANDS if commands is None else commands)
     for name, summary in COMMANDS.items():
         if name in full:
-            importlib.import_module(f"{__package__}.{name}").add_parser(sub)
+            module_of(name).add_parser(sub)
         else:
             sub.add_parser(name, help=summary)
     return parser
+
+
+def module_of(name: str):
+    """The module of the subcommand ``name`` (``mrsynth.cli.<name>``, ``-`` read as ``_``),
+    imported now."""
+    return importlib.import_module(f"{__package__}.{name.replace('-', '_')}")
 
 
 def command_named(argv: Sequence[str]) -> str | None:
