@@ -31,7 +31,7 @@ def _modules_after(*argv: str) -> set[str]:
 
 def test_help_imports_no_subcommand():
     loaded = _modules_after("--help")
-    assert not {f"mrsynth.cli.{name}" for name in app.COMMANDS} & loaded
+    assert not {"mrsynth.cli." + name.replace("-", "_") for name in app.COMMANDS} & loaded
     assert not {"mrsynth.api", "numpy", "networkx", "dd", "lark", "yaml"} & loaded
 
 
@@ -39,7 +39,7 @@ def test_synth_of_a_small_slugs_file_loads_neither_dd_nor_the_other_commands():
     loaded = _modules_after("synth", str(DATA / "copy.slugsin"))
     assert "mrsynth.cli.synth" in loaded
     assert not {"dd", "dd.cudd", "z3", "pysat", "matplotlib", "pymunk", "dask"} & loaded
-    assert not {f"mrsynth.cli.{name}" for name in app.COMMANDS if name != "synth"} & loaded
+    assert not {"mrsynth.cli." + name.replace("-", "_") for name in app.COMMANDS if name != "synth"} & loaded
 
 
 @pytest.mark.parametrize("name", list(app.COMMANDS))
