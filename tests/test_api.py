@@ -79,7 +79,7 @@ def test_public_names():
 
     importlib.import_module("mrsynth.verifier")
     importlib.import_module("mrsynth.comparison.runner")
-    assert callable(mrsynth.verifier) and callable(mrsynth.comparison)
+    assert callable(mrsynth.verify) and callable(mrsynth.compare)
     # ... and stay the modules, so that dotted paths reach inside them
     from mrsynth.verifier import format_report  # noqa: F401
 

@@ -231,7 +231,10 @@ def test_the_explanation_is_shown_beside_the_play(counter, one_at_a_time):
     assert shown["kind"] == "livelock"
     core = [c.get("formula") or c.get("name") for c in shown["core"]]
     assert "robot2.in(r4)" in core and "one robot at a time" in core
-    assert shown["suggestions"] == []
+    # explain's suggestions, each as the line to paste after its section
+    assert shown["suggestions"] and shown["suggestions"][0].startswith("env_safety: ")
+    assert shown["suggestions"] == [f"{x.section}: {x.formula}"
+                                    for x in counter.explanation.suggestions]
 
 
 def test_the_graph_view_labels_nodes_and_edges_in_the_tasks_names(play):
