@@ -38,7 +38,8 @@ def test_help_imports_no_subcommand():
 def test_synth_of_a_small_slugs_file_loads_neither_dd_nor_the_other_commands():
     loaded = _modules_after("synth", str(DATA / "copy.slugsin"))
     assert "mrsynth.cli.synth" in loaded
-    assert not {"dd", "dd.cudd", "z3", "pysat", "matplotlib", "pymunk", "dask"} & loaded
+    # pysat stays: synth's warnings (an unsatisfiable env_init, ...) are SAT questions
+    assert not {"dd", "dd.cudd", "z3", "matplotlib", "pymunk", "dask"} & loaded
     assert not {"mrsynth.cli." + name.replace("-", "_") for name in app.COMMANDS if name != "synth"} & loaded
 
 

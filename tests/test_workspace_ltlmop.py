@@ -88,8 +88,6 @@ def test_repeated_vertices_are_dropped_as_ltlmop_does():
     ("Background: # x\nNone\n", SpecError, 1, "no Regions section"),
     ("None\nRegions:\n[]\n", SpecError, 1, "data before the first section header"),
     (HEAD + "[{\"name\": \"a\",\n \"type\": rect}]\n", SpecError, 3, "not valid JSON"),
-    (HEAD + "[" + rect("a", 0, 0) + ",\n" + rect("b", 50, 50) + "]\n", WorkspaceError, 1,
-     "not connected"),
     (HEAD + '[{"name": "a", "type": "poly", "color": [0, 0, 0],\n "position": [0, 0]}]\n',
      SpecError, 2, "has no 'points'"),
     (HEAD + '[{"name": "a", "type": "poly", "position": [0, 0], "color": [0, 0, 0], "points": '
@@ -129,12 +127,23 @@ def test_a_missing_map_is_located_in_the_task(tmp_path):
     assert (err.value.file, err.value.line, err.value.column) == (str(task), 2, 17)
 
 
-def test_a_bad_map_is_located_in_the_map(tmp_path):
+def test_a_map_apart_without_a_boundary_is_read_in_parts(tmp_path):
+    """Without a boundary there is no 'others' space to cross: the map is read as it is drawn,
+    in two parts, as a task file's disconnected workspace is."""
     (tmp_path / "m.regions").write_text(HEAD + "[" + rect("a", 0, 0) + ",\n"
                                         + rect("b", 50, 50) + "]\n")
     task = tmp_path / "t.yaml"
     task.write_text("workspace: {regions_file: m.regions}\nrobots:\n  - {name: r, start: a}\n")
-    with pytest.raises(WorkspaceError, match="not connected") as err:
+    assert load_task(task).workspace.components() == (("a",), ("b",))
+
+
+def test_a_bad_map_is_located_in_the_map(tmp_path):
+    """Rooms that only the uncovered rest of the boundary joins ('others') are refused, located."""
+    (tmp_path / "m.regions").write_text(HEAD + "[" + rect("boundary", 0, 0, 100, 100) + ",\n"
+                                        + rect("a", 0, 0) + ",\n" + rect("b", 50, 50) + "]\n")
+    task = tmp_path / "t.yaml"
+    task.write_text("workspace: {regions_file: m.regions}\nrobots:\n  - {name: r, start: a}\n")
+    with pytest.raises(WorkspaceError, match="not connected.*'others' region") as err:
         load_task(task)
     assert err.value.file == str(tmp_path / "m.regions")
 

@@ -316,18 +316,25 @@ def _transitions(sections) -> list[tuple[str, str]]:
 def _workspace(regions: list[Region], boundary, where: dict[str, int], header: int, filename
                ) -> Workspace:
     try:
-        return Workspace(tuple(regions))
+        workspace = Workspace(tuple(regions))
     except WorkspaceError as err:
-        message = err.message
-        named = re.findall(r"'([^']+)'", message)
+        named = re.findall(r"'([^']+)'", err.message)
         line = where.get(named[-1], header) if named else header
-        if "not connected" in message and boundary is not None:
-
-            covered = sum(r.area for r in regions)
-            total = abs(geometry.signed_area(boundary))
-            if total > 0 and covered < total * (1 - 1e-6):
-                message += (f" (the regions cover {100 * covered / total:.0f}% of the boundary; "
-                            "LTLMoP moves a robot through the rest, its 'others' region, which "
-                            "mrsynth does not create: draw that space as regions)")
-        raise WorkspaceError(message, file=filename, line=line, column=1,
+        raise WorkspaceError(err.message, file=filename, line=line, column=1,
                              expected=err.expected) from None
+    parts = workspace.components()
+    if len(parts) > 1 and boundary is not None:
+        covered = sum(r.area for r in regions)
+        total = abs(geometry.signed_area(boundary))
+        if total > 0 and covered < total * (1 - 1e-6):
+            # LTLMoP's robot would cross the uncovered rest: read without it, the map is not
+            # the one LTLMoP means, so it is refused rather than drawn apart
+            apart = parts[1][0]
+            raise WorkspaceError(
+                f"the workspace is not connected: {apart!r} cannot be reached from "
+                f"{parts[0][0]!r} (the regions cover {100 * covered / total:.0f}% of the "
+                "boundary; LTLMoP moves a robot through the rest, its 'others' region, which "
+                "mrsynth does not create: draw that space as regions)",
+                file=filename, line=header, column=1,
+                expected="regions that share edges, or the uncovered space drawn as regions")
+    return workspace
