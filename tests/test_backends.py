@@ -228,7 +228,7 @@ def test_explicit_memory_budget_refuses_before_listing():
     bitgame = bit_blast(_wide_game(8, True))
     with pytest.raises(GameTooLargeError, match="memory budget"):
         ExplicitBackend(bitgame, memory_budget=10_000)
-    assert synthesize(bitgame, "explicit").realizable is True
+    assert synthesize(bitgame, "explicit", strategy=False).realizable is True
     assert default_memory_budget() > 2**28
 
 
