@@ -23,9 +23,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..encodings import names
 from ..errors import StrategyError
 from ..game.bits import BitGame
+from ..game.words import Words
 from .strategy import Strategy
 
 Value = Any  # bool | int | str
@@ -68,21 +68,8 @@ class NamedMachine:
 
 def task_names(bitgame: BitGame) -> dict[str, str]:
     """Game variable -> the name a person who wrote the task uses for it (see the module)."""
-    task = bitgame.source.meta.get("task")
-    robots = getattr(task, "robots", None)
-    out = {v.name: v.name for v in bitgame.source.variables}
-    if not robots:
-        return out
-    for robot in robots:
-        r = robot.name
-        out_names = {names.sensed(r): f"{r}.in", names.activation(r): f"{r}.heading",
-                     names.location(r): f"{r}.in"}
-        out_names.update({names.proposition(r, p): f"{r}.{p}"
-                          for p in (*robot.sensors, *robot.actions)})
-        for var, name in out_names.items():
-            if var in out:
-                out[var] = name
-    return out
+    words = Words(bitgame)
+    return {v.name: words.name(v.name) for v in bitgame.source.variables}
 
 
 def _values(variable) -> tuple[Value, ...]:
