@@ -9,7 +9,8 @@ it.  mrsynth reads the ``.structuredslugs`` file itself and decides it with each
 
 Needs ``SLUGS`` (the binary; the translator is found from it, ``../tools/...``, or from
 ``SLUGS_COMPILER``).  Writes ``experiments/results/slugs_agreement.md``: a row per disagreement
-(none expected) and the counts; every disagreeing file is kept under ``--keep``.
+(none expected; a back end that refuses the game with a typed limit error, such as the
+explicit one's memory budget, is listed but is no disagreement) and the counts; every disagreeing file is kept under ``--keep``.
 
 Usage::
 
@@ -176,8 +177,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("set SLUGS to the slugs binary")
     solvers = args.solvers.split(",")
     rng = random.Random(args.seed)
-    counts = {"agree": 0, "realizable": 0, "unrealizable": 0, "robotics semantics": 0,
-              "slugs failed": 0}
+    counts = {"agree": 0, "DISAGREE": 0, "a back end refused": 0, "realizable": 0,
+              "unrealizable": 0, "robotics semantics": 0, "slugs failed": 0}
     problems: list[tuple[int, str, str]] = []
     started = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="mrsynth-agreement-") as tmp:
@@ -196,9 +197,17 @@ def main(argv: list[str] | None = None) -> int:
             answers = {s: mrsynth_answer(path, s, robotics) for s in solvers}
             # the translator's slugsin file, read by mrsynth's slugsin reader
             answers["bdd on slugsin"] = mrsynth_answer(path.with_suffix(".slugsin"), "bdd", robotics)
-            if all(a == expected for a in answers.values()):
+            decided = [a for a in answers.values() if isinstance(a, bool)]
+            if decided and all(a == expected for a in decided):
                 counts["agree"] += 1
+                if len(decided) == len(answers):
+                    continue
+                # a back end that refused (a typed limit error): listed, not a disagreement
+                counts["a back end refused"] += 1
+                problems.append((k, f"slugs {expected}", "refused: " + ", ".join(
+                    f"{s} {a}" for s, a in answers.items() if not isinstance(a, bool))))
                 continue
+            counts["DISAGREE"] += 1
             args.keep.mkdir(parents=True, exist_ok=True)
             kept = args.keep / path.name
             kept.write_text(text)
@@ -214,7 +223,7 @@ def main(argv: list[str] | None = None) -> int:
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
-    return 1 if any(b for _, _, b in problems) else 0
+    return 1 if counts["DISAGREE"] else 0
 
 
 if __name__ == "__main__":
