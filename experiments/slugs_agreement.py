@@ -130,8 +130,11 @@ def slugs_answer(path: Path, slugs: str, timeout: float, robotics: bool = False)
     """slugs' answer for a structuredslugs file: True, False, or a string saying what failed.
 
     The translator's slugsin file is left beside ``path`` (same stem, ``.slugsin``)."""
-    compiled = subprocess.run([sys.executable, _compiler(slugs), str(path)], capture_output=True,
-                              text=True, timeout=timeout, check=False)
+    try:
+        compiled = subprocess.run([sys.executable, _compiler(slugs), str(path)],
+                                  capture_output=True, text=True, timeout=timeout, check=False)
+    except subprocess.TimeoutExpired:
+        return "translator: timeout"
     if compiled.returncode != 0 or not compiled.stdout.strip():
         return "translator: " + (compiled.stderr.strip().splitlines() or ["no output"])[-1]
     slugsin = path.with_suffix(".slugsin")
