@@ -76,8 +76,8 @@ def test_random_games_symbolic_controllers(tmp_path, game):
     result = synthesize(bitgame, "bdd", controller="symbolic")
     if result.realizable:
         _all_checks(bitgame, result.symbolic, tmp_path)
-    else:
-        assert result.symbolic is None and result.counterstrategy is not None
+    else:   # a symbolic counterstrategy: tests/test_symbolic_counterstrategy.py
+        assert result.counterstrategy is None and result.symbolic.kind == "counterstrategy"
 
 
 # ---------------------------------------------------------------------- broken controllers

@@ -26,7 +26,9 @@ from .controller.graph import from_networkx, to_networkx
 from .controller.minimize import minimize_result
 from .controller.strategy import Strategy
 from .controller.strategy_json import read_strategy_json, write_strategy_json
-from .controller.symbolic import SymbolicController, is_symbolic_file, read_symbolic, write_symbolic
+from .controller.symbolic import SymbolicController, is_symbolic_file
+from .controller.symbolic_counterstrategy import (SYMBOLIC, SymbolicCounterstrategy,
+                                                  read_symbolic_any, write_symbolic_any)
 from .errors import MrsynthError, StrategyError
 from .explanation.report import explain as explain_game
 from .game.bits import BitGame
@@ -43,6 +45,7 @@ from .spec.loading import load_bitgame, load_task_text
 from .spec.provenance import check_spec_hash, merge, read_record, stamp
 from .verifier import verify as check
 from .verifier.symbolic import verify_symbolic
+from .verifier.symbolic_counterstrategy import verify_symbolic_counterstrategy
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -57,7 +60,8 @@ log = logging.getLogger(__name__)
 
 PathLike = Union[str, os.PathLike]
 GameLike = Union[BitGame, PathLike]
-ControllerLike = Union[Strategy, SymbolicController, "nx.DiGraph", PathLike]
+ControllerLike = Union[Strategy, SymbolicController, SymbolicCounterstrategy, "nx.DiGraph",
+                       PathLike]
 #: the most nodes :meth:`Result.to_networkx`, :func:`simulate` and ``show`` expand a symbolic
 #: controller to
 EXPAND_MAX_NODES = 200_000
@@ -260,8 +264,8 @@ class Result:
         """
         if self.controller is None:
             raise StrategyError("the result has no controller to write")
-        if isinstance(self.controller, SymbolicController):
-            write_symbolic(self.controller, path)
+        if isinstance(self.controller, SYMBOLIC):
+            write_symbolic_any(self.controller, path)
             return
         Path(path).write_text(write_strategy_json(self.controller), encoding="utf-8")
 
@@ -282,7 +286,7 @@ class Result:
         return html_table(f"Result: {self.answer}", rows)
 
     def _repr_png_(self) -> bytes | None:
-        if self.controller is None or isinstance(self.controller, SymbolicController):
+        if self.controller is None or isinstance(self.controller, SYMBOLIC):
             return None
 
         return controller_png(self.controller, self.game)
@@ -496,14 +500,14 @@ def read_controller(path: PathLike, game: BitGame) -> Strategy | SymbolicControl
     """A controller file for ``game``: a symbolic controller file
     (:mod:`mrsynth.controller.symbolic`) or a strategy JSON file (slugs' explicit form)."""
     if is_symbolic_file(path):
-        return read_symbolic(path, game)
+        return read_symbolic_any(path, game)
     return read_strategy_json(path, game)
 
 
 def explicit(controller: Strategy | SymbolicController, game: BitGame | None = None, *,
              max_nodes: int = EXPAND_MAX_NODES) -> Strategy:
     """``controller`` as an explicit machine: a symbolic one expanded from its initial states."""
-    if isinstance(controller, SymbolicController):
+    if isinstance(controller, SYMBOLIC):
         strategy = controller.expand(max_nodes=max_nodes)
         strategy.bitgame = game if game is not None else controller.bitgame
         return strategy
@@ -549,6 +553,8 @@ def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -
 def _check(game: BitGame, controller: Any) -> "Report":
     if isinstance(controller, SymbolicController):
         return verify_symbolic(game, controller)
+    if isinstance(controller, SymbolicCounterstrategy):
+        return verify_symbolic_counterstrategy(game, controller)
     return check(game, controller)
 
 
@@ -592,7 +598,7 @@ def simulate(game_or_path: GameLike, controller: ControllerLike | None = None, *
         if controller is None:
             solved = synthesize(game, solver)
             strategy = solved.controller
-        elif isinstance(controller, (Strategy, SymbolicController)):
+        elif isinstance(controller, (Strategy, *SYMBOLIC)):
             strategy = controller
         elif isinstance(controller, (str, os.PathLike)):
 

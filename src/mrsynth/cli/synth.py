@@ -17,7 +17,7 @@ from typing import Any
 
 from ..api import game_summary, synthesize
 from ..controller.strategy_json import write_strategy_json
-from ..controller.symbolic import SymbolicController, write_symbolic
+from ..controller.symbolic_counterstrategy import SYMBOLIC, write_symbolic_any
 from ..errors import MrsynthError, SynthesisTimeout
 from ..explanation.checks import synth_warnings
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
@@ -85,7 +85,8 @@ size limit:
                    help="decide realizability only, build no controller (slugs' default; "
                         "strategy=False in mrsynth.synthesize); any back end")
     p.add_argument("--controller", choices=("auto", "explicit", "symbolic"), default="auto",
-                   help="the strategy's form: auto (default: the explicit machine while the game "
+                   help="the form of the strategy or counterstrategy: auto (default: the "
+                        "explicit machine while the game "
                         f"reachable from the initial states has at most {EXPLICIT_BUDGET:,} moves, "
                         "counted on the BDDs, else symbolic; "
                         "--json and -v say which and why), explicit (a Mealy machine), symbolic "
@@ -167,10 +168,10 @@ def run(args: argparse.Namespace) -> int:
                                 "region_encoding": load.region_encoding})
         if verified is False:
             log.error("verification failed: %s", "; ".join(result.report.problems[:5]))
-    symbolic = isinstance(controller, SymbolicController)
+    symbolic = isinstance(controller, SYMBOLIC)
     if args.output and controller is not None:
         if symbolic:
-            write_symbolic(controller, args.output)
+            write_symbolic_any(controller, args.output)
         else:
             Path(args.output).write_text(write_strategy_json(controller))
     if result.stats.get("controller"):
@@ -194,7 +195,7 @@ def run(args: argparse.Namespace) -> int:
     record["controller"] = result.stats.get("controller")
     record["controller_reason"] = result.stats.get("controller_reason")
     if symbolic:
-        record["strategy_kind"] = "strategy"
+        record["strategy_kind"] = controller.kind
         record["symbolic_bdd_nodes"] = controller.bdd_nodes
         record["reachable_states"] = result.stats.get("reachable_nodes")
     elif controller is not None:
@@ -227,8 +228,10 @@ def run(args: argparse.Namespace) -> int:
               + (f" (auto: {chosen['reason']})" if chosen else ""))
         check = {True: "verified", False: "VERIFICATION FAILED", None: "not verified"}[verified]
         if symbolic:
-            print(f"strategy: symbolic, {controller.bdd_nodes} BDD nodes, {controller.n_goals} "
-                  f"goals, {check} ({result.stats.get('controller_reason')})")
+            memory = (f"{controller.n_goals} goals" if controller.kind == "strategy" else
+                      f"{controller.n_sys_goals} x {controller.n_env_goals} memories")
+            print(f"{controller.kind}: symbolic, {controller.bdd_nodes} BDD nodes, {memory}, "
+                  f"{check} ({result.stats.get('controller_reason')})")
         elif controller is not None:
             before = record["strategy_states_unminimized"]
             size = f"{len(controller)} states" + (f" ({before} before minimisation)"

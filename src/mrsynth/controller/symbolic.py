@@ -42,8 +42,8 @@ record it (:mod:`mrsynth.spec.provenance` reads it from the same ``"mrsynth"`` k
 keeps ``-o FILE`` one file.  DDDMP text rather than dd's own JSON dump: smaller, and the standard
 of the BDD tools the users come from.
 
-Only strategies have a symbolic form so far; counterstrategies stay explicit
-(:func:`mrsynth.solvers.extract.extract_counterstrategy`).
+Counterstrategies have their own symbolic form in the same file (``"kind": "counterstrategy"``):
+:mod:`mrsynth.controller.symbolic_counterstrategy`.
 """
 
 from __future__ import annotations
@@ -378,34 +378,46 @@ class SymbolicController:
 
 
 # ---------------------------------------------------------------------- the file
-def _dump_root(bdd: Any, root: Any, folder: str, name: str) -> str:
-    path = os.path.join(folder, f"{name}.dddmp")
-    bdd.dump(path, [root])
-    return Path(path).read_text(encoding="ascii")
+def dump_roots(bdd: Any, roots: dict[str, Any]) -> dict[str, str]:
+    """Each root of ``roots`` (name -> BDD) as the text of its own DDDMP-2.0 file."""
+    texts: dict[str, str] = {}
+    with tempfile.TemporaryDirectory(prefix="mrsynth-dddmp-") as folder:
+        for name, root in roots.items():
+            path = os.path.join(folder, f"{name}.dddmp")
+            bdd.dump(path, [root])
+            texts[name] = Path(path).read_text(encoding="ascii")
+    return texts
+
+
+def file_header(controller: Any, roots: dict[str, Any]) -> dict[str, Any]:
+    """The JSON document of a symbolic controller or counterstrategy (``controller`` has
+    ``kind``, ``variables``, ``n_inputs``, ``bdd`` and ``meta``): the state bits, their BDD
+    variables and order, and ``roots`` as DDDMP texts; the caller adds its own keys."""
+    b = controller.bdd
+    n = len(controller.variables)
+    order = sorted(b.vars, key=b.level_of_var)
+    return {"format": FORMAT, "version": VERSION, "kind": controller.kind,
+            "variables": list(controller.variables), "n_inputs": controller.n_inputs,
+            "bdd_names": {"current": [current_name(k) for k in range(n)],
+                          "next": [next_name(k) for k in range(n)]},
+            "order": [v for v in order if v in bdd_names(n)], "roots": dump_roots(b, roots),
+            "mrsynth": {"meta": controller.meta}}
 
 
 def write_symbolic(controller: SymbolicController, path: str | os.PathLike) -> None:
     """Write ``controller`` to ``path`` (the JSON header with its DDDMP roots)."""
-    b = controller.bdd
-    roots: dict[str, str] = {}
-    with tempfile.TemporaryDirectory(prefix="mrsynth-dddmp-") as folder:
-        roots["init"] = _dump_root(b, controller.init, folder, "init")
-        for j, (rel, goal) in enumerate(zip(controller.relations, controller.goals)):
-            roots[f"relation_{j}"] = _dump_root(b, rel, folder, f"relation_{j}")
-            roots[f"goal_{j}"] = _dump_root(b, goal, folder, f"goal_{j}")
-    n = len(controller.variables)
-    order = sorted(b.vars, key=b.level_of_var)
-    doc = {"format": FORMAT, "version": VERSION, "kind": controller.kind,
-           "variables": list(controller.variables), "n_inputs": controller.n_inputs,
-           "goals": controller.n_goals,
-           "bdd_names": {"current": [current_name(k) for k in range(n)],
-                         "next": [next_name(k) for k in range(n)]},
-           "order": [v for v in order if v in _names(n)], "memory": MEMORY, "roots": roots,
-           "mrsynth": {"meta": controller.meta}}
+    roots: dict[str, Any] = {"init": controller.init}
+    for j, (rel, goal) in enumerate(zip(controller.relations, controller.goals)):
+        roots[f"relation_{j}"] = rel
+        roots[f"goal_{j}"] = goal
+    doc = file_header(controller, roots)
+    doc["goals"] = controller.n_goals
+    doc["memory"] = MEMORY
     Path(path).write_text(json.dumps(doc, indent=1, default=str), encoding="utf-8")
 
 
-def _names(n: int) -> set[str]:
+def bdd_names(n: int) -> set[str]:
+    """The BDD variables of ``n`` state bits, current and next."""
     return {current_name(k) for k in range(n)} | {next_name(k) for k in range(n)}
 
 
@@ -419,17 +431,16 @@ def is_symbolic_file(path: str | os.PathLike) -> bool:
     return f'"format": "{FORMAT}"' in head
 
 
-def read_symbolic(path: str | os.PathLike, bitgame: "BitGame | None" = None
-                  ) -> SymbolicController:
-    """Read a symbolic controller file into a new BDD manager.
+def read_document(path: str | os.PathLike, bitgame: "BitGame | None" = None
+                  ) -> tuple[dict[str, Any], tuple[str, ...], int]:
+    """The JSON document of a symbolic controller file, checked: ``(doc, variables,
+    n_inputs)``.
 
     Raises
     ------
     StrategyError
-        The file is not a symbolic controller, or not for ``bitgame``'s state bits.
+        The file is not a symbolic controller file, or not for ``bitgame``'s state bits.
     """
-    from dd import cudd
-
     where = str(path)
     try:
         doc = json.loads(Path(path).read_text(encoding="utf-8"))
@@ -445,23 +456,39 @@ def read_symbolic(path: str | os.PathLike, bitgame: "BitGame | None" = None
     try:
         variables = tuple(str(v) for v in doc["variables"])
         n_inputs = int(doc["n_inputs"])
-        n_goals = int(doc["goals"])
-        roots = doc["roots"]
         order = [str(v) for v in doc["order"]]
+        if not isinstance(doc["roots"], dict):
+            raise TypeError("roots is not an object")
     except (KeyError, TypeError, ValueError) as err:
         raise StrategyError(f"{where}: malformed symbolic controller header ({err})") from None
-    n = len(variables)
-    if sorted(order) != sorted(_names(n)):
-        raise StrategyError(f"{where}: the variable order does not name the {n} state bits")
+    if sorted(order) != sorted(bdd_names(len(variables))):
+        raise StrategyError(f"{where}: the variable order does not name the "
+                            f"{len(variables)} state bits")
     if bitgame is not None and variables != tuple(bitgame.state_bits):
         raise StrategyError(f"{where}: the controller is over other state bits than the game")
+    return doc, variables, n_inputs
+
+
+def load_roots(path: str | os.PathLike, doc: dict[str, Any], names: list[str]
+               ) -> tuple[Any, dict[str, Any]]:
+    """A new BDD manager in the document's variable order, with the roots ``names`` loaded.
+
+    Raises
+    ------
+    StrategyError
+        A root is missing or not DDDMP.
+    """
+    from dd import cudd
+
+    where = str(path)
     b = cudd.BDD()
     b.configure(reordering=False)
-    b.declare(*order)
+    b.declare(*[str(v) for v in doc["order"]])
+    roots = doc["roots"]
     loaded: dict[str, Any] = {}
     with tempfile.TemporaryDirectory(prefix="mrsynth-dddmp-") as folder:
-        for name in ["init"] + [f"{p}_{j}" for j in range(n_goals) for p in ("relation", "goal")]:
-            text = roots.get(name) if isinstance(roots, dict) else None
+        for name in names:
+            text = roots.get(name)
             if not isinstance(text, str) or not text.startswith(".ver DDDMP"):
                 raise StrategyError(f"{where}: root {name} is missing or not DDDMP")
             file = os.path.join(folder, f"{name}.dddmp")
@@ -470,9 +497,36 @@ def read_symbolic(path: str | os.PathLike, bitgame: "BitGame | None" = None
                 (loaded[name],) = b.load(file)
             except (ValueError, RuntimeError, KeyError) as err:
                 raise StrategyError(f"{where}: cannot load root {name}: {err}") from None
-    meta = doc.get("mrsynth", {}).get("meta", {}) if isinstance(doc.get("mrsynth"), dict) else {}
+    return b, loaded
+
+
+def file_meta(doc: dict[str, Any]) -> dict:
+    """The ``meta`` a symbolic controller file records under ``"mrsynth"``."""
+    record = doc.get("mrsynth")
+    meta = record.get("meta", {}) if isinstance(record, dict) else {}
+    return dict(meta) if isinstance(meta, dict) else {}
+
+
+def read_symbolic(path: str | os.PathLike, bitgame: "BitGame | None" = None
+                  ) -> SymbolicController:
+    """Read a symbolic strategy file into a new BDD manager.
+
+    Raises
+    ------
+    StrategyError
+        The file is not a symbolic strategy, or not for ``bitgame``'s state bits.
+    """
+    doc, variables, n_inputs = read_document(path, bitgame)
+    if doc.get("kind", "strategy") != "strategy":
+        raise StrategyError(f"{path}: a symbolic {doc.get('kind')}, not a strategy")
+    try:
+        n_goals = int(doc["goals"])
+    except (KeyError, TypeError, ValueError) as err:
+        raise StrategyError(f"{path}: malformed symbolic controller header ({err})") from None
+    names = ["init"] + [f"{p}_{j}" for j in range(n_goals) for p in ("relation", "goal")]
+    b, loaded = load_roots(path, doc, names)
     return SymbolicController(variables=variables, n_inputs=n_inputs, bdd=b,
                               relations=[loaded[f"relation_{j}"] for j in range(n_goals)],
                               goals=[loaded[f"goal_{j}"] for j in range(n_goals)],
-                              init=loaded["init"], meta=dict(meta), kind=str(doc.get("kind")),
+                              init=loaded["init"], meta=file_meta(doc), kind="strategy",
                               bitgame=bitgame)

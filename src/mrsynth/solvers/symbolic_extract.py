@@ -43,7 +43,7 @@ from .fixpoint import Fixpoint
 log = logging.getLogger(__name__)
 
 
-def _least(bdd: Any, u: Any, names: list[str]) -> Any:
+def least(bdd: Any, u: Any, names: list[str]) -> Any:
     """``u`` with, for every assignment of the other variables, only its least assignment of
     ``names`` (in that order, 0 before 1)."""
     for v in names:
@@ -122,7 +122,7 @@ def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
         outside = z & ~fp.care
         if outside != b.false:
             take(outside & trans & z_next)
-        relations.append(_least(b, rel, yp))
+        relations.append(least(b, rel, yp))
         goals.append(goal)
         log.debug("symbolic strategy: goal %d relation %d nodes", j, relations[-1].dag_size)
     theta_s = backend.from_formula(game.theta_s)
@@ -132,7 +132,7 @@ def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
     else:
         outputs = cur[n_in:]
         inputs_ok = b.exist(outputs, theta_e) if outputs else theta_e
-        init = _least(b, inputs_ok & theta_s & z, outputs)
+        init = least(b, inputs_ok & theta_s & z, outputs)
     return SymbolicController(variables=tuple(bits), n_inputs=n_in, bdd=b,
                               relations=relations, goals=goals, init=init,
                               meta={"solver": "bdd", "construction": "rank layers, least reply"},

@@ -10,6 +10,7 @@ from typing import Any, Callable
 from ..controller.minimize import minimize_result
 from ..controller.strategy import Strategy
 from ..controller.symbolic import SymbolicController
+from ..controller.symbolic_counterstrategy import SymbolicCounterstrategy
 from ..errors import SolverError
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
@@ -18,6 +19,7 @@ from .extract import RANKS, extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
 from .progress import Monitor
 from .registry import DEFAULT_SOLVER
+from .symbolic_counter_extract import choose_counterstrategy, extract_symbolic_counterstrategy
 from .symbolic_extract import choose_controller, extract_symbolic_strategy
 
 log = logging.getLogger(__name__)
@@ -39,7 +41,7 @@ class SynthesisResult:
     strategy: Strategy | None = None
     counterstrategy: Strategy | None = None
     stats: dict[str, Any] = field(default_factory=dict)
-    symbolic: SymbolicController | None = None
+    symbolic: SymbolicController | SymbolicCounterstrategy | None = None
     timings: dict[str, float] = field(default_factory=dict)
 
 
@@ -129,8 +131,9 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         ``symbolic`` (BDDs, bdd back end only: :class:`SolverError` on another) or ``auto``
         (symbolic past :data:`~mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET` moves of the
         reachable game, counted on the BDDs; explicit on back ends without BDDs).  The choice and
-        its reason are in ``stats["controller"]`` and ``stats["controller_reason"]``.  A
-        counterstrategy is always explicit.
+        its reason are in ``stats["controller"]`` and ``stats["controller_reason"]``.  The same
+        holds for a counterstrategy
+        (:mod:`~mrsynth.solvers.symbolic_counter_extract`).
     on_answer
         Called with the answer the moment the fixpoint decides it, before any extraction.
     """
@@ -139,7 +142,7 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
                           f"{', '.join(CONTROLLERS)})")
     start = time.perf_counter()
     backend, solver, chosen = build(bitgame, solver, options)
-    if controller == "symbolic" and strategy and backend.name != "bdd":
+    if controller == "symbolic" and (strategy or counterstrategy) and backend.name != "bdd":
         raise SolverError(f"symbolic controllers need the bdd back end, not {backend.name} "
                           "(use --solver bdd or --controller explicit)")
     fp = solve_fixpoint(backend, monitor=monitor)
@@ -177,9 +180,23 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     elif not realizable and counterstrategy:
         efp = env_winning_region(backend, monitor=monitor)
         result.stats["env_fixpoint_iterations"] = dict(efp.iterations)
-        result.counterstrategy = extract_counterstrategy(backend, fp, efp, monitor=monitor)
-        result.stats["controller"] = "explicit"
-        result.stats["controller_reason"] = "counterstrategies are explicit"
+        form, reason = "explicit", "asked for"
+        if controller != "explicit":
+            form, reason = "symbolic", "asked for (--controller symbolic)"
+            if backend.name != "bdd":
+                form, reason = "explicit", f"the {backend.name} back end keeps no BDDs"
+            else:
+                result.symbolic = extract_symbolic_counterstrategy(backend, fp, efp)
+                if controller == "auto":
+                    form, reason = choose_counterstrategy(result.symbolic, result.stats)
+            if form == "symbolic":
+                result.symbolic.meta["solver"] = solver
+                result.stats["symbolic_bdd_nodes"] = result.symbolic.bdd_nodes
+            else:
+                result.symbolic = None
+        if form == "explicit":
+            result.counterstrategy = extract_counterstrategy(backend, fp, efp, monitor=monitor)
+        result.stats["controller"], result.stats["controller_reason"] = form, reason
     if result.strategy is not None or result.counterstrategy is not None \
             or result.symbolic is not None:
         result.timings["extraction"] = time.perf_counter() - t0

@@ -48,7 +48,7 @@ from .report import DEFAULT_MAX_PER_CHECK, Problems, Report
 log = logging.getLogger(__name__)
 
 
-class _Formulas:
+class Formulas:
     """The game's formulas as BDDs of the checker's own manager."""
 
     def __init__(self, bdd: Any, bitgame: BitGame) -> None:
@@ -96,7 +96,7 @@ class _Formulas:
         return out
 
 
-def _describe(bdd: Any, u: Any, bitgame: BitGame, names: list[str]) -> str:
+def describe(bdd: Any, u: Any, bitgame: BitGame, names: list[str]) -> str:
     """One assignment of ``u`` as ``bit=value`` pairs."""
     others = [v for v in u.support if v not in set(names)]
     a = bdd.pick(bdd.exist(others, u) if others else u, care_vars=names)
@@ -143,7 +143,7 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
     if len(relations) != len(game.sys_goals):
         raise StrategyError(f"the controller has {len(relations)} goals, the game "
                             f"{len(game.sys_goals)}")
-    forms = _Formulas(b, bitgame)
+    forms = Formulas(b, bitgame)
     theta_e, theta_s = forms.conj(game.env_init), forms.conj(game.sys_init)
     rho_e, rho_s = forms.conj(game.env_safety), forms.conj(game.sys_safety)
     env_goals = [forms.bdd_of(g) for g in game.env_goals]
@@ -158,18 +158,18 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
     bad = init & ~(theta_e & theta_s)
     if bad != b.false:
         problems.add("initial", "an initial state violates theta_e & theta_s: "
-                                + _describe(b, bad, bitgame, cur))
+                                + describe(b, bad, bitgame, cur))
     if game.init_semantics is InitSemantics.ROBOTICS:
         missing = theta_e & theta_s & ~init
         if missing != b.false:
-            problems.add("initial", "no initial state for " + _describe(b, missing, bitgame, cur)
+            problems.add("initial", "no initial state for " + describe(b, missing, bitgame, cur)
                          + " (robotics initial semantics)")
     else:
         proj = (lambda u: b.exist(outputs, u)) if outputs else (lambda u: u)
         missing = proj(theta_e) & ~proj(init)
         if missing != b.false:
             problems.add("initial", "no initial state for the initial input "
-                         + _describe(b, missing, bitgame, cur[:n_in]))
+                         + describe(b, missing, bitgame, cur[:n_in]))
 
     # reachable (state, memory) pairs, by images on the relations (moves allowed by rho_e only)
     steps = [r & rho_e for r in relations]
@@ -198,17 +198,17 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
         unanswered = here & rho_e & ~b.exist(yp, relations[j])
         if unanswered != b.false:
             problems.add("moves", f"goal {j}: no reply to an environment move: "
-                         + _describe(b, unanswered, bitgame, cur + xp))
+                         + describe(b, unanswered, bitgame, cur + xp))
         # (3) safety
         unsafe = taken & ~rho_s
         if unsafe != b.false:
             problems.add("safety", f"goal {j}: a move violates rho_s: "
-                         + _describe(b, unsafe, bitgame, cur + nxt))
+                         + describe(b, unsafe, bitgame, cur + nxt))
         # (4) the memory update
         differs = taken & b.apply("xor", their_goals[j], sys_goals[j])
         if differs != b.false:
             problems.add("memory", f"goal {j}: the controller's goal differs from the game's "
-                         "J^s on a move: " + _describe(b, differs, bitgame, cur + nxt))
+                         "J^s on a move: " + describe(b, differs, bitgame, cur + nxt))
         # (5) liveness: no fair cycle that keeps goal j pursued
         keep = taken & ~sys_goals[j]
         z = here
@@ -229,7 +229,7 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
             z = z_next
         if z != b.false:
             problems.add("liveness", f"goal {j} is never reached on a play that meets every "
-                         "environment goal, from " + _describe(b, z, bitgame, cur))
+                         "environment goal, from " + describe(b, z, bitgame, cur))
     states = sum(int(b.count(r, nvars=n)) for r in reach if r != b.false)
     checked = {"reachable_nodes": states, "goals": m,
                "relation_nodes": sum(r.dag_size for r in relations)}
