@@ -33,9 +33,10 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Iterator
+from typing import TYPE_CHECKING, Any
 
 from ..errors import StrategyError
 from .strategy import Strategy, StrategyNode
@@ -289,6 +290,79 @@ class SymbolicCounterstrategy:
                         n_inputs=self.n_inputs, nodes=nodes, initial=initial, meta=meta,
                         bitgame=self.bitgame)
 
+
+class LazyNodes(Mapping):
+    """The nodes of :class:`LazyCounterstrategy`: a node is made, its successors numbered, the
+    first time it is asked for; iteration and ``len`` see the nodes numbered so far.
+
+    ``dead_end_moves`` gets the environment's move of every dead end made.
+    """
+
+    def __init__(self, symbolic: SymbolicCounterstrategy, dead_end_moves: dict) -> None:
+        self.symbolic = symbolic
+        self.dead_end_moves = dead_end_moves
+        self.keys: list[tuple[tuple[int, ...], Memory]] = []
+        self._ids: dict[tuple[tuple[int, ...], Memory], int] = {}
+        self._made: dict[int, StrategyNode] = {}
+
+    def id(self, state: tuple[int, ...], memory: Memory) -> int:
+        """The number of the node (state, memory), given it when first seen."""
+        key = (tuple(state), memory)
+        nid = self._ids.get(key)
+        if nid is None:
+            nid = self._ids[key] = len(self.keys)
+            self.keys.append(key)
+        return nid
+
+    def __getitem__(self, nid: int) -> StrategyNode:
+        node = self._made.get(nid)
+        if node is None:
+            state, memory = self.keys[nid]
+            succ = tuple(dict.fromkeys(self.id(t, mem)
+                                       for t, mem in self.symbolic.replies(state, memory)))
+            if not succ:
+                move = self.symbolic.next_move(state, memory)
+                if move is not None:
+                    self.dead_end_moves[nid] = list(move)
+            node = self._made[nid] = StrategyNode(nid, state, memory[1], succ)
+        return node
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(range(len(self.keys)))
+
+    def __len__(self) -> int:
+        return len(self.keys)
+
+
+class LazyCounterstrategy:
+    """A symbolic counterstrategy seen as an explicit one, expanded just in time.
+
+    It has what a play over an explicit counterstrategy reads (``initial``, ``nodes[id]`` with
+    ``state``, ``goal`` and ``successors``, ``meta["dead_end_moves"]`` and
+    ``meta["initial_inputs"]``), each node made from :meth:`SymbolicCounterstrategy.replies`
+    when first asked for, so that following one play costs a few BDD restrictions a step,
+    whatever the size of the whole machine.  ``nodes`` iterates over the nodes numbered so far
+    only: code that needs every node must expand the counterstrategy instead.
+    """
+
+    kind = "counterstrategy"
+
+    def __init__(self, symbolic: SymbolicCounterstrategy) -> None:
+        self.symbolic = symbolic
+        self.variables = symbolic.variables
+        self.n_inputs = symbolic.n_inputs
+        self.bitgame = symbolic.bitgame
+        self.meta: dict = dict(symbolic.meta)
+        self.meta["dead_end_moves"] = {}
+        x0 = symbolic.initial_inputs()
+        if x0 is not None:
+            self.meta["initial_inputs"] = list(x0)
+        self.nodes = LazyNodes(symbolic, self.meta["dead_end_moves"])
+        self.initial = tuple(dict.fromkeys(self.nodes.id(s, symbolic.start(s))
+                                           for s in symbolic.initial_states()))
+
+    def __len__(self) -> int:
+        return len(self.nodes)
 
 # ---------------------------------------------------------------------- the file
 def write_symbolic_counterstrategy(counter: SymbolicCounterstrategy,

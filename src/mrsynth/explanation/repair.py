@@ -405,8 +405,8 @@ def _moves(bitgame: BitGame, counter: Strategy | None
            ) -> list[tuple[tuple[int, ...], tuple[int, ...]]] | None:
     """Every (state, environment move) of ``counter``, a counterstrategy of a game with the same
     constraints as ``bitgame`` and some of its goals (so it defeats ``bitgame`` too)."""
-    if counter is None or tuple(counter.variables) != tuple(bitgame.state_bits):
-        return None
+    if not isinstance(counter, Strategy) or tuple(counter.variables) != tuple(bitgame.state_bits):
+        return None     # none, or one walked just in time: not every move is known
     n_in = len(bitgame.input_bits)
     dead = counter.meta.get("dead_end_moves", {})
     out = []

@@ -17,13 +17,17 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..controller.symbolic_counterstrategy import LazyCounterstrategy
 from ..errors import GameTooLargeError, SolverError
 from ..game.bits import BitGame
 from ..solvers.auto import build, resolve
 from ..solvers.fixpoint import winning_region
 from ..solvers.registry import DEFAULT_SOLVER
+from ..solvers.symbolic_counter_extract import choose_counterstrategy
+from ..solvers.symbolic_extract import EXPLICIT_BUDGET
 from ..solvers.synthesis import synthesize
 from ..verifier import verify
+from ..verifier.symbolic_counterstrategy import verify_symbolic_counterstrategy
 from .candidates import Candidate, candidates, restrict
 from .checks import SpecWarning, warnings
 from .core import decide, unrealizable_core
@@ -38,14 +42,26 @@ log = logging.getLogger(__name__)
 EXPLICIT_LIMITS = {"max_states": 50_000, "max_transitions": 1_000_000}
 
 
-def counterstrategy(bitgame: BitGame, solver: str, options: dict[str, Any] | None = None):
+def counterstrategy(bitgame: BitGame, solver: str, options: dict[str, Any] | None = None, *,
+                    budget: int = EXPLICIT_BUDGET):
     """The environment's counterstrategy of an unrealizable game, and the back end it came from.
 
-    The explicit back end extracts it when the game is small enough for it
+    First its symbolic form (bdd back end, :mod:`mrsynth.solvers.symbolic_counter_extract`):
+    past ``budget`` moves of the explicit machine (counted on the BDDs, the budget of
+    ``--controller auto``) it is kept symbolic and walked just in time
+    (:class:`~mrsynth.controller.symbolic_counterstrategy.LazyCounterstrategy`).  Within it,
+    the explicit back end extracts the explicit machine when the game is small enough for it
     (:data:`EXPLICIT_LIMITS`): on the robot games extraction is where the symbolic back ends
     are slowest (minutes for pysat on a two-robot patrol whose fixpoint takes a second).  Larger
     games go to ``solver``.
     """
+    symbolic = synthesize(bitgame, "bdd", options=options if solver == "bdd" else None,
+                          controller="symbolic", minimize=False).symbolic
+    if symbolic is not None:
+        moves = choose_counterstrategy(symbolic, budget=budget)
+        if moves[0] == "symbolic":
+            log.info("counterstrategy kept symbolic: %s", moves[1])
+            return LazyCounterstrategy(symbolic), "bdd"
     if solver != "explicit":
         try:
             return synthesize(bitgame, "explicit", strategy=False,
@@ -132,7 +148,7 @@ class Explanation:
 
 def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
             options: dict[str, Any] | None = None, simulate: bool = True,
-            seed: int = 0) -> Explanation:
+            seed: int = 0, budget: int = EXPLICIT_BUDGET) -> Explanation:
     """Explain ``bitgame``: its unrealizable core, kind and story, or its warnings.
 
     Parameters
@@ -145,6 +161,9 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
         Also act the counterstrategy out in the simulator (task files only) for the story.
     seed
         The seed of that run.
+    budget
+        The most moves of an explicit counterstrategy; past it the story walks the symbolic
+        one (see :func:`counterstrategy`).
 
     Raises
     ------
@@ -166,10 +185,12 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
     others = [c for k, c in enumerate(cands) if k not in core and c.is_liveness]
     kept = [k for k, c in enumerate(cands) if k in core or not c.is_liveness]
     story_game = restrict(bitgame, others)
-    counter, counter_solver = counterstrategy(story_game, solver, options)
+    counter, counter_solver = counterstrategy(story_game, solver, options, budget=budget)
     if counter is None:
         raise SolverError("the story's game gave no counterstrategy")
-    report = verify(story_game, counter)
+    lazy = isinstance(counter, LazyCounterstrategy)
+    report = verify_symbolic_counterstrategy(story_game, counter.symbolic) if lazy else \
+        verify(story_game, counter)
     if not report.ok:
         raise SolverError("the story's counterstrategy fails the verifier: "
                           + "; ".join(report.problems[:3]))
@@ -185,7 +206,9 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
     summary = {"kind": play.kind,
                "goal": goal_texts[play.goal] if play.kind == "livelock" and goal_texts
                and play.goal is not None and play.goal < len(goal_texts) else None}
-    if simulate:
+    if simulate and lazy:
+        log.info("no simulated story: the counterstrategy is symbolic (past %d moves)", budget)
+    elif simulate:
         sentence = physics_story(story_game, counter, seed=seed)
         if sentence and _agrees(sentence, summary):
             story.append(f"in the simulator: {sentence}")
@@ -199,7 +222,9 @@ def explain(bitgame: BitGame, *, solver: str = DEFAULT_SOLVER,
     move = inputs_text(story_game, diagnosis.move) if diagnosis.move is not None else None
     stats = {"candidates": len(cands), "oracle_calls": result.calls,
              "reused_answers": result.reused, "oracle_seconds": round(result.seconds, 6),
-             "counterstrategy_states": len(counter), "counterstrategy_solver": counter_solver,
+             "counterstrategy_states": counter.symbolic.count()["nodes"] if lazy else
+             len(counter), "counterstrategy_solver": counter_solver,
+             "counterstrategy_form": "symbolic" if lazy else "explicit",
              "repair_candidates": repair_stats["candidates"],
              "repair_checks": repair_stats["checked"],
              "repair_skipped": repair_stats["skipped"],

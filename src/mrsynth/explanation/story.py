@@ -317,7 +317,9 @@ def best_play(bitgame: BitGame, strategy: Strategy, effort: Effort, goal_texts: 
                      "environment's first inputs: deadlock"], "deadlock", None, [])
 
     nodes = strategy.nodes
-    depth = _depths(strategy) if not goal_texts else {}
+    # a counterstrategy walked just in time has no whole graph to measure dead ends on: its
+    # play takes the least reply
+    depth = _depths(strategy) if not goal_texts and isinstance(strategy, Strategy) else {}
 
     def score(prev, node_id, j):
         state = nodes[node_id].state
