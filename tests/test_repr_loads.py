@@ -84,4 +84,4 @@ def test_load_refuses_what_is_neither_path_text_nor_dict():
 
 
 def test_loads_is_a_public_name():
-    assert "loads" in mrsynth.__all__ and mrsynth.loads.__module__ == "mrsynth.api"
+    assert "loads" in mrsynth.__all__ and mrsynth.loads.__module__ == "mrsynth.synthesis.games"

@@ -43,6 +43,30 @@ def test_synth_of_a_small_slugs_file_loads_neither_dd_nor_the_other_commands():
     assert not {"mrsynth.cli." + name.replace("-", "_") for name in app.COMMANDS if name != "synth"} & loaded
 
 
+#: packages and modules ``mrsynth synth`` (fixpoint synthesis, not --bounded) never needs
+NOT_FOR_SYNTH = ("mrsynth.api", "mrsynth.comparison", "mrsynth.bounded", "mrsynth.sim",
+                 "mrsynth.pictures", "mrsynth.play", "mrsynth.explanation.report",
+                 "mrsynth.explanation.repair", "mrsynth.explanation.story",
+                 "mrsynth.controller.python_code", "matplotlib", "PIL", "dask", "z3", "pymunk")
+
+
+def _under(loaded: set[str], names) -> set[str]:
+    return {m for m in loaded for n in names if m == n or m.startswith(n + ".")}
+
+
+def test_synth_imports_only_what_synthesis_needs():
+    """``synth`` reads the file, solves, checks and warns: the rest of the API stays unloaded
+    (:mod:`mrsynth.synthesis` holds what it needs, :mod:`mrsynth.api` the rest)."""
+    loaded = _modules_after("synth", str(DATA / "copy.slugsin"))
+    assert {"mrsynth.synthesis.result", "mrsynth.verifier", "mrsynth.explanation.checks"} <= loaded
+    assert _under(loaded, NOT_FOR_SYNTH) == set()
+
+
+def test_bounded_synthesis_is_looked_up_when_asked_for():
+    loaded = _modules_after("synth", str(DATA / "copy.slugsin"), "--bounded")
+    assert "mrsynth.bounded" in loaded and "mrsynth.api" not in loaded
+
+
 @pytest.mark.parametrize("name", list(app.COMMANDS))
 def test_each_command_has_the_summary_of_its_module(name, capsys):
     """The line ``mrsynth --help`` lists is the one the module's own parser carries."""

@@ -12,7 +12,8 @@ The Python interface (:mod:`mrsynth.api`)::
 
 The names below are looked up when first used (PEP 562), so that ``import mrsynth`` and the
 import of any submodule cost nothing beyond this file.  The functions ``verify`` and ``compare``
-are :func:`mrsynth.api.verify` and :func:`mrsynth.api.compare`; their packages are
+are :func:`mrsynth.api.verify` and :func:`mrsynth.api.compare` (``verify``, ``synthesize`` and the
+loading functions live in :mod:`mrsynth.synthesis`, which :mod:`mrsynth.api` re-exports); their packages are
 :mod:`mrsynth.verifier` and :mod:`mrsynth.comparison` (``from mrsynth.verifier import verify_strategy``).
 """
 
@@ -25,17 +26,17 @@ __version__ = "0.1.0"
 
 #: public name -> the module that defines it
 _EXPORTS = {
-    "Result": "mrsynth.api",
+    "Result": "mrsynth.synthesis.result",
     "compare": "mrsynth.api",
     "explain": "mrsynth.api",
     "Explanation": "mrsynth.explanation.report",
-    "game_summary": "mrsynth.api",
-    "load": "mrsynth.api",
-    "load_with_strategy": "mrsynth.api",
-    "loads": "mrsynth.api",
+    "game_summary": "mrsynth.synthesis.games",
+    "load": "mrsynth.synthesis.games",
+    "load_with_strategy": "mrsynth.synthesis.controllers",
+    "loads": "mrsynth.synthesis.games",
     "simulate": "mrsynth.api",
-    "synthesize": "mrsynth.api",
-    "verify": "mrsynth.api",
+    "synthesize": "mrsynth.synthesis.result",
+    "verify": "mrsynth.synthesis.controllers",
     "Strategy": "mrsynth.controller.strategy",
     "from_networkx": "mrsynth.controller.graph",
     "to_networkx": "mrsynth.controller.graph",
@@ -46,6 +47,8 @@ _EXPORTS = {
     "SynthesisTimeout": "mrsynth.errors",
     "DEFAULT_SOLVER": "mrsynth.solvers.registry",
     "SOLVERS": "mrsynth.solvers.registry",
+    "bounded_synthesize": "mrsynth.bounded",
+    "controller_png": "mrsynth.pictures.controller",
 }
 
 __all__ = sorted([*_EXPORTS, "__version__"])

@@ -9,7 +9,7 @@ import re
 import sys
 from pathlib import Path
 
-from ..api import load_with_strategy
+from ..synthesis.controllers import load_with_strategy
 from ..controller.named_json import controller_json
 from ..controller.python_code import python_module
 from ..errors import StrategyError

@@ -11,7 +11,7 @@ import argparse
 import os
 from typing import Any
 
-from .. import api
+from ..synthesis import controllers
 from ..encodings import FAIRNESS, MOTIONS
 from ..errors import MrsynthError
 from ..game.bits import ENCODINGS
@@ -73,7 +73,7 @@ def load_options(args: argparse.Namespace):
 
 def load_with_strategy(args: argparse.Namespace, strategy_file: str):
     """The game of ``args.spec`` with the options ``strategy_file`` records, and its strategy."""
-    return api.load_with_strategy(args.spec, strategy_file, **given_options(args))
+    return controllers.load_with_strategy(args.spec, strategy_file, **given_options(args))
 
 
 #: option -> the attribute of the parsed arguments that names a file it writes
@@ -103,5 +103,5 @@ def check_outputs(args: argparse.Namespace) -> None:
 def explicit_controller(controller, bitgame):
     """``controller`` as an explicit machine (a symbolic controller file is expanded from its
     initial states, relationally, see :meth:`mrsynth.controller.symbolic.SymbolicController.expand`)."""
-    return api.explicit(controller, bitgame)
+    return controllers.explicit(controller, bitgame)
 

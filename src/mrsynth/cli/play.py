@@ -8,7 +8,7 @@ import sys
 import webbrowser
 from functools import partial
 
-from ..api import synthesize
+from ..synthesis.result import synthesize
 from ..errors import MrsynthError
 from ..explanation.report import explain
 from ..play.server import PlayServer

@@ -15,7 +15,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..api import game_summary, synthesize
+from ..synthesis.games import game_summary
+from ..synthesis.result import synthesize
 from ..controller.strategy_json import write_strategy_json
 from ..controller.symbolic_counterstrategy import SYMBOLIC, write_symbolic_any
 from ..errors import MrsynthError, SynthesisTimeout

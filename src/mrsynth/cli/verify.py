@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from ..api import verify
+from ..synthesis.controllers import verify
 from ..verifier import format_report
 from .options import add_spec_options, load_with_strategy
 
