@@ -17,6 +17,7 @@ import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -26,9 +27,14 @@ SPEC = ROOT / "tests" / "data" / "slugs" / "copy.slugsin"
 COMMANDS = {"synth": ["synth", str(SPEC)], "--help": ["--help"]}
 
 
-def _env(src: Path) -> dict[str, str]:
+def _env(src: Path, cache: str) -> dict[str, str]:
+    """The environment of a run of ``src``: its byte code cached under ``cache`` (as an
+    installed package has it; this machine's shells set PYTHONDONTWRITEBYTECODE, which would
+    make every run compile every module it loads)."""
     env = dict(os.environ)
     env["PYTHONPATH"] = str(src)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["PYTHONPYCACHEPREFIX"] = cache
     return env
 
 
@@ -71,17 +77,22 @@ def main(argv: list[str] | None = None) -> int:
     trees = {args.old_name: Path(args.old_src).resolve(), "this tree": ROOT / "src"}
     times: dict[tuple[str, str], list[tuple[float, float]]] = {}
     bare: list[tuple[float, float]] = []
+    cache = tempfile.mkdtemp(prefix="mrsynth-startup-pyc-")
+    for command, cli in COMMANDS.items():          # one run each to write the byte code
+        for src in trees.values():
+            _run([sys.executable, "-m", "mrsynth.cli", *cli], _env(src, cache))
     for _ in range(args.runs):
         bare.append(_run([sys.executable, "-c", "pass"], dict(os.environ)))
         for command, cli in COMMANDS.items():
             for name, src in trees.items():
                 times.setdefault((command, name), []).append(
-                    _run([sys.executable, "-m", "mrsynth.cli", *cli], _env(src)))
+                    _run([sys.executable, "-m", "mrsynth.cli", *cli], _env(src, cache)))
     med = {key: (statistics.median(w for w, _ in v), statistics.median(c for _, c in v))
            for key, v in times.items()}
     lines = [header("Start-up of mrsynth's command line", command_line("startup.py", argv),
-                    [f"{args.runs} runs of each command in turn, medians; the machine was "
-                     "shared (2 cores, other work running: see the load)"]),
+                    [f"{args.runs} runs of each command in turn, medians, byte code cached (a "
+                     "first run of each wrote it); the machine was shared (2 cores, other work "
+                     "running: see the load)"]),
              "| command | tree | wall s | CPU s | wall ratio | CPU ratio | modules |",
              "|---|---|---|---|---|---|---|"]
     details = []
@@ -89,7 +100,7 @@ def main(argv: list[str] | None = None) -> int:
         old = med[(command, args.old_name)]
         for name, src in trees.items():
             wall, cpu = med[(command, name)]
-            count, rows = _imports(cli, _env(src), 6)
+            count, rows = _imports(cli, _env(src, cache), 6)
             lines.append(f"| `mrsynth {' '.join(cli[:1])}` | {name} | {wall:.2f} | {cpu:.2f} | "
                          f"{wall / old[0]:.2f} | {cpu / old[1]:.2f} | {count} |")
             details.append(f"- `{command}`, {name}: " + ", ".join(f"{m} {s:.2f} s"

@@ -21,7 +21,8 @@ def _game(path, motion="interleaved"):
 
 
 @pytest.mark.parametrize("path, motion, kind", [
-    (EXAMPLES / "example2.yaml", "one-at-a-time", "livelock"),
+    pytest.param(EXAMPLES / "example2.yaml", "one-at-a-time", "livelock",
+                 marks=pytest.mark.slow),
     (DATA / "livelock.yaml", "interleaved", "livelock"),
     (DATA / "deadlock.yaml", "interleaved", "deadlock"),
 ])

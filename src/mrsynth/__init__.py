@@ -51,11 +51,16 @@ _EXPORTS = {
     "controller_png": "mrsynth.pictures.controller",
 }
 
+#: submodules reachable as attributes before they are imported
+_SUBMODULES = frozenset({"api"})
+
 __all__ = sorted([*_EXPORTS, "__version__"])
 
 
 def __getattr__(name: str) -> Any:
     """Import the module that defines ``name`` on first use (PEP 562)."""
+    if name in _SUBMODULES:     # ``mrsynth.api.x`` after ``import mrsynth``, as before the split
+        return importlib.import_module(f"mrsynth.{name}")
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'mrsynth' has no attribute {name!r}")
