@@ -242,6 +242,8 @@ def test_api_symbolic_counterstrategy_round_trip(tmp_path):
     game, back = mrsynth.api.load_with_strategy(UNREALIZABLE_SPEC, path)
     assert isinstance(back, SymbolicCounterstrategy)
     assert len(mrsynth.api.explicit(back, game)) == len(result.controller.expand())
+    assert "symbolic counterstrategy of" in repr(result)
+    assert "symbolic counterstrategy of" in result._repr_html_()
 
 
 def _cli(*args):

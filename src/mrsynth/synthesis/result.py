@@ -130,17 +130,21 @@ class Result:
         Path(path).write_text(write_strategy_json(self.controller), encoding="utf-8")
 
     def __repr__(self) -> str:
-        controller = ("no controller" if self.controller is None else
-                      f"{self.controller.kind} of {len(self.controller)} nodes")
+        controller = "no controller" if self.controller is None else self._controller_size()
         verified = {True: "verified", False: "NOT verified", None: "not checked"}[self.verified]
         return (f"Result({self.answer}, {self.game.source.name!r}, solver {self.solver}, "
                 f"{controller}, {verified}, {self.seconds:.2f} s)")
 
+    def _controller_size(self) -> str:
+        c = self.controller
+        if isinstance(c, SYMBOLIC):
+            return f"symbolic {c.kind} of {c.bdd_nodes} BDD nodes"
+        return f"{c.kind} of {len(c)} nodes"
+
     def _repr_html_(self) -> str:
         rows = [("answer", self.answer), ("game", self.game.source.name),
                 ("solver", self.solver),
-                ("controller", "none" if self.controller is None else
-                 f"{self.controller.kind}, {len(self.controller)} nodes"),
+                ("controller", "none" if self.controller is None else self._controller_size()),
                 ("verified", {True: "yes", False: "NO", None: "not checked"}[self.verified]),
                 ("solve time", f"{self.seconds:.3f} s")]
         return html_table(f"Result: {self.answer}", rows)
