@@ -210,19 +210,18 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
             problems.add("memory", f"goal {j}: the controller's goal differs from the game's "
                          "J^s on a move: " + describe(b, differs, bitgame, cur + nxt))
         # (5) liveness: no fair cycle that keeps goal j pursued
+        # (the images distribute over unions: each mu Y grows by the image of its last
+        # frontier only)
         keep = taken & ~sys_goals[j]
         z = here
-        while True:
+        while z != b.false:
             z_next = z
-            z_primed = b.let(forward, z)
+            keep_z = keep & b.let(forward, z)
             for je in env_goals:
-                y = b.false
-                while True:
-                    target = z_primed & (je | b.let(forward, y))
-                    y_next = and_exists(keep, target, nxt)
-                    if y_next == y:
-                        break
-                    y = y_next
+                y = frontier = and_exists(keep_z, je, nxt)
+                while frontier != b.false:
+                    frontier = and_exists(keep_z, b.let(forward, frontier), nxt) & ~y
+                    y |= frontier
                 z_next &= y
             if z_next == z:
                 break
