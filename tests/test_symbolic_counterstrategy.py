@@ -261,3 +261,6 @@ def test_cli_symbolic_counterstrategy_file(tmp_path):
     assert json.loads(out.read_text())["kind"] == "counterstrategy"
     run = _cli("verify", EXAMPLE2, str(out), "--encoding", "one-at-a-time")
     assert run.returncode == 0 and "VERIFIED" in run.stdout, run.stdout + run.stderr
+    run = _cli("verify", EXAMPLE2, str(out), "--encoding", "one-at-a-time", "--json")
+    record = json.loads(run.stdout)
+    assert record["ok"] and record["kind"] == "counterstrategy" and record["states"] > 0

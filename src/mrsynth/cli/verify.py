@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from ..controller.symbolic_counterstrategy import SYMBOLIC
 from ..synthesis.controllers import verify
 from ..verifier import format_report
 from .options import add_spec_options, load_with_strategy
@@ -17,7 +18,9 @@ def add_parser(sub) -> None:
         description="Check STRATEGY (slugs-style JSON, from mrsynth or slugs) against SPEC with "
                     "the independent verifier. Exit 0 when it holds, 1 when it does not.")
     add_spec_options(p)
-    p.add_argument("strategy", metavar="STRATEGY", help="strategy JSON file")
+    p.add_argument("strategy", metavar="STRATEGY",
+                   help="strategy JSON file, or a symbolic controller file (strategy or "
+                        "counterstrategy)")
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")
     p.set_defaults(run=run)
 
@@ -27,7 +30,9 @@ def run(args: argparse.Namespace) -> int:
     bitgame, strategy = load_with_strategy(args, args.strategy)
     report = verify(bitgame, strategy)
     if args.json:
-        print(json.dumps({"ok": report.ok, "kind": strategy.kind, "states": len(strategy),
+        states = report.checked.get("reachable_nodes") if isinstance(strategy, SYMBOLIC) \
+            else len(strategy)
+        print(json.dumps({"ok": report.ok, "kind": strategy.kind, "states": states,
                           "problems": list(report.problems), "checked": report.checked},
                          sort_keys=True, default=str))
     else:
