@@ -317,8 +317,8 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     timeout
         Seconds.  Without ``bounded``: for the whole call (loading, solving, checking), else
         :class:`~mrsynth.errors.SynthesisTimeout` (noticed between two inner iterations of the
-        solve, and between two formulas while building the game; checking is not
-        interrupted).  With ``bounded``: for the search of the
+        solve, between two formulas while building the game, and between nodes (or images)
+        of the check).  With ``bounded``: for the search of the
         smallest controller only, as :func:`mrsynth.bounded.bounded_synthesize` documents.
     on_progress
         Called with a :class:`~mrsynth.solvers.progress.Progress` at every inner iteration.
@@ -401,7 +401,7 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
         if check:
             monitor.check("verify")
             t0 = time.perf_counter()
-            result.report = verify(game, made)
+            result.report = _check(game, made, monitor)
             timings["verify"] = timings["verification"] = time.perf_counter() - t0
             result.verified = result.report.ok
             monitor.check("verify", done=True)
@@ -510,7 +510,8 @@ def explicit(controller: Strategy | SymbolicController, game: BitGame | None = N
     return controller
 
 
-def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -> "Report":
+def verify(game_or_path: GameLike, controller: ControllerLike, *, timeout: float | None = None,
+           **options: Any) -> "Report":
     """Check a strategy or counterstrategy against the game with the independent verifier.
 
     Parameters
@@ -521,6 +522,10 @@ def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -
         A :class:`~mrsynth.controller.strategy.Strategy`, a :class:`networkx.DiGraph` of one
         (:mod:`mrsynth.controller.graph`), or a strategy JSON file (whose recorded options build
         the game when ``game_or_path`` is a file).
+    timeout
+        Seconds for the check (counted once the game and the controller are read), else
+        :class:`~mrsynth.errors.SynthesisTimeout`, noticed between nodes (or images) of the
+        check; ``None`` for none.
     **options
         Load options, as for :func:`load`.
 
@@ -533,23 +538,29 @@ def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -
     ------
     StrategyError, SpecError, OptionsConflictError
         Bad input.
+    SynthesisTimeout
+        Out of time (``timeout``).
     """
+    if timeout is not None and not timeout > 0:
+        raise MrsynthError(f"the timeout must be a positive number of seconds, not {timeout}")
 
     if isinstance(controller, (str, os.PathLike)):
         if isinstance(game_or_path, BitGame):
 
             if any(v is not None for v in options.values()):
                 raise MrsynthError("load options apply to a file, not to a game already built")
-            return _check(game_or_path, read_controller(controller, game_or_path))
-        game, strategy = load_with_strategy(game_or_path, controller, **options)
-        return _check(game, strategy)
-    return _check(_game(game_or_path, **options), controller)
+            game, strategy = game_or_path, read_controller(controller, game_or_path)
+        else:
+            game, strategy = load_with_strategy(game_or_path, controller, **options)
+    else:
+        game, strategy = _game(game_or_path, **options), controller
+    return _check(game, strategy, Monitor(timeout=timeout))
 
 
-def _check(game: BitGame, controller: Any) -> "Report":
+def _check(game: BitGame, controller: Any, monitor: Monitor | None = None) -> "Report":
     if isinstance(controller, SymbolicController):
-        return verify_symbolic(game, controller)
-    return check(game, controller)
+        return verify_symbolic(game, controller, monitor=monitor)
+    return check(game, controller, monitor=monitor)
 
 
 def simulate(game_or_path: GameLike, controller: ControllerLike | None = None, *,

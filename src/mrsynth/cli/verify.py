@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 from ..api import verify
+from ..errors import SynthesisTimeout
 from ..verifier import format_report
-from .options import add_spec_options, load_with_strategy
+from .options import EXIT_TIMEOUT, add_spec_options, load_with_strategy
 
 
 def add_parser(sub) -> None:
@@ -15,17 +17,25 @@ def add_parser(sub) -> None:
     p = sub.add_parser(
         "verify", help="check a strategy or counterstrategy against a specification",
         description="Check STRATEGY (slugs-style JSON, from mrsynth or slugs) against SPEC with "
-                    "the independent verifier. Exit 0 when it holds, 1 when it does not.")
+                    "the independent verifier. Exit 0 when it holds, 1 when it does not, "
+                    "124 out of time (--timeout).")
     add_spec_options(p)
     p.add_argument("strategy", metavar="STRATEGY", help="strategy JSON file")
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")
+    p.add_argument("--timeout", type=float, default=None, metavar="S",
+                   help="stop the check after this many seconds (exit 124), counted once the "
+                        "files are read")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``mrsynth verify``: 0 when the strategy holds, 1 when it does not."""
     bitgame, strategy = load_with_strategy(args, args.strategy)
-    report = verify(bitgame, strategy)
+    try:
+        report = verify(bitgame, strategy, timeout=args.timeout)
+    except SynthesisTimeout as err:
+        print(f"mrsynth: timeout: {err}", file=sys.stderr)
+        return EXIT_TIMEOUT
     if args.json:
         print(json.dumps({"ok": report.ok, "kind": strategy.kind, "states": len(strategy),
                           "problems": list(report.problems), "checked": report.checked},

@@ -61,6 +61,8 @@ Modules
 
 from __future__ import annotations
 
+from typing import Any
+
 from ..controller.graph import from_networkx
 from ..controller.strategy import Strategy
 from ..errors import StrategyError
@@ -75,12 +77,15 @@ __all__ = ["DEFAULT_MAX_PER_CHECK", "Key", "Report", "allowed_assignments", "eva
 
 
 def verify(bitgame: BitGame, strategy: Strategy, *,
-           max_per_check: int = DEFAULT_MAX_PER_CHECK) -> Report:
+           max_per_check: int = DEFAULT_MAX_PER_CHECK, monitor: Any = None) -> Report:
     """Check ``strategy`` against ``bitgame``: :func:`verify_strategy` or
     :func:`verify_counterstrategy` according to ``strategy.kind``.
 
     ``strategy`` may also be a :class:`networkx.DiGraph` made by
     :func:`mrsynth.controller.graph.to_networkx` (or alike); it is read back first.
+    ``monitor`` is the deadline, asked between nodes: an object with ``check(stage, **info)``
+    that raises once out of time (a :class:`mrsynth.solvers.progress.Monitor`, which raises
+    :class:`~mrsynth.errors.SynthesisTimeout`); ``None`` for none.
 
     Raises
     ------
@@ -91,9 +96,10 @@ def verify(bitgame: BitGame, strategy: Strategy, *,
 
         strategy = from_networkx(strategy, bitgame)
     if strategy.kind == "strategy":
-        return verify_strategy(bitgame, strategy, max_per_check=max_per_check)
+        return verify_strategy(bitgame, strategy, max_per_check=max_per_check, monitor=monitor)
     if strategy.kind == "counterstrategy":
-        return verify_counterstrategy(bitgame, strategy, max_per_check=max_per_check)
+        return verify_counterstrategy(bitgame, strategy, max_per_check=max_per_check,
+                                      monitor=monitor)
     raise StrategyError(f"unknown strategy kind {strategy.kind!r} "
                         "(expected 'strategy' or 'counterstrategy')")
 

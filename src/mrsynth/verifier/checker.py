@@ -19,7 +19,7 @@ import time
 from collections import defaultdict
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from itertools import islice
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..controller.strategy import Strategy
 from ..errors import StrategyError
@@ -40,6 +40,9 @@ logger = logging.getLogger(__name__)
 #: How many missing moves (or replies) are named per node.
 MISSING_PER_NODE = 3
 
+#: The checks ask the deadline every this many nodes (or edges, or goals' components).
+CHECK_EVERY = 256
+
 
 class Checker:
     """One verification run: the parsed graph, the game's formulas and the problems found.
@@ -52,7 +55,8 @@ class Checker:
     #: The kind of strategy checked: ``"strategy"`` or ``"counterstrategy"``.
     kind: str
 
-    def __init__(self, bitgame: BitGame, strategy: Strategy, limit: int) -> None:
+    def __init__(self, bitgame: BitGame, strategy: Strategy, limit: int,
+                 monitor: Any = None) -> None:
         kind = self.kind
         if strategy.kind != kind:
             raise StrategyError(f"expected a {kind}, got a {strategy.kind}")
@@ -102,14 +106,36 @@ class Checker:
         self._last_edges: tuple | None = None
         #: the most free bits whose assignments a node's check lists at once
         self.max_listed_bits = MAX_LISTED_BITS
+        #: the deadline: an object with ``check(stage, **info)`` that raises once out of time
+        #: (a :class:`mrsynth.solvers.progress.Monitor`), or ``None``
+        self.monitor = monitor
+
+    def _tick(self, step: str, done: int = 0, *, every: int = CHECK_EVERY) -> None:
+        """Let the monitor see where the check is (``step``, ``done`` items so far) and stop
+        the run once out of time; asked every ``every`` items only."""
+        if self.monitor is not None and done % every == 0:
+            self.monitor.check("verify", step=step, **({"done": done} if done else {}))
 
     # ------------------------------------------------------------------ driver
     def run(self) -> Report:
+        """All the checks, in order; the monitor (if any) is asked between and within them.
+
+        Raises
+        ------
+        Exception
+            Whatever the monitor's ``check`` raises once out of time
+            (:class:`~mrsynth.errors.SynthesisTimeout` for a solver's monitor).
+        """
         start = time.perf_counter()
+        self._tick("reading the strategy")
         self._parse()
+        self._tick("initial states")
         self._check_initial()
+        self._tick("safety of the edges")
         self._check_edges()
+        self._tick("moves")
         self._check_moves()
+        self._tick("liveness")
         self._check_liveness()
         problems = self.problems.result()
         logger.debug("verified %s of %d nodes in %.3f s: %d problems", self.kind,
@@ -177,7 +203,8 @@ class Checker:
     # ------------------------------------------------------------------ parsing
     def _parse(self) -> None:
         width = len(self.bits)
-        for key, node in self.strategy.nodes.items():
+        for count, (key, node) in enumerate(self.strategy.nodes.items(), 1):
+            self._tick("reading the strategy", count)
             if node.id != key:
                 self.problems.add("structure", f"node stored under id {key} calls itself {node.id}")
             state = tuple(node.state)
@@ -277,7 +304,9 @@ class Checker:
         column of the edges' source or target states.
         """
         edges = list(edges)
+        self._tick("compiling formulas")
         compiled = self._compiled(formula)
+        self._tick("evaluating formulas on the edges")
         position = {b: k for k, b in enumerate(self.bits)}
         missing = [k for k in compiled.keys if k[0] not in position]
         if missing:
@@ -340,7 +369,8 @@ class Checker:
     def _check_edges(self) -> None:
         self.rho_e_ok = self._on_edges(self.game.rho_e, self.edges)
         self.rho_s_ok = self._on_edges(self.game.rho_s, self.edges)
-        for s, t in self.edges:
+        for count, (s, t) in enumerate(self.edges, 1):
+            self._tick("safety of the edges", count, every=4 * CHECK_EVERY)
             e_ok, s_ok = self.rho_e_ok[(s, t)], self.rho_s_ok[(s, t)]
             if not e_ok:
                 broken = self._broken("env_safety", {**self.now[s], **self.next[t]})
@@ -426,6 +456,7 @@ class Checker:
         """For each goal ``k``, the cyclic components of the ``live`` edges on which goal ``k``
         does not hold (``values[k]``): ``(k, goal, nodes, internal edges)``."""
         for k, goal in enumerate(goals):
+            self._tick("liveness", k + 1, every=1)
             avoiding = [e for e in live if not values[k][e]]
             for nodes, internal in self._cyclic_components(avoiding):
                 yield k, goal, nodes, internal

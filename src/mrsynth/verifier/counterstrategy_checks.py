@@ -6,6 +6,8 @@ for the system, and every cycle meets every environment goal and misses some sys
 
 from __future__ import annotations
 
+from typing import Any
+
 from ..controller.strategy import Strategy
 from ..game.bits import BitGame
 from ..logic import ast
@@ -15,7 +17,8 @@ from .three_valued import allowed_assignments
 
 
 def verify_counterstrategy(bitgame: BitGame, strategy: Strategy, *,
-                           max_per_check: int = DEFAULT_MAX_PER_CHECK) -> Report:
+                           max_per_check: int = DEFAULT_MAX_PER_CHECK,
+                           monitor: Any = None) -> Report:
     """Check that an environment counterstrategy wins the game against every system.
 
     Parameters
@@ -29,6 +32,9 @@ def verify_counterstrategy(bitgame: BitGame, strategy: Strategy, *,
         the environment's move at a node where the system then has no reply).
     max_per_check
         How many problems of one kind to list before summing up the rest.
+    monitor
+        The deadline, asked between nodes: an object with ``check(stage, **info)`` that raises
+        once out of time (a :class:`mrsynth.solvers.progress.Monitor`); ``None`` for none.
 
     Returns
     -------
@@ -39,7 +45,7 @@ def verify_counterstrategy(bitgame: BitGame, strategy: Strategy, *,
     StrategyError
         If the strategy is a system strategy or does not fit the game.
     """
-    return CounterstrategyChecker(bitgame, strategy, max_per_check).run()
+    return CounterstrategyChecker(bitgame, strategy, max_per_check, monitor).run()
 
 
 class CounterstrategyChecker(Checker):
@@ -99,7 +105,8 @@ class CounterstrategyChecker(Checker):
         free_out = [(b, True) for b in self.outputs]
         free_in = [(b, True) for b in self.inputs]
         replies = dead_ends = 0
-        for s in self.states:
+        for count, s in enumerate(self.states, 1):
+            self._tick("moves", count)
             moves = {self.states[t][: self.n_in] for t in self.succ[s]}
             if len(moves) > 1:
                 shown = ", ".join(self._move_text(m, "env") for m in sorted(moves))

@@ -5,6 +5,7 @@ meets all the environment's goals (checks 1, 3 and 4 of :mod:`mrsynth.verifier`)
 from __future__ import annotations
 
 from collections import defaultdict
+from typing import Any
 
 from ..controller.strategy import Strategy
 from ..game.bits import BitGame
@@ -15,7 +16,8 @@ from .three_valued import allowed_assignments
 
 
 def verify_strategy(bitgame: BitGame, strategy: Strategy, *,
-                    max_per_check: int = DEFAULT_MAX_PER_CHECK) -> Report:
+                    max_per_check: int = DEFAULT_MAX_PER_CHECK,
+                    monitor: Any = None) -> Report:
     """Check that a system strategy wins the game from its initial nodes.
 
     Parameters
@@ -26,6 +28,9 @@ def verify_strategy(bitgame: BitGame, strategy: Strategy, *,
         A strategy of kind ``"strategy"`` over ``bitgame.state_bits``.
     max_per_check
         How many problems of one kind to list before summing up the rest.
+    monitor
+        The deadline, asked between nodes: an object with ``check(stage, **info)`` that raises
+        once out of time (a :class:`mrsynth.solvers.progress.Monitor`); ``None`` for none.
 
     Returns
     -------
@@ -38,7 +43,7 @@ def verify_strategy(bitgame: BitGame, strategy: Strategy, *,
         If the strategy is a counterstrategy or does not fit the game (other variables, another
         number of inputs).
     """
-    return StrategyChecker(bitgame, strategy, max_per_check).run()
+    return StrategyChecker(bitgame, strategy, max_per_check, monitor).run()
 
 
 class StrategyChecker(Checker):
@@ -88,7 +93,8 @@ class StrategyChecker(Checker):
         rho_e = self.game.rho_e
         free = [(b, True) for b in self.inputs]
         moves = 0
-        for s in self.states:
+        for count, s in enumerate(self.states, 1):
+            self._tick("moves", count)
             by_move: dict[tuple[bool, ...], list[int]] = defaultdict(list)
             for t in self.succ[s]:
                 by_move[self.states[t][: self.n_in]].append(t)

@@ -112,8 +112,12 @@ def _describe(bdd: Any, u: Any, bitgame: BitGame, names: list[str]) -> str:
 
 
 def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
-                    max_per_check: int = DEFAULT_MAX_PER_CHECK) -> Report:
+                    max_per_check: int = DEFAULT_MAX_PER_CHECK, monitor: Any = None) -> Report:
     """Check a symbolic strategy against ``bitgame`` (see the module docstring).
+
+    ``monitor`` is the deadline, asked at every image and every inner iteration: an object with
+    ``check(stage, **info)`` that raises once out of time (a
+    :class:`mrsynth.solvers.progress.Monitor`); ``None`` for none.
 
     Raises
     ------
@@ -122,6 +126,11 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
     """
     from dd import cudd
 
+    def tick(step: str, **info: Any) -> None:
+        if monitor is not None:
+            monitor.check("verify", step=step, **info)
+
+    tick("initial states")
     if controller.kind != "strategy":
         raise StrategyError(f"the symbolic checker checks strategies, not {controller.kind!r}")
     if tuple(controller.variables) != tuple(bitgame.state_bits) or \
@@ -179,7 +188,10 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
     reach = [b.false] * m
     frontier = [b.false] * m
     frontier[0] = init
+    depth = 0
     while any(f != b.false for f in frontier):
+        depth += 1
+        tick("reachable states", rank=depth)
         new = [b.false] * m
         for j, f in enumerate(frontier):
             if f == b.false:
@@ -193,6 +205,7 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
         here = reach[j]
         if here == b.false:
             continue
+        tick("safety", goal=j)
         taken = here & steps[j]
         # (2) totality
         unanswered = here & rho_e & ~b.exist(yp, relations[j])
@@ -212,12 +225,15 @@ def verify_symbolic(bitgame: BitGame, controller: SymbolicController, *,
         # (5) liveness: no fair cycle that keeps goal j pursued
         keep = taken & ~sys_goals[j]
         z = here
+        z_round = 0
         while True:
+            z_round += 1
             z_next = z
             z_primed = b.let(forward, z)
-            for je in env_goals:
+            for i, je in enumerate(env_goals):
                 y = b.false
                 while True:
+                    tick("liveness", goal=j, z=z_round, env_goal=i)
                     target = z_primed & (je | b.let(forward, y))
                     y_next = and_exists(keep, target, nxt)
                     if y_next == y:
