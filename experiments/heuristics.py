@@ -13,7 +13,11 @@ check only: the fixpoint and the answer, no strategy):
 * ``reorder``: CUDD's dynamic reordering, group sifting with each bit grouped with its primed
   copy (off by default);
 * ``no-ranks``: realizability only, without the strategy memory (``keep_ranks=False``; kept by
-  default).
+  default), which also takes the "each-goal" mu Y iteration (``y_update``: every env goal's
+  ``nu X`` joins Y at once), as ``synth --realizability`` does; ``no-ranks rounds`` without it;
+* ``each-goal``: the each-goal mu Y iteration with the strategy memory kept (not the default
+  there: its finer ranks give larger strategies);
+* ``cache-4M``: CUDD's computed table started at 4M entries (dd's default: 262,144).
 
 The early fixpoint detection of the mu Y iteration (stop once ``Y = Z``) is part of every
 configuration.  Peers: ``slugs --fixedPointRecycling`` (realizability only) and omega, on the
@@ -62,6 +66,9 @@ CONFIGS = {
     "partitioned": ({"relation": "partitioned"}, {}),
     "reorder": ({"reorder": True}, {}),
     "no-ranks": ({}, {"keep_ranks": False}),
+    "no-ranks rounds": ({}, {"keep_ranks": False, "y_update": "rounds"}),
+    "each-goal": ({}, {"y_update": "each-goal"}),
+    "cache-4M": ({"cache_size": 1 << 22}, {}),
     "slugs": (None, None),
     "omega": (None, None),
 }

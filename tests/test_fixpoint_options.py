@@ -8,11 +8,27 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 
 from mrsynth.game.bits import bit_blast
+from mrsynth.solvers.extract import REPLY_RULES, extract_strategy
 from mrsynth.solvers.fixpoint import winning_region
 from mrsynth.solvers.registry import get_backend
+from mrsynth.solvers.symbolic_extract import extract_symbolic_strategy
 from mrsynth.solvers.synthesis import initial_states_win
+from mrsynth.verifier import verify
+from mrsynth.verifier.symbolic import verify_symbolic
 
-OPTIONS = ({"recycle": False}, {"keep_ranks": False}, {"recycle": False, "keep_ranks": False})
+OPTIONS = ({"recycle": False}, {"keep_ranks": False}, {"recycle": False, "keep_ranks": False},
+           {"y_update": "each-goal"}, {"y_update": "each-goal", "recycle": False},
+           {"y_update": "rounds", "keep_ranks": False},
+           {"y_update": "each-goal", "env_order": "reversed"},
+           {"keep_ranks": False, "env_order": "reversed"}, {"env_order": "reversed"})
+
+
+def _options(game, options: dict) -> dict:
+    """``options`` with ``env_order="reversed"`` made the reversed list of the env goals."""
+    out = dict(options)
+    if out.get("env_order") == "reversed":
+        out["env_order"] = list(range(len(game.env_goals)))[::-1]
+    return out
 
 
 def _answer(backend, **options) -> tuple[bool, object]:
@@ -25,10 +41,10 @@ def _answer(backend, **options) -> tuple[bool, object]:
 @given(game=gamegen.games())
 def test_options_keep_the_answer_and_the_region(solver, game):
     bitgame = bit_blast(game)
-    reference, ref_fp = _answer(get_backend("explicit")(bitgame))
+    reference, ref_fp = _answer(get_backend("explicit")(bitgame), y_update="rounds")
     backend = get_backend(solver)(bitgame)
     for options in OPTIONS:
-        answer, fp = _answer(backend, **options)
+        answer, fp = _answer(backend, **_options(bitgame.game, options))
         assert answer == reference, options
         if solver == "explicit":
             assert backend.equal(fp.z, ref_fp.z), options
@@ -38,6 +54,30 @@ def test_options_keep_the_answer_and_the_region(solver, game):
             assert len(fp.goals) == len(game.sys_goals)
     early, fp = _answer(backend, lost=lambda z: not initial_states_win(backend, z))
     assert early == reference and (fp.complete or not reference)
+
+
+@pytest.mark.parametrize("solver", ["explicit", "bdd"])
+@pytest.mark.parametrize("y_update", ["each-goal", "rounds"])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(game=gamegen.games())
+def test_strategies_of_either_y_update_pass_the_verifier(solver, y_update, game):
+    """The ranks of either Y iteration give strategies (explicit and symbolic) the independent
+    verifiers accept, and the answer of the textbook iteration on the explicit reference."""
+    bitgame = bit_blast(game)
+    reference, _ = _answer(get_backend("explicit")(bitgame), y_update="rounds")
+    backend = get_backend(solver)(bitgame)
+    fp = winning_region(backend, y_update=y_update)
+    assert initial_states_win(backend, fp.z) == reference
+    if not reference:
+        return
+    for reply in REPLY_RULES:
+        strategy = extract_strategy(backend, fp, reply=reply)
+        report = verify(bitgame, strategy)
+        assert report.ok, (reply, report.problems)
+    if solver == "bdd":
+        symbolic = extract_symbolic_strategy(backend, fp)
+        report = verify_symbolic(bitgame, symbolic)
+        assert report.ok, report.problems
 
 
 def test_heuristics_experiment_smallest(tmp_path):

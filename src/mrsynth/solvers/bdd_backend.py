@@ -82,15 +82,20 @@ class BddBackend(Backend):
     cluster_size
         With ``relation="partitioned"``: the largest cluster (BDD nodes) made by conjoining
         conjuncts.
+    cache_size
+        Entries of CUDD's computed table (its cache of operation results) at the start;
+        ``None``: dd's default (262,144).  CUDD grows it while its hit rate is high.
     """
 
     name = "bdd"
     description = "BDDs on CUDD (dd.cudd): relational products, structural variable order"
     options = {"relation": "monolithic | partitioned", "reorder": "dynamic reordering (bool)",
-               "order": "structural | declaration", "cluster_size": "partition bound (nodes)"}
+               "order": "structural | declaration", "cluster_size": "partition bound (nodes)",
+               "cache_size": "CUDD cache entries at the start"}
 
     def __init__(self, bitgame: BitGame, *, relation: str = "monolithic", reorder: bool = False,
-                 order: str = "structural", cluster_size: int = 2000) -> None:
+                 order: str = "structural", cluster_size: int = 2000,
+                 cache_size: int | None = None) -> None:
         super().__init__(bitgame)
         if relation not in RELATIONS:
             raise SolverError(f"unknown relation form {relation!r} (choose from "
@@ -98,7 +103,8 @@ class BddBackend(Backend):
         if order not in ("structural", "declaration"):
             raise SolverError(f"unknown variable order {order!r} (choose structural or declaration)")
         self.relation = relation
-        self.bdd = _dd.BDD()
+        self.bdd = _dd.BDD() if cache_size is None or _dd is not _cudd() else \
+            _dd.BDD(initial_cache_size=int(cache_size))
         self.bdd.configure(reordering=False)  # dd.cudd turns it on by default; see ``reorder``
         bits = bitgame.state_bits
         self._cur = {b: f"v{k}" for k, b in enumerate(bits)}
@@ -471,6 +477,15 @@ class BddBackend(Backend):
         if "n_reorderings" in s:
             out["reorderings"] = int(s["n_reorderings"])
         return out
+
+
+def _cudd():
+    """``dd.cudd`` when it imports (the module :data:`_dd` is then), else ``None``."""
+    try:
+        from dd import cudd
+    except ImportError:  # pragma: no cover
+        return None
+    return cudd
 
 
 def _unscheduled(qvars: list[str], schedule: list[tuple[Any, list[str]]]) -> list[str]:

@@ -19,7 +19,10 @@ most: their sets never have to describe the states that no play visits.
 The Z iteration updates Z after each goal (``Z := Z & Y_j``), which keeps every iterate above the
 greatest fixpoint and so reaches the same result; the nu X iterations start from the value the
 same ``(j, k, i)`` had in the previous Z iteration (slugs' fixed-point recycling), which is sound
-because every ``X_{j,k,i}`` only shrinks as Z shrinks.
+because every ``X_{j,k,i}`` only shrinks as Z shrinks.  Without strategy memory (realizability
+only) the mu Y iteration takes in each env goal's ``nu X`` at once (``y_update="each-goal"``, a
+chaotic iteration to the same least fixpoint), so that the next env goal's ``nu X`` already
+targets it.
 
 References
 ----------
@@ -32,6 +35,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
+from collections.abc import Sequence
 from typing import Any, Callable
 
 from ..logic import ast
@@ -91,9 +95,15 @@ def care_formula(game) -> ast.Formula:
     return ast.conj(*parts)
 
 
+#: How the mu Y iteration takes in the nu X of each environment goal (``y_update``).
+Y_UPDATES = ("rounds", "each-goal")
+
+
 def winning_region(backend: Backend, *, recycle: bool = True,
                    lost: Callable[[Any], bool] | None = None,
-                   monitor: Monitor | None = None, keep_ranks: bool = True) -> Fixpoint:
+                   monitor: Monitor | None = None, keep_ranks: bool = True,
+                   y_update: str | None = None,
+                   env_order: Sequence[int] | None = None) -> Fixpoint:
     """Compute the system's winning region Z of ``backend``'s game.
 
     Parameters
@@ -116,7 +126,31 @@ def winning_region(backend: Backend, *, recycle: bool = True,
         Keep every rank's ``Y`` and ``X`` sets (what strategy extraction reads).  ``False``:
         realizability only, without strategy memory; the result's ``goals`` are then empty and
         only the sets recycling needs are held.
+    y_update
+        ``"rounds"``: ``Y := Y | X_1 | ... | X_m`` once all the env goals' ``nu X`` of a rank are
+        computed from the same Y (the textbook iteration, slugs' and the paper's).
+        ``"each-goal"``: every ``X_i`` joins Y at once, so the next env goal's ``nu X`` already
+        targets it (a chaotic iteration of the same monotone operator from below: every iterate
+        stays below the least fixpoint, and it stops once ``m`` consecutive env goals add
+        nothing, so the fixpoint is the same).  Each step that grows Y is then a rank of its own,
+        with one env goal (the others' ``X`` empty), which strategy extraction reads as it reads
+        any rank; recycling is keyed by the step.  On the per-region patrols (one env goal per
+        robot and region) it needs about a third of the ``nu X`` computations
+        (``experiments/results/heuristics.md``), but its finer ranks give strategies several
+        times larger (Example 1 interleaved, progress replies, smallest: 1,139 states against
+        at most 204).  ``None`` (default): ``"each-goal"`` when ``keep_ranks`` is false
+        (realizability only), else ``"rounds"``.
+    env_order
+        The order of the env goals in each rank (a permutation of their indices; the game's
+        order by default).
     """
+    if y_update is None:
+        y_update = "rounds" if keep_ranks else "each-goal"
+    if y_update not in Y_UPDATES:
+        raise ValueError(f"unknown y_update {y_update!r} (choose from {', '.join(Y_UPDATES)})")
+    if y_update == "each-goal":
+        return _winning_region_each_goal(backend, recycle=recycle, lost=lost, monitor=monitor,
+                                         keep_ranks=keep_ranks, env_order=env_order)
     monitor = monitor or unlimited()
     game = backend.game
     sys_goals = game.sys_goals
@@ -138,7 +172,8 @@ def winning_region(backend: Backend, *, recycle: bool = True,
                 y_next = backend.false()
                 xs = []
                 stable = ast.disj(ast.conj(js, InSet(z)), InSet(y))  # the same for every env goal
-                for i, je in enumerate(env_goals):
+                for i in (range(len(env_goals)) if env_order is None else env_order):
+                    je = env_goals[i]
                     x = memo.get((j, k, i)) if recycle else None
                     if x is None:
                         x = z
@@ -146,16 +181,79 @@ def winning_region(backend: Backend, *, recycle: bool = True,
                     monitor.check("fixpoint", z=counts["z"], goal=j, rank=k, env_goal=i)
                     x = backend.nu(stable, ast.neg(je), x, family=(counts["z"], j))
                     memo[(j, k, i)] = x
-                    xs.append(x)
+                    xs.append((i, x))
                     y_next = backend.disj(y_next, x)
                 if backend.equal(y_next, y):
                     break
                 y = y_next
                 if keep_ranks:
                     goal_ranks.y.append(y)
-                    goal_ranks.x.append(xs)
+                    goal_ranks.x.append([x for _, x in sorted(xs, key=lambda p: p[0])])
                 k += 1
                 if backend.equal(y, z):  # Y cannot grow past Z: the next rank would repeat it
+                    break
+            if keep_ranks:
+                goals.append(goal_ranks)
+            if not backend.subset(z, y):
+                z = backend.conj(z, y)
+                changed = True
+        log.debug("Z iteration %d done (changed=%s)", counts["z"], changed)
+        if not changed or lost is not None:
+            outside = backend.cpre(InSet(z), within=backend.neg(care))
+            whole = backend.disj(z, outside)
+            if not changed:
+                return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care)
+            if lost(whole):
+                log.info("unrealizable after Z iteration %d: an initial state is lost", counts["z"])
+                return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care,
+                                complete=False)
+
+
+def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
+                              keep_ranks: bool, env_order) -> Fixpoint:
+    """:func:`winning_region` with ``y_update="each-goal"`` (see there)."""
+    monitor = monitor or unlimited()
+    game = backend.game
+    sys_goals = game.sys_goals
+    env_goals = game.env_goals
+    m = len(env_goals)
+    order = list(range(m)) if env_order is None else list(env_order)
+    counts = {"z": 0, "y": 0, "x": 0}
+    memo: dict[tuple[int, int], Any] = {}
+    care = backend.from_formula(care_formula(game))
+    z = care
+    while True:
+        counts["z"] += 1
+        changed = False
+        goals: list[GoalRanks] = []
+        for j, js in enumerate(sys_goals):
+            goal_ranks = GoalRanks()
+            y = backend.false()
+            step = 0            # steps of this goal's Y iteration (the recycling key)
+            idle = 0            # consecutive steps that added nothing
+            while idle < m:
+                counts["y"] += 1
+                i = order[step % m]     # the game has at least one env goal (true)
+                guard = ast.neg(env_goals[i])
+                stable = ast.disj(ast.conj(js, InSet(z)), InSet(y))
+                x = memo.get((j, step)) if recycle else None
+                if x is None:
+                    x = z
+                counts["x"] += 1
+                monitor.check("fixpoint", z=counts["z"], goal=j, rank=len(goal_ranks.y),
+                              env_goal=i)
+                x = backend.nu(stable, guard, x, family=(counts["z"], j))
+                memo[(j, step)] = x
+                step += 1
+                if backend.subset(x, y):
+                    idle += 1
+                    continue
+                idle = 0
+                y = backend.disj(y, x)
+                if keep_ranks:
+                    goal_ranks.y.append(y)
+                    goal_ranks.x.append([x if e == i else backend.false() for e in range(m)])
+                if backend.equal(y, z):  # Y cannot grow past Z
                     break
             if keep_ranks:
                 goals.append(goal_ranks)

@@ -142,7 +142,8 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     if controller == "symbolic" and strategy and backend.name != "bdd":
         raise SolverError(f"symbolic controllers need the bdd back end, not {backend.name} "
                           "(use --solver bdd or --controller explicit)")
-    fp = solve_fixpoint(backend, monitor=monitor)
+    # realizability only: no strategy memory (and the faster each-goal Y iteration)
+    fp = solve_fixpoint(backend, monitor=monitor, keep_ranks=bool(strategy or counterstrategy))
     realizable = is_realizable(backend, fp)
     result = SynthesisResult(realizable=realizable, solver=solver, seconds=0.0)
     result.timings["fixpoint"] = time.perf_counter() - start
