@@ -98,6 +98,10 @@ class Backend(abc.ABC):
     def cpre(self, target: ast.Formula, within: Any | None = None) -> Any:
         """``within & cpre(target)`` (``within`` defaults to every state)."""
 
+    #: whether :meth:`nu` takes ``bound=`` (stop once the iterate is inside ``bound``); the
+    #: fixpoint passes it only to back ends that say so
+    nu_bound: bool = False
+
     def nu(self, stable: ast.Formula, guard: ast.Formula, start: Any, *, family: Any = None) -> Any:
         """``nu X. start & cpre(stable | guard & X')``, the inner fixpoint of GR(1).
 

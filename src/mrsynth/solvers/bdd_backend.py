@@ -324,19 +324,26 @@ class BddBackend(Backend):
         out = self._forall_move(self._exists_reply(self._compile(target)))
         return out if within is None else out & within
 
-    def nu(self, stable, guard, start, *, family=None):
-        """``nu X. start & cpre(stable | guard & X')`` with the X-free part quantified once."""
+    nu_bound = True
+
+    def nu(self, stable, guard, start, *, family=None, bound=None):
+        """``nu X. start & cpre(stable | guard & X')`` with the X-free part quantified once.
+
+        With ``bound``: stop as soon as an iterate is inside ``bound`` and return it (a superset
+        of the fixpoint, inside ``bound``).
+        """
         fixed = self._compile(stable)
         waiting = self._compile(guard) & ~fixed
         answered_fixed = self._exists_reply(fixed)
         x = start
+        false = self.bdd.false
         while True:
             self._counts["nu_iterations"] += 1
             self._counts["cpre"] += 1
             answered = answered_fixed | self._exists_reply(waiting & self._prime(x))
             x_next = self._forall_move(answered) & x
-            if x_next == x:
-                return x
+            if x_next == x or (bound is not None and (x_next & ~bound) == false):
+                return x_next
             x = x_next
 
     # ------------------------------------------------------------------ initial conditions

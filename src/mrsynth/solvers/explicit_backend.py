@@ -388,10 +388,13 @@ class ExplicitBackend(Backend):
             out[self._states_with_moves] = np.logical_and.reduceat(answered, self._move_starts)
         return out if within is None else out & within
 
-    def nu(self, stable, guard, start, *, family=None):
+    nu_bound = True
+
+    def nu(self, stable, guard, start, *, family=None, bound=None):
         """Kleene iteration as in :meth:`Backend.nu`, with ``stable`` and ``guard`` evaluated on
         the transitions once per call rather than once per step (and ``stable`` once for the
-        calls of one rank, which share it)."""
+        calls of one rank, which share it).  With ``bound``: stop as soon as an iterate is
+        inside ``bound`` and return it (a superset of the fixpoint, inside ``bound``)."""
         if self._stable is None or self._stable[0] is not stable:
             self._stable = (stable, self._eval_transitions(stable, None))
         fixed = self._stable[1]
@@ -399,8 +402,8 @@ class ExplicitBackend(Backend):
         x = start
         while True:
             x_next = self._controllable(fixed | (waiting & x[self.triple_dst]), x)
-            if self.equal(x_next, x):
-                return x
+            if self.equal(x_next, x) or (bound is not None and self.subset(x_next, bound)):
+                return x_next
             x = x_next
 
     # ------------------------------------------------------------------ initial conditions

@@ -218,6 +218,7 @@ def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
     env_goals = game.env_goals
     m = len(env_goals)
     order = list(range(m)) if env_order is None else list(env_order)
+    bounded = getattr(backend, "nu_bound", False)
     counts = {"z": 0, "y": 0, "x": 0}
     memo: dict[tuple[int, int], Any] = {}
     care = backend.from_formula(care_formula(game))
@@ -242,7 +243,11 @@ def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
                 counts["x"] += 1
                 monitor.check("fixpoint", z=counts["z"], goal=j, rank=len(goal_ranks.y),
                               env_goal=i)
-                x = backend.nu(stable, guard, x, family=(counts["z"], j))
+                # an X inside Y adds nothing: its nu may stop as soon as an iterate is inside Y
+                # (an over-approximation of X, which recycling may start from); the steps that
+                # grow Y run to the fixpoint
+                x = backend.nu(stable, guard, x, family=(counts["z"], j),
+                               **({"bound": y} if bounded else {}))
                 memo[(j, step)] = x
                 step += 1
                 if backend.subset(x, y):
