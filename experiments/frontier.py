@@ -1,0 +1,137 @@
+"""The frontier of issue 25, one row per target: bigger interleaved teams and slugs' basicEvasion.
+
+Every row is one command line, run as a user would run it, in its own process under a
+``--timeout`` (60 s by default) and a wall-clock limit a little above it:
+
+* 3 robots on 3x3, interleaved, per-region fairness: a verified controller (``synth``, bdd and
+  auto), and the answer only (``synth --realizability``, bdd);
+* 3 robots on 4x4 and 4 robots on 3x3, interleaved, per-region: decided (``--realizability``);
+* slugs' ``examples/slugs/basicEvasion.structuredslugs``: decided by mrsynth (``--realizability``)
+  and by slugs (``--fixedPointRecycling``, the binary named by ``SLUGS``) in the same run.
+
+The patrol files are written to a temporary folder (the patrol family of
+:mod:`mrsynth.comparison.families`: robots from the corners, each patrolling a diagonal).
+
+Usage: ``python experiments/frontier.py [--timeout 60] [--match TEXT]``; writes
+``experiments/results/frontier.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _common import RESULTS, command_line, header  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+EVASION = ROOT / "examples" / "slugs" / "basicEvasion.structuredslugs"
+
+
+def patrol_yaml(k: int, rows: int, cols: int) -> str:
+    """The task file of the patrol family's ``k`` robots on ``rows`` x ``cols``."""
+    n = rows * cols
+    starts = list(dict.fromkeys([0, cols - 1, n - 1, n - cols] + list(range(n))))[:k]
+    diagonals = [(1, n), (cols, n - cols + 1)]
+    robots = "\n".join(f"  - {{name: robot{i + 1}, start: r{s + 1}}}" for i, s in enumerate(starts))
+    goals = "\n".join(f"  - robot{i + 1}.in(r{c})" for i in range(k) for c in diagonals[i % 2])
+    return (f"name: patrol-{k}r-{rows}x{cols}\nworkspace:\n  grid: {{rows: {rows}, cols: {cols}}}\n"
+            f"robots:\n{robots}\nsys_liveness:\n{goals}\n")
+
+
+def rows_to_run(folder: Path, slugs: str | None) -> list[tuple[str, list[str]]]:
+    """``(label, command)`` of every row."""
+    files = {}
+    for k, r, c in ((3, 3, 3), (3, 4, 4), (4, 3, 3)):
+        path = folder / f"patrol-{k}r-{r}x{c}.yaml"
+        path.write_text(patrol_yaml(k, r, c))
+        files[(k, r, c)] = str(path)
+    synth = [sys.executable, "-m", "mrsynth.cli", "synth"]
+    region = ["--fairness", "per-region"]
+    out = [
+        ("3r 3x3 per-region, verified controller, bdd",
+         synth + [files[(3, 3, 3)], "--solver", "bdd"] + region),
+        ("3r 3x3 per-region, verified controller, auto",
+         synth + [files[(3, 3, 3)], "--solver", "auto"] + region),
+        ("3r 3x3 per-region, decided (bdd --realizability)",
+         synth + [files[(3, 3, 3)], "--solver", "bdd", "--realizability"] + region),
+        ("3r 4x4 per-region, decided (bdd --realizability)",
+         synth + [files[(3, 4, 4)], "--solver", "bdd", "--realizability"] + region),
+        ("4r 3x3 per-region, decided (bdd --realizability)",
+         synth + [files[(4, 3, 3)], "--solver", "bdd", "--realizability"] + region),
+        ("basicEvasion, decided (bdd --realizability)",
+         synth + [str(EVASION), "--solver", "bdd", "--realizability"]),
+    ]
+    if slugs:
+        out.append(("basicEvasion, slugs --fixedPointRecycling",
+                    [slugs, "--fixedPointRecycling", str(EVASION)]))
+    return out
+
+
+def run_row(command: list[str], timeout: float, is_slugs: bool) -> dict:
+    full = command if is_slugs else command + ["--timeout", f"{timeout:g}"]
+    start = time.monotonic()
+    try:
+        proc = subprocess.run(full, capture_output=True, text=True, timeout=timeout + 30)
+    except subprocess.TimeoutExpired:
+        return {"status": "killed", "seconds": time.monotonic() - start, "line": ""}
+    seconds = time.monotonic() - start
+    text = (proc.stdout + proc.stderr).strip().splitlines()
+    answer = next((line for line in proc.stdout.splitlines()
+                   if line.strip() in ("REALIZABLE", "UNREALIZABLE")), "")
+    if is_slugs:
+        realizable = "RESULT: Specification is realizable." in proc.stdout + proc.stderr
+        unreal = "RESULT: Specification is unrealizable." in proc.stdout + proc.stderr
+        answer = "REALIZABLE" if realizable else "UNREALIZABLE" if unreal else ""
+    if proc.returncode == 124 or (is_slugs and seconds > timeout):
+        status = "timeout"
+    elif answer:
+        status = answer.lower()
+    else:
+        status = f"exit {proc.returncode}"
+    verified = next((line for line in text if line.startswith("strategy:")), "")
+    return {"status": status, "seconds": seconds, "line": verified or (text[-1] if text else "")}
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--timeout", type=float, default=60.0)
+    parser.add_argument("--match", default="")
+    parser.add_argument("--out", type=Path, default=RESULTS)
+    args = parser.parse_args(argv)
+    slugs = os.environ.get("SLUGS")
+    loads = []
+    lines = [header("The frontier: bigger interleaved teams and basicEvasion",
+                    command_line("frontier.py", argv)),
+             f"One run per row, each its own process, one at a time, `--timeout {args.timeout:g}` "
+             "(slugs: killed past it); seconds of wall clock, the interpreter's start and the "
+             "game's construction included.  Load: the 1-minute load average before each row.",
+             "", "| target | answer | seconds | load | last line |", "|---|---|---|---|---|"]
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, command in rows_to_run(Path(tmp), slugs):
+            if args.match not in label:
+                continue
+            load = os.getloadavg()[0]
+            loads.append(load)
+            is_slugs = slugs is not None and command[0] == slugs
+            r = run_row(command, args.timeout, is_slugs)
+            line = r["line"].replace("|", "/").replace(tmp + "/", "")[:110]
+            lines.append(f"| {label} | {r['status']} | {r['seconds']:.1f} | {load:.1f} | "
+                         f"{line} |")
+            print(lines[-1], file=sys.stderr, flush=True)
+    if not slugs:
+        lines += ["", "slugs not run: set SLUGS to its binary."]
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "frontier.md").write_text("\n".join(lines) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
