@@ -69,33 +69,40 @@ def rows_to_run(folder: Path, slugs: str | None) -> list[tuple[str, list[str]]]:
          synth + [str(EVASION), "--solver", "bdd", "--realizability"]),
     ]
     if slugs:
+        # slugs reads slugsin: the bit-level game written by mrsynth's writer, as in peers.py
         out.append(("basicEvasion, slugs --fixedPointRecycling",
-                    [slugs, "--fixedPointRecycling", str(EVASION)]))
+                    [sys.executable, "-c", SLUGS_ROW, str(EVASION)]))
     return out
+
+
+#: one run of slugs on a file, through :mod:`mrsynth.comparison.slugs_peer` (prints the answer)
+SLUGS_ROW = ("import sys; from mrsynth.comparison import slugs_peer; "
+             "from mrsynth.spec.loading import load_bitgame, LoadOptions; "
+             "r = slugs_peer.solve(load_bitgame(sys.argv[1], LoadOptions())); "
+             "print('REALIZABLE' if r.realizable else 'UNREALIZABLE'); "
+             "print(f'slugs: {r.seconds:.3f} s')")
 
 
 def run_row(command: list[str], timeout: float, is_slugs: bool) -> dict:
     full = command if is_slugs else command + ["--timeout", f"{timeout:g}"]
     start = time.monotonic()
     try:
-        proc = subprocess.run(full, capture_output=True, text=True, timeout=timeout + 30)
+        proc = subprocess.run(full, capture_output=True, text=True,
+                              timeout=timeout if is_slugs else timeout + 30)
     except subprocess.TimeoutExpired:
-        return {"status": "killed", "seconds": time.monotonic() - start, "line": ""}
+        return {"status": "timeout" if is_slugs else "killed",
+                "seconds": time.monotonic() - start, "line": ""}
     seconds = time.monotonic() - start
     text = (proc.stdout + proc.stderr).strip().splitlines()
     answer = next((line for line in proc.stdout.splitlines()
                    if line.strip() in ("REALIZABLE", "UNREALIZABLE")), "")
-    if is_slugs:
-        realizable = "RESULT: Specification is realizable." in proc.stdout + proc.stderr
-        unreal = "RESULT: Specification is unrealizable." in proc.stdout + proc.stderr
-        answer = "REALIZABLE" if realizable else "UNREALIZABLE" if unreal else ""
     if proc.returncode == 124 or (is_slugs and seconds > timeout):
         status = "timeout"
     elif answer:
         status = answer.lower()
     else:
         status = f"exit {proc.returncode}"
-    verified = next((line for line in text if line.startswith("strategy:")), "")
+    verified = next((line for line in text if line.startswith(("strategy:", "slugs:"))), "")
     return {"status": status, "seconds": seconds, "line": verified or (text[-1] if text else "")}
 
 
@@ -120,7 +127,7 @@ def main(argv=None) -> int:
                 continue
             load = os.getloadavg()[0]
             loads.append(load)
-            is_slugs = slugs is not None and command[0] == slugs
+            is_slugs = command[1:2] == ["-c"]
             r = run_row(command, args.timeout, is_slugs)
             line = r["line"].replace("|", "/").replace(tmp + "/", "")[:110]
             lines.append(f"| {label} | {r['status']} | {r['seconds']:.1f} | {load:.1f} | "

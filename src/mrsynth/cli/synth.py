@@ -48,7 +48,7 @@ bounded synthesis (--bounded):
   bounds the whole run (building the game, solving, checking). When it expires, one line on
   stderr says how far the solve got, nothing is written, and the exit status is 124. The
   solve notices the deadline between two inner iterations, building the game between two
-  formulas; the check is not interrupted, the deadline is noticed when it ends.
+  formulas, the check between nodes (or, for a symbolic controller, between images).
 size limit:
   a task's game is estimated (regions x robots x bits) before it is built; over the limit
   (1,000,000, or the environment variable MRSYNTH_MAX_GAME_SIZE, 0 for none) the task is
