@@ -129,3 +129,17 @@ def test_cli_verify_cut_by_timeout_exits_124_with_one_line(tmp_path):
 def test_cli_verify_of_a_big_controller_cut_by_timeout(tmp_path):
     """Example 1 unminimised: 2,779 nodes, about 4 s to check, cut at 0.5 s."""
     _cut_on_the_command_line(tmp_path, ROOT / "examples" / "example1.yaml", "0.5")
+
+
+def test_symbolic_counterstrategy_check_is_bounded_too():
+    from mrsynth.verifier.symbolic_counterstrategy import verify_symbolic_counterstrategy
+
+    game = api.load(str(ROOT / "examples" / "example2.yaml"), motion="one-at-a-time")
+    counter = api.synthesize(game, "bdd", controller="symbolic", check=False).controller
+    monitor, seen = _ticking(10**6)
+    assert verify_symbolic_counterstrategy(game, counter, monitor=monitor).ok
+    steps = [p.info.get("step") for p in seen]
+    assert "reachable states" in steps and "liveness" in steps
+    monitor, _ = _ticking(len(seen) // 2)
+    with pytest.raises(SynthesisTimeout):
+        verify_symbolic_counterstrategy(game, counter, monitor=monitor)

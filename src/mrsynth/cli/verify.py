@@ -6,8 +6,9 @@ import argparse
 import json
 import sys
 
-from ..api import verify
+from ..controller.symbolic_counterstrategy import SYMBOLIC
 from ..errors import SynthesisTimeout
+from ..synthesis.controllers import verify
 from ..verifier import format_report
 from .options import EXIT_TIMEOUT, add_spec_options, load_with_strategy
 
@@ -20,7 +21,9 @@ def add_parser(sub) -> None:
                     "the independent verifier. Exit 0 when it holds, 1 when it does not, "
                     "124 out of time (--timeout).")
     add_spec_options(p)
-    p.add_argument("strategy", metavar="STRATEGY", help="strategy JSON file")
+    p.add_argument("strategy", metavar="STRATEGY",
+                   help="strategy JSON file, or a symbolic controller file (strategy or "
+                        "counterstrategy)")
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")
     p.add_argument("--timeout", type=float, default=None, metavar="S",
                    help="stop the check after this many seconds (exit 124), counted once the "
@@ -37,7 +40,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"mrsynth: timeout: {err}", file=sys.stderr)
         return EXIT_TIMEOUT
     if args.json:
-        print(json.dumps({"ok": report.ok, "kind": strategy.kind, "states": len(strategy),
+        states = report.checked.get("reachable_nodes") if isinstance(strategy, SYMBOLIC) \
+            else len(strategy)
+        print(json.dumps({"ok": report.ok, "kind": strategy.kind, "states": states,
                           "problems": list(report.problems), "checked": report.checked},
                          sort_keys=True, default=str))
     else:
