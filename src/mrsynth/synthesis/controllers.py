@@ -19,6 +19,7 @@ from ..controller.symbolic_counterstrategy import (SYMBOLIC, SymbolicCounterstra
                                                   read_symbolic_any)
 from ..errors import MrsynthError, StrategyError
 from ..game.bits import BitGame
+from ..solvers.progress import Monitor
 from ..spec.loading import load_bitgame
 from ..spec.provenance import check_spec_hash, merge, read_record
 from ..verifier import verify as check
@@ -87,7 +88,8 @@ def explicit(controller: Strategy | SymbolicController, game: BitGame | None = N
     return controller
 
 
-def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -> "Report":
+def verify(game_or_path: GameLike, controller: ControllerLike, *, timeout: float | None = None,
+           **options: Any) -> "Report":
     """Check a strategy or counterstrategy against the game with the independent verifier.
 
     Parameters
@@ -98,6 +100,10 @@ def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -
         A :class:`~mrsynth.controller.strategy.Strategy`, a :class:`networkx.DiGraph` of one
         (:mod:`mrsynth.controller.graph`), or a strategy JSON file (whose recorded options build
         the game when ``game_or_path`` is a file).
+    timeout
+        Seconds for the check (counted once the game and the controller are read), else
+        :class:`~mrsynth.errors.SynthesisTimeout`, noticed between nodes (or images) of the
+        check; ``None`` for none.
     **options
         Load options, as for :func:`load`.
 
@@ -110,22 +116,29 @@ def verify(game_or_path: GameLike, controller: ControllerLike, **options: Any) -
     ------
     StrategyError, SpecError, OptionsConflictError
         Bad input.
+    SynthesisTimeout
+        Out of time (``timeout``).
     """
-
+    if timeout is not None and not timeout > 0:
+        raise MrsynthError(f"the timeout must be a positive number of seconds, not {timeout}")
     if isinstance(controller, (str, os.PathLike)):
         if isinstance(game_or_path, BitGame):
 
             if any(v is not None for v in options.values()):
                 raise MrsynthError("load options apply to a file, not to a game already built")
-            return check_controller(game_or_path, read_controller(controller, game_or_path))
-        game, strategy = load_with_strategy(game_or_path, controller, **options)
-        return check_controller(game, strategy)
-    return check_controller(game_of(game_or_path, **options), controller)
+            game, strategy = game_or_path, read_controller(controller, game_or_path)
+        else:
+            game, strategy = load_with_strategy(game_or_path, controller, **options)
+    else:
+        game, strategy = game_of(game_or_path, **options), controller
+    return check_controller(game, strategy, Monitor(timeout=timeout))
 
 
-def check_controller(game: BitGame, controller: Any) -> "Report":
+def check_controller(game: BitGame, controller: Any, monitor: Monitor | None = None) -> "Report":
+    """The independent check of ``controller`` against ``game``; ``monitor`` (the solve's
+    deadline) is asked between nodes (or images) by every check."""
     if isinstance(controller, SymbolicController):
-        return verify_symbolic(game, controller)
+        return verify_symbolic(game, controller, monitor=monitor)
     if isinstance(controller, SymbolicCounterstrategy):
-        return verify_symbolic_counterstrategy(game, controller)
-    return check(game, controller)
+        return verify_symbolic_counterstrategy(game, controller, monitor=monitor)
+    return check(game, controller, monitor=monitor)

@@ -29,7 +29,7 @@ from ..solvers import synthesize as solve
 from ..solvers.progress import Monitor
 from ..solvers.registry import DEFAULT_SOLVER
 from ..spec.provenance import stamp
-from .controllers import explicit, verify
+from .controllers import check_controller, explicit
 from .games import GameLike, PathLike, game_of, game_summary
 
 if TYPE_CHECKING:
@@ -185,8 +185,8 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     timeout
         Seconds.  Without ``bounded``: for the whole call (loading, solving, checking), else
         :class:`~mrsynth.errors.SynthesisTimeout` (noticed between two inner iterations of the
-        solve, and between two formulas while building the game; checking is not
-        interrupted).  With ``bounded``: for the search of the
+        solve, between two formulas while building the game, and between nodes (or images)
+        of the check).  With ``bounded``: for the search of the
         smallest controller only, as :func:`mrsynth.bounded.bounded_synthesize` documents.
     on_progress
         Called with a :class:`~mrsynth.solvers.progress.Progress` at every inner iteration.
@@ -269,7 +269,7 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
         if check:
             monitor.check("verify")
             t0 = time.perf_counter()
-            result.report = verify(game, made)
+            result.report = check_controller(game, made, monitor)
             timings["verify"] = timings["verification"] = time.perf_counter() - t0
             result.verified = result.report.ok
             monitor.check("verify", done=True)

@@ -44,8 +44,13 @@ log = logging.getLogger(__name__)
 
 
 def verify_symbolic_counterstrategy(bitgame: BitGame, counter: SymbolicCounterstrategy, *,
-                                    max_per_check: int = DEFAULT_MAX_PER_CHECK) -> Report:
+                                    max_per_check: int = DEFAULT_MAX_PER_CHECK,
+                                    monitor: Any = None) -> Report:
     """Check a symbolic counterstrategy against ``bitgame`` (see the module docstring).
+
+    ``monitor`` is the deadline, asked at every fixpoint iteration: an object with
+    ``check(stage, **info)`` that raises once out of time (a
+    :class:`mrsynth.solvers.progress.Monitor`); ``None`` for none.
 
     Raises
     ------
@@ -53,6 +58,10 @@ def verify_symbolic_counterstrategy(bitgame: BitGame, counter: SymbolicCounterst
         The counterstrategy is over other state bits than the game.
     """
     from dd import cudd
+
+    def tick(step: str) -> None:
+        if monitor is not None:
+            monitor.check("verify", step=step)
 
     if tuple(counter.variables) != tuple(bitgame.state_bits) or \
             counter.n_inputs != len(bitgame.input_bits):
@@ -158,6 +167,7 @@ def verify_symbolic_counterstrategy(bitgame: BitGame, counter: SymbolicCounterst
     for jj, u in enumerate(starts):
         frontier[index(jj, 0)] = init & u
     while any(f != b.false for f in frontier):
+        tick("reachable states")
         new = [b.false] * m
         for k, f in enumerate(frontier):
             if f == b.false:
@@ -205,6 +215,7 @@ def verify_symbolic_counterstrategy(bitgame: BitGame, counter: SymbolicCounterst
     for e, goal in enumerate(env_goals):
         z = list(reach)
         while True:
+            tick("liveness")
             z_next = [r & p for r, p in zip(reach, pre(z, ~goal))]
             if z_next == z:
                 break
@@ -216,11 +227,13 @@ def verify_symbolic_counterstrategy(bitgame: BitGame, counter: SymbolicCounterst
                 break
     z = list(reach)
     while True:
+        tick("liveness")
         z_next = list(z)
         for goal in sys_goals:
             met = pre(z, goal)
             y = [b.false] * m
             while True:
+                tick("liveness")
                 y_next = [r & (a | c) for r, a, c in zip(z, met, pre(y))]
                 if y_next == y:
                     break
