@@ -100,8 +100,3 @@ def check_outputs(args: argparse.Namespace) -> None:
             raise MrsynthError(f"{option} {path}: is a folder, not a file")
 
 
-def explicit_controller(controller, bitgame):
-    """``controller`` as an explicit machine (a symbolic controller file is expanded from its
-    initial states, relationally, see :meth:`mrsynth.controller.symbolic.SymbolicController.expand`)."""
-    return controllers.explicit(controller, bitgame)
-

@@ -12,10 +12,10 @@ from ..pictures.files import FORMATS, picture_format, write_figure
 from ..pictures.regions_map import map_figure
 from ..pictures.workspace import workspace_figure
 from ..spec.loading import is_task_file
+from ..synthesis.controllers import explicit
 from ..task.taskfile import load_task
 from ..workspace.ltlmop_regions import read_ltlmop_regions
-from .options import (add_spec_options, check_outputs, explicit_controller, load_options,
-                      load_with_strategy)
+from .options import add_spec_options, check_outputs, load_options, load_with_strategy
 
 log = logging.getLogger(__name__)
 
@@ -78,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"workspace written to {args.png}")
         return 0
     bitgame, strategy = load_with_strategy(args, args.strategy)
-    strategy = explicit_controller(strategy, bitgame)  # a symbolic file: expanded
+    strategy = explicit(strategy, bitgame)  # a symbolic file: expanded
     title = f"{Path(args.spec).name}: {strategy.kind}, {len(strategy)} nodes"
     if args.png:
         write_figure(controller_figure(strategy, bitgame, title=title), args.png, dpi=100,

@@ -16,7 +16,8 @@ from ..sim.render import render_gif, render_png
 from ..sim.report import summary_lines, unmeetable_goals
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES, synthesize
 from ..spec.loading import load_bitgame
-from .options import (add_reply_option, add_spec_options, check_outputs, explicit_controller,
+from ..synthesis.controllers import explicit
+from .options import (add_reply_option, add_spec_options, check_outputs,
                       load_options, load_with_strategy)
 
 log = logging.getLogger(__name__)
@@ -81,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     check_outputs(args)
     if args.strategy:  # the game as the strategy file records it was made
         bitgame, strategy = load_with_strategy(args, args.strategy)
-        strategy = explicit_controller(strategy, bitgame)  # a symbolic file: expanded
+        strategy = explicit(strategy, bitgame)  # a symbolic file: expanded
     else:
         bitgame, strategy = load_bitgame(args.spec, load_options(args)), None
     model = DiscreteModel(bitgame)
