@@ -11,6 +11,7 @@ from ..game.bits import int_variable
 from ..game.game import Game, Variable
 from ..logic.formula import REGION_PROPOSITIONS
 from ..task.task import SECTIONS, Task
+from ..workspace.timing import TravelTimes
 from . import names
 
 Owner = Literal["env", "sys"]
@@ -173,6 +174,9 @@ def finish(task: Task, motion: str, options, inputs, outputs, generated,
     """Append the user's sections (their robot propositions resolved with ``regions``, see
     :func:`proposition_resolver`) to the ``generated`` ones, build the game and validate it.
 
+    The game's meta holds, besides the names, the robots' ``travel_times``
+    (:class:`~mrsynth.workspace.timing.TravelTimes`, read by time-aware extraction).
+
     Raises
     ------
     SpecError
@@ -183,6 +187,7 @@ def finish(task: Task, motion: str, options, inputs, outputs, generated,
                                  for robot, tested in regions.items()}}
     parts = {s: tuple(generated.get(s, ())) + user[s] for s in SECTIONS}
     meta["words"] = task_words(task, regions)
+    meta["travel_times"] = TravelTimes(task.workspace, {r.name: r.speed for r in task.robots})
     meta["lines"] = {s: (None,) * len(tuple(generated.get(s, ()))) + task_lines(task, s)
                      for s in SECTIONS}
     game = Game(inputs=tuple(inputs), outputs=tuple(outputs), name=task.name,

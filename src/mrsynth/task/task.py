@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 from ..errors import SpecError, TemporalFormError, UnknownNameError
 from ..workspace import Workspace
+from ..workspace.timing import check_speed
 from ..logic import ast
 from ..logic.formula import KEYWORDS, REGION_PROPOSITIONS
 
@@ -39,12 +40,17 @@ def check_name(name: object, what: str) -> str:
 
 @dataclass(frozen=True)
 class Robot:
-    """A robot: its start region, its sensors (environment Booleans) and actions (system Booleans)."""
+    """A robot: its start region, its sensors (environment Booleans) and actions (system Booleans).
+
+    ``speed`` is its top speed in length units per second for the time model
+    (:mod:`mrsynth.workspace.timing`); ``None`` for the default.
+    """
 
     name: str
     start: str
     sensors: tuple[str, ...] = ()
     actions: tuple[str, ...] = ()
+    speed: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "sensors", tuple(self.sensors))
@@ -59,6 +65,12 @@ class Robot:
             An invalid or reserved name, or a sensor or action named twice.
         """
         check_name(self.name, "robot")
+        if self.speed is not None:
+            try:
+                check_speed(self.speed)
+            except ValueError as err:
+                raise SpecError(f"robot {self.name}: {err}",
+                                expected="a positive number of length units per second") from None
         seen: set[str] = set()
         for kind, names in (("sensor", self.sensors), ("action", self.actions)):
             for n in names:

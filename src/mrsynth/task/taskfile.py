@@ -17,6 +17,7 @@ A task file is a mapping with these keys (``workspace`` and ``robots`` are requi
         start: r1
         sensors: [glass]               # environment Booleans
         actions: [carrying_glass]      # system Booleans
+        speed: 0.5                     # optional, length units per second (time model)
     proximity: true                    # default: no two robots ever in one region
     env_init: []                       # six sections, each a list of formulas
     env_safety: []
@@ -47,6 +48,7 @@ from ..errors import SpecError, UnknownNameError, WorkspaceError
 from ..workspace import Region, Workspace, check_polygon, find_overlap, grid_workspace
 from ..workspace.ltlmop_regions import read_ltlmop_regions
 from ..workspace.regions import RELATIVE_TOLERANCE
+from ..workspace.timing import check_speed
 from ..logic import ast
 from ..logic.formula import Locator, parse_formula
 from .size import check as size_check, limit as size_limit
@@ -57,7 +59,7 @@ log = logging.getLogger(__name__)
 __all__ = ["load_task", "parse_task", "parse_formula"]
 
 _TOP_KEYS = ("name", "description", "workspace", "robots", "proximity") + SECTIONS
-_ROBOT_KEYS = ("name", "start", "sensors", "actions")
+_ROBOT_KEYS = ("name", "start", "sensors", "actions", "speed")
 _STR = "tag:yaml.org,2002:str"
 _INT = "tag:yaml.org,2002:int"
 _FLOAT = "tag:yaml.org,2002:float"
@@ -394,7 +396,18 @@ class _Reader:
                                      f"which {owners[var]} already uses", name_node,
                                      "robot, sensor and action names whose variables differ")
                 owners[var] = f"robot {name}"
-            robots.append(Robot(name, start, tuple(props["sensors"]), tuple(props["actions"])))
+            speed = None
+            if "speed" in entries:
+                speed_node = entries["speed"][1]
+                speed = self.scalar(speed_node, (_INT, _FLOAT), f"the speed of {name}",
+                                    "a positive number")
+                try:
+                    speed = check_speed(speed)
+                except ValueError as err:
+                    raise self.error(SpecError, f"robot {name}: {err}", speed_node,
+                                     "a positive number of length units per second") from None
+            robots.append(Robot(name, start, tuple(props["sensors"]), tuple(props["actions"]),
+                                speed))
         return tuple(robots)
 
     # ------------------------------------------------------------------ formulas
