@@ -233,7 +233,7 @@ ERRORS = [
      "t.yaml:12:1: key 'sys_init' appears twice in the task file"),
     (SpecError, BASE.replace("    start: r4\n", "    start: r4\n    sensor: [x]\n"),
      "t.yaml:11:5: unknown key 'sensor' in a robot (expected one of name, start, sensors, "
-     "actions)"),
+     "actions, speed)"),
     (SpecError, "workspace:\n  grid: {rows: 1, cols: 1}\n  regions: {}\nrobots: []\n",
      "t.yaml:2:3: give one of regions, grid and regions_file in workspace (expected regions: "
      "{r1: [[x, y], ...], ...}, grid: {rows: R, cols: C} or regions_file: map.regions)"),
