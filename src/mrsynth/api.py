@@ -296,6 +296,7 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
                region_encoding: str | None = None, fairness: str | None = None,
                at_most_one_completion: bool | None = None,
                robotics_semantics: bool | None = None, reply: str | None = None,
+               goal_order: str | None = None,
                minimize: bool | str = True, controller: str = "auto",
                on_answer: Callable[[bool], None] | None = None) -> Result:
     """Decide realizability; build and check the strategy or counterstrategy.
@@ -327,9 +328,12 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
     motion, region_encoding, fairness, at_most_one_completion, robotics_semantics
         As for :func:`load`, when ``game_or_path`` is a path.
     reply
-        The strategy's reply rule, ``canonical`` or ``progress``; by default the one
+        The strategy's reply rule, ``canonical``, ``progress`` or ``time``; by default the one
         :func:`mrsynth.solvers.synthesis.default_reply` picks (``progress`` for interleaved
         motion on the explicit, bdd and auto back ends); not with ``bounded``.
+    goal_order
+        ``round-robin`` or ``any`` (:mod:`mrsynth.solvers.timed_extract`); by default
+        :func:`mrsynth.solvers.synthesis.default_goal_order`; not with ``bounded``.
     minimize
         Minimise the controller (:mod:`mrsynth.controller.minimize`): ``True`` (``keep-progress``), a mode,
         or ``False``.
@@ -372,6 +376,8 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
 
         if reply is not None:
             raise MrsynthError("the reply rule (--reply) does not apply to bounded synthesis")
+        if goal_order is not None:
+            raise MrsynthError("the goal order (--goal-order) does not apply to bounded synthesis")
         if controller == "symbolic":
             raise MrsynthError("bounded synthesis builds explicit controllers, not symbolic ones")
         solved = bounded_synthesize(game, solver=solver, max_states=max_states, timeout=timeout)
@@ -386,6 +392,7 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
 
         solved = solve(game, solver, strategy=strategy, counterstrategy=strategy,
                        options=solver_options, monitor=monitor, reply=reply,
+                       goal_order=goal_order,
                        minimize=minimize, controller=controller, on_answer=on_answer)
     timings["solve"] = solved.seconds
     timings.update(getattr(solved, "timings", {}))

@@ -15,7 +15,7 @@ from .. import api
 from ..encodings import FAIRNESS, MOTIONS
 from ..errors import MrsynthError
 from ..game.bits import ENCODINGS
-from ..solvers.extract import REPLY_RULES
+from ..solvers.extract import GOAL_ORDERS, REPLY_RULES
 from ..spec.provenance import merge
 
 EXIT_REALIZABLE, EXIT_UNREALIZABLE, EXIT_ERROR = 10, 20, 2
@@ -30,7 +30,13 @@ def add_reply_option(p: argparse.ArgumentParser, what: str = "of the strategy") 
                         "advances the other goals (progress: robots move together and rest once "
                         "their goal holds). Default: progress for interleaved motion on the "
                         "explicit, bdd and auto back ends, canonical otherwise (pysat/z3 extract "
-                        "progress several times slower)")
+                        "progress several times slower); time: the one that meets the pursued "
+                        "goal soonest by the time model, the other robots heading for their next "
+                        "goals")
+    p.add_argument("--goal-order", choices=GOAL_ORDERS, default=None,
+                   help=f"order the goals are pursued in {what}: round-robin (default) or any "
+                        "(the nearest goal not yet met in the current round; a round ends when "
+                        "every goal has held)")
 
 
 def add_spec_options(p: argparse.ArgumentParser) -> None:

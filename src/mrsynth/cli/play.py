@@ -63,7 +63,8 @@ def load_controller(args: argparse.Namespace):
     """The game and the explicit controller to play: from ``args.strategy`` or synthesized."""
     if args.strategy:
         return load_with_strategy(args, args.strategy)
-    result = synthesize(args.spec, args.solver, reply=args.reply, controller="explicit",
+    result = synthesize(args.spec, args.solver, reply=args.reply, goal_order=args.goal_order,
+                        controller="explicit",
                         **given_options(args))
     if result.controller is None:
         raise MrsynthError("synthesis gave neither a strategy nor a counterstrategy")

@@ -180,7 +180,8 @@ def check_options(args: argparse.Namespace) -> None:
 
 def _strategy(args: argparse.Namespace, bitgame):
     """The strategy from synthesis (a counterstrategy if unrealizable)."""
-    result = synthesize(bitgame, args.solver, reply=args.reply)
+    result = synthesize(bitgame, args.solver, reply=args.reply,
+                        goal_order=args.goal_order)
     controller = result.strategy if result.realizable else result.counterstrategy
     if controller is None:
         raise SimulationError("synthesis gave neither a strategy nor a counterstrategy")

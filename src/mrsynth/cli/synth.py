@@ -152,7 +152,7 @@ def run(args: argparse.Namespace) -> int:
             result = synthesize(args.spec, args.solver, check=not args.no_verify,
                                 bounded=args.bounded, max_states=args.max_states,
                                 timeout=args.timeout, on_progress=status, solver_options=options,
-                                reply=args.reply,
+                                reply=args.reply, goal_order=args.goal_order,
                                 minimize=False if args.no_minimize else args.minimize,
                                 strategy=not args.realizability,
                                 controller="explicit" if args.bounded else args.controller,

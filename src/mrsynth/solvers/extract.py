@@ -52,6 +52,7 @@ from ..logic.predicate import step_predicate
 from .base import Backend, InSet, State
 from .fixpoint import EnvFixpoint, Fixpoint
 from .progress import Monitor, unlimited
+from .timed_extract import GOAL_ORDERS, extract_timed_strategy
 
 log = logging.getLogger(__name__)
 
@@ -79,7 +80,7 @@ def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
 
 
 #: the reply rules of :func:`extract_strategy`
-REPLY_RULES = ("canonical", "progress")
+REPLY_RULES = ("canonical", "progress", "time")
 #: ``Strategy.meta`` key of each node's ranks: node id -> the rank of its state for every system
 #: goal (:data:`_UNRANKED` outside the care set); read by :mod:`mrsynth.controller.minimize`
 RANKS = "ranks"
@@ -87,7 +88,8 @@ _UNRANKED = 1 << 30
 
 
 def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000,
-                     reply: str = "canonical", monitor: Monitor | None = None) -> Strategy:
+                     reply: str = "canonical", monitor: Monitor | None = None,
+                     goal_order: str = "round-robin") -> Strategy:
     """The system's explicit strategy over the part reachable from the initial states.
 
     Parameters
@@ -102,12 +104,28 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
     monitor
         Told the number of nodes before each node is expanded; may stop the extraction
         (:class:`~mrsynth.errors.SynthesisTimeout`).
+    goal_order
+        One of :data:`GOAL_ORDERS`: ``round-robin`` pursues the goals ``0, 1, 2, ...``; ``any``
+        the nearest goal not yet met in the current round.  ``reply="time"`` and
+        ``goal_order="any"`` are built by
+        :func:`mrsynth.solvers.timed_extract.extract_timed_strategy` (``progress`` replies are
+        round-robin only).
     """
     if reply not in REPLY_RULES:
         raise SolverError(f"unknown reply rule {reply!r}: use one of {', '.join(REPLY_RULES)}")
+    if goal_order not in GOAL_ORDERS:
+        raise SolverError(f"unknown goal order {goal_order!r}: use one of "
+                          f"{', '.join(GOAL_ORDERS)}")
+    if goal_order == "any" and reply == "progress":
+        raise SolverError("progress replies follow the goals round robin: use --reply time or "
+                          "canonical with --goal-order any")
     monitor = monitor or unlimited()
     if not fp.complete:
         raise SolverError("the fixpoint stopped early (unrealizable): it has no strategy")
+    if reply == "time" or goal_order == "any":
+        return extract_timed_strategy(backend, fp, _strategy_initial_states(backend, fp.z),
+                                      reply=reply, goal_order=goal_order, max_nodes=max_nodes,
+                                      monitor=monitor, ranks_key=RANKS)
     game = backend.game
     sys_goals, env_goals = game.sys_goals, game.env_goals
     n_goals = len(sys_goals)

@@ -95,10 +95,16 @@ def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
     return "canonical"
 
 
+def default_goal_order(bitgame: BitGame, reply: str) -> str:
+    """The goal order used when none is given: ``round-robin`` (the standard construction's,
+    and the only one ``progress`` replies follow)."""
+    return "round-robin"
+
+
 def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
                counterstrategy: bool = True, options: dict[str, Any] | None = None,
                monitor: Monitor | None = None, reply: str | None = None,
-               minimize: bool | str = True, controller: str = "explicit",
+               goal_order: str | None = None, minimize: bool | str = True, controller: str = "explicit",
                on_answer: Callable[[bool], None] | None = None) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
 
@@ -120,6 +126,9 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     reply
         The strategy's reply rule (:data:`mrsynth.solvers.extract.REPLY_RULES`); default
         :func:`default_reply`.
+    goal_order
+        The order the strategy pursues the system goals in
+        (:data:`mrsynth.solvers.timed_extract.GOAL_ORDERS`); default :func:`default_goal_order`.
     minimize
         Minimise the strategy (:func:`mrsynth.controller.minimize.minimize_result`): ``True`` or a mode of
         :data:`mrsynth.controller.minimize.MODES` (``True`` is ``keep-progress``), ``False`` to keep it as
@@ -171,9 +180,13 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         result.stats["controller"], result.stats["controller_reason"] = "explicit", "asked for"
     if realizable and strategy and form == "explicit":
         rule = default_reply(bitgame, solver) if reply is None else reply
-        result.strategy = extract_strategy(backend, fp, reply=rule, monitor=monitor)
+        order = default_goal_order(bitgame, rule) if goal_order is None else goal_order
+        result.strategy = extract_strategy(backend, fp, reply=rule, monitor=monitor,
+                                           goal_order=order)
         result.strategy.meta["reply"] = rule
+        result.strategy.meta["goal_order"] = order
         result.stats["reply"] = rule
+        result.stats["goal_order"] = order
     elif not realizable and counterstrategy:
         efp = env_winning_region(backend, monitor=monitor)
         result.stats["env_fixpoint_iterations"] = dict(efp.iterations)
