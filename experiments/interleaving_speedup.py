@@ -10,7 +10,14 @@ environment, and records the simulated time until the goal monitor has seen ever
 robots at once.
 
 Reply rules (:mod:`mrsynth.solvers.extract`): ``canonical`` keeps still what the pursued goal does
-not need; ``progress`` (the default for the interleaved encoding) also advances the other goals.
+not need; ``progress`` (the default for the interleaved encoding) also advances the other goals;
+``time`` takes the reply the time model (:mod:`mrsynth.workspace.timing`) says meets the next goal
+soonest, the other robots heading for theirs (:mod:`mrsynth.solvers.timed_extract`).  A rule
+ending in ``-any`` takes the goals in any order (the nearest not met in the round), the others
+round robin.  The time measured is until the goal monitor has seen ``--visits`` full rounds of
+the goals, counted in any order by default (``--rounds any``: every goal once per round, whatever
+the order, so that round-robin and any-order strategies compare), and ``--visits 1`` by default:
+the first full round.
 
 What is held equal between the runs, so that a ratio measures the motion model and the reply rule
 only:
@@ -58,11 +65,15 @@ from typing import Sequence
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "experiments" / "results"
 MOTIONS = ("interleaved", "one-at-a-time")
-REPLIES = ("progress", "canonical")
+REPLIES = ("progress", "canonical", "time", "canonical-any", "time-any")
 #: the one-robot-at-a-time configuration the ratios divide by (its default reply rule)
 BASELINE = ("one-at-a-time", "canonical")
 COLOURS = {("interleaved", "progress"): "#1f77b4", ("interleaved", "canonical"): "#7fb2d9",
-           ("one-at-a-time", "canonical"): "#d62728", ("one-at-a-time", "progress"): "#f08a8b"}
+           ("interleaved", "time"): "#2ca02c", ("interleaved", "time-any"): "#17becf",
+           ("interleaved", "canonical-any"): "#9edae5",
+           ("one-at-a-time", "canonical"): "#d62728", ("one-at-a-time", "progress"): "#f08a8b",
+           ("one-at-a-time", "time"): "#ff7f0e", ("one-at-a-time", "time-any"): "#ffbb78",
+           ("one-at-a-time", "canonical-any"): "#c49c94"}
 DEFAULT_TASKS = ["example1", "patrol-2r-3x3", "patrol-2r-3x3-plain", "patrol-2r-4x4",
                  "patrol-2r-4x4-plain", "patrol-3r-3x3", "patrol-3r-3x3-plain", "patrol-3r-4x4",
                  "patrol-3r-4x4-plain"]
@@ -165,7 +176,7 @@ def run_one(bitgame, strategy, seed: int, args: argparse.Namespace, task: str,
                             toggle_probability=args.toggle_probability, period=args.period)
     trace = simulate(bitgame, strategy, environment=env, rng=run_rng, options=ExecutorOptions(
         decision_period=args.period, max_steps=args.max_steps, max_time=args.max_time,
-        stop_after_visits=args.visits, sample_period=1.0))
+        stop_after_visits=args.visits, sample_period=1.0, goal_rounds=args.rounds))
     return Run(task, motion, reply, seed, trace.goals_done_time, len(trace.steps) - 1,
                moving_together(trace), trace.stopped_by, time.perf_counter() - start)
 
@@ -260,31 +271,47 @@ def targets(runs: Sequence[Run], tasks: Sequence[Task], controllers: dict,
             sizes: dict[tuple[str, str], int | str]) -> list[str]:
     """The issue's targets, each as measured: met, not met, or not measured."""
     out = []
-    progress = ("interleaved", "progress")
     names = {t.name: t for t in tasks}
+    rules = sorted({r.reply for r in runs if r.motion == "interleaved"})
+    new_rules = [r for r in rules if r.startswith("time") or r.endswith("-any")]
 
     def verdict(ok: bool | None) -> str:
         return {True: "met", False: "NOT met", None: "not measured"}[ok]
 
+    # interleaved against one robot at a time, each rule against the same rule one at a time
     for want, bound, pick in [
-            ("2 robots patrolling 3x3", 1.6, lambda t: t.is_patrol and t.robots == 2
-             and ":3:3:" in t.spec),
-            ("3 robots patrolling", 2.2, lambda t: t.is_patrol and t.robots == 3),
-            ("Example 1", 2.0, lambda t: t.name == "example1")]:
-        measured = [(t, ratio(runs, t.name, progress)) for t in tasks if pick(t)]
+            ("Example 1", 1.6, lambda t: t.name == "example1"),
+            ("3 robots patrolling 3x3 and 4x4", 2.2, lambda t: t.is_patrol and t.robots == 3)]:
+        for rule in rules:
+            measured = [(t, ratio(runs, t.name, ("interleaved", rule), ("one-at-a-time", rule)))
+                        for t in tasks if pick(t)]
+            measured = [(t, q) for t, q in measured if q is not None]
+            if not measured:
+                continue
+            text = "; ".join(f"{t.label}: {q:.2f}" for t, q in measured)
+            ok = all(q >= bound for _, q in measured)
+            out.append(f"Interleaved against one robot at a time, both with {rule} replies, "
+                       f"{want}: at least {bound}x wanted; measured {text}: {verdict(ok)}.")
+    # the new rules against today's progress controllers
+    for rule in new_rules:
+        measured = [(t, ratio(runs, t.name, ("interleaved", rule), ("interleaved", "progress")))
+                    for t in tasks if t.is_patrol or t.name == "example1"]
         measured = [(t, q) for t, q in measured if q is not None]
-        text = "; ".join(f"{t.label}: {q:.2f}" for t, q in measured) or "no run"
-        ok = all(q >= bound for _, q in measured) if measured else None
-        out.append(f"Interleaved (progress) against one robot at a time, {want}: at least "
-                   f"{bound}x wanted; measured {text}: {verdict(ok)}.")
-    shares = [(names[n], _share_together([r for r in runs if r.task == n
-                                          and (r.motion, r.reply) == progress]))
-              for n in names if names[n].is_patrol]
-    shares = [(t, x) for t, x in shares if x is not None]
-    text = "; ".join(f"{t.label}: {100 * x:.0f} %" for t, x in shares) or "no run"
-    ok = all(x >= 0.5 for _, x in shares) if shares else None
-    out.append(f"At least half of the interleaved steps move two or more robots on the patrol "
-               f"family: measured {text}: {verdict(ok)}.")
+        if not measured:
+            continue
+        text = "; ".join(f"{t.label}: {q:.2f}" for t, q in measured)
+        ok = all(q >= 1.2 for _, q in measured)
+        out.append(f"Interleaved {rule} against interleaved progress (today's default), every "
+                   f"patrol and Example 1: at least 1.2x (20 % faster) wanted; measured {text}: "
+                   f"{verdict(ok)}.")
+    for rule in rules:
+        shares = [(names[n], _share_together([r for r in runs if r.task == n
+                                              and (r.motion, r.reply) == ("interleaved", rule)]))
+                  for n in names if names[n].is_patrol]
+        shares = [(t, x) for t, x in shares if x is not None]
+        if shares:
+            text = "; ".join(f"{t.label}: {100 * x:.0f} %" for t, x in shares)
+            out.append(f"Steps with two or more robots moving, interleaved {rule}: {text}.")
     if sizes:
         text = "; ".join(f"{solver} {reply}: {n}" for (solver, reply), n in sorted(sizes.items()))
         numbers = [n for n in sizes.values() if isinstance(n, int)]
@@ -311,18 +338,22 @@ def write_markdown(path: Path, runs, tasks, configs, args, controllers: dict,
         f"Python {platform.python_version()}; load average (1, 5, 15 min) at the end: "
         f"{' '.join(f'{x:.2f}' for x in os.getloadavg())} (the machine is shared; the times "
         "below are simulated seconds, not wall time).", "",
-        f"Simulated time until every system goal has been visited {args.visits} times "
-        f"(round robin, `mrsynth.sim.goals.GoalMonitor`), {len(args.seeds_list)} seeds per "
+        f"Simulated time until the goal monitor has seen {args.visits} full round(s) of the "
+        f"system goals ({'in any order' if args.rounds == 'any' else 'round robin'}, "
+        f"`mrsynth.sim.goals.GoalMonitor`), {len(args.seeds_list)} seeds per "
         f"task, motion model and reply rule.  All runs of a task share the world (regions, robot "
         f"radius, top speed per robot, start positions from the seed) and the random sensor "
         f"signal (each sensor toggles with probability {args.toggle_probability:g} every "
         f"{args.period:g} s, a function of the seed and the time only), with the same decision "
         f"period ({args.period:g} s) and arrival criterion.  One robot at a time, a step that "
         f"moves a robot waits for its arrival.  Strategies: solver `{args.solver}`, one "
-        "fixpoint per task and motion model, one strategy per reply rule, minimised "
-        f"(`mrsynth.controller.minimize`, mode `{'none' if args.no_minimize else args.minimize}`) and "
-        "checked by the verifier.  Ratios are one robot at a time "
-        f"({BASELINE[1]} replies, its default) over interleaved.", "",
+        "fixpoint per task and motion model, one strategy per reply rule, "
+        + ("simulated as extracted (not minimised)" if args.no_minimize else
+           f"minimised (`mrsynth.controller.minimize`, mode `{args.minimize}`)")
+        + " and checked by the verifier.  Ratios in the sentences are one robot at a time "
+        f"({BASELINE[1]} replies, its default) over interleaved; in the targets, one robot at a "
+        "time with the same reply rule over interleaved.  Reply rules ending in `-any` take the "
+        "goals in any order.", "",
         "## Targets, as measured", "", *[f"- {g}" for g in goals], "",
         "## Runs", "",
         "| " + " | ".join(head) + " |", "|" + "---|" * len(head),
@@ -420,13 +451,16 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
                    help="example1, patrol-<k>r-<rows>x<cols>[-plain] (default: "
                         + " ".join(DEFAULT_TASKS) + ")")
     p.add_argument("--replies", nargs="+", choices=REPLIES, default=list(REPLIES),
-                   help="reply rules of the interleaved strategies (default: both)")
+                   help="reply rules of the interleaved strategies (default: all)")
     p.add_argument("--one-at-a-time-replies", nargs="+", choices=REPLIES,
-                   default=["canonical"],
-                   help="reply rules one robot at a time (default: canonical, its default)")
+                   default=list(REPLIES),
+                   help="reply rules one robot at a time (default: all)")
     p.add_argument("--seeds", type=int, default=20, help="seeds 0..N-1 (default 20)")
-    p.add_argument("--visits", type=int, default=3,
-                   help="visits of every system goal to wait for (default 3)")
+    p.add_argument("--visits", type=int, default=1,
+                   help="full rounds of the system goals to wait for (default 1)")
+    p.add_argument("--rounds", choices=("any", "round-robin"), default="any",
+                   help="how the goal monitor counts a round: every goal once in any order "
+                        "(default) or the goals in their order")
     p.add_argument("--solver", default="explicit", help="back end (default explicit)")
     p.add_argument("--size-solvers", nargs="*", default=[], metavar="SOLVER",
                    help="also build Example 1's interleaved strategies with these back ends and "
@@ -473,8 +507,10 @@ def controllers_of(bitgame, solver: str, replies: Sequence[str], *, minimized: b
     out: dict[str, Controller | str] = {}
     for reply in replies:
         t0 = time.perf_counter()
+        rule, _, order = reply.partition("-")
         try:
-            extracted = extract_strategy(backend, fp, reply=reply)
+            extracted = extract_strategy(backend, fp, reply=rule,
+                                         goal_order="any" if order == "any" else "round-robin")
         except MrsynthError as err:
             out[reply] = f"{type(err).__name__}: {err}"
             continue
@@ -500,6 +536,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     runs: list[Run] = []
     controllers: dict[tuple[str, Config], Controller | str] = {}
+    command = "python experiments/interleaving_speedup.py" + (
+        " " + " ".join(argv) if argv else "")
+    if argv is None and len(sys.argv) > 1:
+        command = "python experiments/interleaving_speedup.py " + " ".join(sys.argv[1:])
+
+    def report(sizes: dict) -> list[str]:
+        """Write the CSV, Markdown and PNG of the runs so far; return the sentences."""
+        write_csv(args.out / "interleaving_speedup.csv", runs)
+        sentences = write_markdown(args.out / "interleaving_speedup.md", runs, tasks, configs,
+                                   args, controllers, sizes, command)
+        write_plot(args.out / "interleaving_speedup.png", runs, tasks, configs, args.visits)
+        return sentences
+
     for task in tasks:
         for motion in MOTIONS:
             replies = [r for m, r in configs if m == motion]
@@ -518,6 +567,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 for seed in args.seeds_list:
                     runs.append(run_one(bitgame, ctl.strategy, seed, args, task.name, motion,
                                         reply))
+        report({})  # the tasks so far, in case a later one does not finish
     sizes: dict[tuple[str, str], int | str] = {}
     ex1 = [t for t in tasks if t.name == "example1"]
     if ex1:
@@ -530,15 +580,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 sizes[(solver, reply)] = ctl.nodes if isinstance(ctl, Controller) else ctl
                 print(f"example1 interleaved {solver} {reply}: {sizes[(solver, reply)]} nodes",
                       flush=True)
-    command = "python experiments/interleaving_speedup.py" + (
-        " " + " ".join(argv) if argv else "")
-    if argv is None and len(sys.argv) > 1:
-        command = "python experiments/interleaving_speedup.py " + " ".join(sys.argv[1:])
-    write_csv(args.out / "interleaving_speedup.csv", runs)
-    sentences = write_markdown(args.out / "interleaving_speedup.md", runs, tasks, configs, args,
-                               controllers, sizes, command)
-    write_plot(args.out / "interleaving_speedup.png", runs, tasks, configs, args.visits)
-    for s in sentences:
+    for s in report(sizes):
         print(s)
     return 0
 

@@ -19,8 +19,12 @@ from mrsynth.solvers import SOLVERS, synthesize
 from mrsynth.solvers.registry import METHODS
 from mrsynth.logic import ast
 from mrsynth.game.bits import bit_blast
-from mrsynth.solvers.extract import REPLY_RULES
+from mrsynth.solvers.extract import GOAL_ORDERS, REPLY_RULES
 from mrsynth.verifier import verify
+
+#: every reply rule with every goal order it follows (progress replies are round-robin only)
+REPLIES_AND_ORDERS = [(r, o) for r in REPLY_RULES for o in GOAL_ORDERS
+                      if not (r == "progress" and o == "any")]
 
 #: every back end, the z3 back end's second cpre method, and the BDD back end's partitioned
 #: relations with dynamic reordering
@@ -61,6 +65,21 @@ def test_hand_solved_progress_replies(make, config):
         assert len(result.strategy) <= result.stats["strategy_states_unminimized"]
 
 
+@pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
+@pytest.mark.parametrize("rule", [r for r in REPLIES_AND_ORDERS if r != ("canonical", "round-robin")
+                                  and r != ("progress", "round-robin")], ids=str)
+@pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
+def test_hand_solved_time_replies_and_goal_orders(make, rule, config):
+    """Time-aware replies and goals in any order (their strategies verified independently)."""
+    name, options = config
+    bitgame = bit_blast(make())
+    result = synthesize(bitgame, name, options=options, reply=rule[0], goal_order=rule[1])
+    assert result.realizable is hand_solved.EXPECTED[make]
+    _check(bitgame, result)
+    if result.strategy is not None:
+        assert (result.strategy.meta["reply"], result.strategy.meta["goal_order"]) == rule
+
+
 def test_strategy_replays_against_game():
     """Every transition of the explicit solver's strategy is allowed by the game (by evaluation)."""
     bitgame = bit_blast(hand_solved.two_goals_need_memory())
@@ -78,20 +97,21 @@ def test_strategy_replays_against_game():
     assert len(states) > len(set(states)) or len(strategy.nodes) >= 2
 
 
-def _agree(game, encoding="binary", configs=CONFIGS[1:], reply="canonical"):
+def _agree(game, encoding="binary", configs=CONFIGS[1:], reply="canonical",
+           goal_order="round-robin"):
     bitgame = bit_blast(game, encoding)
-    reference = synthesize(bitgame, "explicit", reply=reply)
+    reference = synthesize(bitgame, "explicit", reply=reply, goal_order=goal_order)
     _check(bitgame, reference)
     for name, options in configs:
-        result = synthesize(bitgame, name, options=options, reply=reply)
+        result = synthesize(bitgame, name, options=options, reply=reply, goal_order=goal_order)
         assert result.realizable == reference.realizable, (name, options)
         _check(bitgame, result)
 
 
 @settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(gamegen.games(), st.sampled_from(REPLY_RULES))
-def test_random_games_agree(game, reply):
-    _agree(game, reply=reply)
+@given(gamegen.games(), st.sampled_from(REPLIES_AND_ORDERS))
+def test_random_games_agree(game, rule):
+    _agree(game, reply=rule[0], goal_order=rule[1])
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -107,9 +127,9 @@ def test_random_games_agree_many(config):
     back end a test, so that ``-k "many and bdd"`` runs one of them)."""
 
     @settings(max_examples=5000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-    @given(gamegen.games(max_bools=3), st.sampled_from(REPLY_RULES))
-    def agree(game, reply):
-        _agree(game, configs=[config], reply=reply)
+    @given(gamegen.games(max_bools=3), st.sampled_from(REPLIES_AND_ORDERS))
+    def agree(game, rule):
+        _agree(game, configs=[config], reply=rule[0], goal_order=rule[1])
 
     agree()
 
@@ -149,10 +169,11 @@ def test_paper_examples(spec, motion, expected, region_encoding, config):
         _check(bitgame, result)
 
 
-@pytest.mark.parametrize("reply", REPLY_RULES)
+@pytest.mark.parametrize("reply,goal_order", REPLIES_AND_ORDERS)
 @pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
-def test_example2_interleaved_both_replies(config, reply):
-    """Example 2 interleaved under both reply rules, minimised, on every back end."""
+def test_example2_interleaved_both_replies(config, reply, goal_order):
+    """Example 2 interleaved under every reply rule and goal order, minimised, on every back
+    end."""
     from pathlib import Path
 
     from mrsynth.spec.loading import LoadOptions, load_bitgame
@@ -160,9 +181,9 @@ def test_example2_interleaved_both_replies(config, reply):
     name, options = config
     path = Path(__file__).resolve().parent.parent / "examples" / "example2.yaml"
     bitgame = load_bitgame(path, LoadOptions(motion="interleaved"))
-    result = synthesize(bitgame, name, options=options, reply=reply)
+    result = synthesize(bitgame, name, options=options, reply=reply, goal_order=goal_order)
     assert result.realizable
-    assert result.stats["reply"] == reply
+    assert (result.stats["reply"], result.stats["goal_order"]) == (reply, goal_order)
     _check(bitgame, result)
 
 
@@ -340,8 +361,8 @@ METHOD_PARAMS = [_method_param(name) for name in METHODS]
 @pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
 def test_method_hand_solved(make, encoding, name):
     bitgame = bit_blast(make(), encoding)
-    for reply in REPLY_RULES:
-        result = synthesize(bitgame, name, reply=reply)
+    for reply, goal_order in REPLIES_AND_ORDERS:
+        result = synthesize(bitgame, name, reply=reply, goal_order=goal_order)
         assert result.realizable is hand_solved.EXPECTED[make]
         _check(bitgame, result)
 
@@ -349,9 +370,10 @@ def test_method_hand_solved(make, encoding, name):
 @pytest.mark.parametrize("name", METHOD_PARAMS)
 def test_method_random_games_agree(name):
     @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-    @given(gamegen.games(), st.sampled_from(REPLY_RULES), st.sampled_from(["binary", "onehot"]))
-    def agree(game, reply, encoding):
-        _agree(game, encoding, configs=[(name, {})], reply=reply)
+    @given(gamegen.games(), st.sampled_from(REPLIES_AND_ORDERS),
+           st.sampled_from(["binary", "onehot"]))
+    def agree(game, rule, encoding):
+        _agree(game, encoding, configs=[(name, {})], reply=rule[0], goal_order=rule[1])
 
     agree()
 

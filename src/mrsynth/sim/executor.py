@@ -81,6 +81,9 @@ class ExecutorOptions:
         inside the activated region for the arrival to count.  With 0 a centre that has just
         crossed the edge completes the motion, and a strategy that sends the robot straight
         back makes it chatter on the edge; the default 1 means the whole disc has crossed.
+    goal_rounds
+        How the goal monitor counts a round (:class:`mrsynth.sim.goals.GoalMonitor`):
+        ``round-robin`` (the goals in their order) or ``any`` (every goal once, in any order).
     """
 
     decision_period: float = 0.5
@@ -89,6 +92,7 @@ class ExecutorOptions:
     sample_period: float = 0.1
     stop_after_visits: int | None = None
     arrival_depth: float = 1.0
+    goal_rounds: str = "round-robin"
 
     def __post_init__(self) -> None:
         if not self.decision_period > 0:
@@ -102,6 +106,9 @@ class ExecutorOptions:
             raise SimulationError(f"sample period {self.sample_period!r} is not positive")
         if not 0 <= self.arrival_depth <= 5:
             raise SimulationError(f"arrival depth {self.arrival_depth!r} is not in [0, 5] radii")
+        if self.goal_rounds not in GoalMonitor.ORDERS:
+            raise SimulationError(f"goal rounds {self.goal_rounds!r}: use one of "
+                                  f"{', '.join(GoalMonitor.ORDERS)}")
 
 
 class Executor:
@@ -151,7 +158,7 @@ class Executor:
         self.world = World(self.model.workspace, self.model.starts, world_rng, world_options)
         self.controller = controller if controller is not None else GateController(
             self.model.workspace, self.world.speed, self.world.radius)
-        self.monitor = GoalMonitor(len(self.model.goal_labels))
+        self.monitor = GoalMonitor(len(self.model.goal_labels), self.options.goal_rounds)
         self._max_time = options.max_time if options.max_time is not None else \
             20.0 * max(options.max_steps, 1)
         self._successor_index: dict[int, dict[tuple[int, ...], int]] = {}
