@@ -297,7 +297,8 @@ def test_batched_refined_answers_match_the_one_move_at_a_time_default(make, name
                 assert firsts[0] == firsts[1], (state, x, group)
 
 
-@pytest.mark.parametrize("reply", REPLY_RULES)
+@pytest.mark.parametrize("reply", [r if r != "time" else pytest.param(r, marks=pytest.mark.slow)
+                                   for r in REPLY_RULES])
 @pytest.mark.parametrize("name", ["bdd", pytest.param("explicit", marks=pytest.mark.slow),
                                   pytest.param("pysat", marks=pytest.mark.slow)])
 def test_example1_interleaved_both_replies(name, reply):

@@ -26,16 +26,20 @@ def _experiment():
 def test_interleaving_speedup_smallest(tmp_path, capsys):
     mod = _experiment()
     assert mod.main(["--tasks", "patrol-2r-2x3", "--seeds", "2", "--visits", "1",
+                     "--replies", "progress", "canonical", "time-any",
+                     "--one-at-a-time-replies", "canonical", "time-any",
                      "--out", str(tmp_path)]) == 0
     with (tmp_path / "interleaving_speedup.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert {(r["motion"], r["reply"], r["seed"]) for r in rows} == {
         (m, rule, s) for m, rule in (("interleaved", "progress"), ("interleaved", "canonical"),
-                                     ("one-at-a-time", "canonical")) for s in ("0", "1")}
+                                     ("interleaved", "time-any"), ("one-at-a-time", "canonical"),
+                                     ("one-at-a-time", "time-any")) for s in ("0", "1")}
     assert all(r["stopped_by"] == "goals" and float(r["seconds_to_visits"]) > 0 for r in rows)
     text = (tmp_path / "interleaving_speedup.md").read_text()
     assert "| patrol, 2 robots on 2x3, alarms | interleaved | progress | 2/2 |" in text
     assert "ratio of" in text and "## Targets, as measured" in text
+    assert "Interleaved time-any against interleaved progress" in text
     assert (tmp_path / "interleaving_speedup.png").stat().st_size > 10_000
     assert "a ratio of" in capsys.readouterr().out
 
