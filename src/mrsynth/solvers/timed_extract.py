@@ -298,6 +298,29 @@ def extract_timed_strategy(backend: Backend, fp: Fixpoint, initial_states: Seque
             member_memo[key] = backend.contains(target, state)
         return member_memo[key]
 
+    def moves(state: State, classes: list, formulas: list):
+        """Per environment move: ``(x', the next states of the first class that has a reply,
+        whether that class meets the pursued goal)``; for ``canonical`` only the back end's
+        reply (:meth:`~mrsynth.solvers.base.Backend.answer_moves`), for ``time`` every reply of
+        the class, found by enumerating the replies once and testing the classes in order."""
+        if not timed:
+            for x_next, first, c in backend.answer_moves(state, formulas):
+                if first is None:
+                    raise SolverError(f"no winning reply in state {state} to input "
+                                      f"{tuple(x_next)}")
+                yield x_next, [tuple(x_next) + tuple(first)], classes[c][2]
+            return
+        for x_next in backend.env_moves(state):
+            replies = [tuple(x_next) + tuple(y) for y in backend.sys_replies(state, x_next)]
+            for pred, target, meets in classes:
+                allowed = [nxt for nxt in replies
+                           if (pred is None or pred(state, nxt)) and member(target, nxt)]
+                if allowed:
+                    yield x_next, allowed, meets
+                    break
+            else:
+                raise SolverError(f"no winning reply in state {state} to input {tuple(x_next)}")
+
     def first_memory(state: State) -> tuple[int, int]:
         return (next_goal(state, 0) if any_order else 0), 0
 
@@ -313,19 +336,7 @@ def extract_timed_strategy(backend: Backend, fp: Fixpoint, initial_states: Seque
         if any_order:
             met_sets[me] = [g for g in range(n) if met >> g & 1]
         out: list[int] = []
-        for x_next, first, c in backend.answer_moves(state, formulas):
-            if first is None:
-                raise SolverError(f"no winning reply in state {state} to input {tuple(x_next)}")
-            pred, target, meets = classes[c]
-            if not timed:
-                allowed = [tuple(x_next) + tuple(first)]
-            else:
-                allowed = [nxt for nxt in (tuple(x_next) + tuple(y)
-                                           for y in backend.sys_replies(state, x_next))
-                           if (pred is None or pred(state, nxt)) and member(target, nxt)]
-                if not allowed:
-                    raise SolverError(f"the back end's reply to {tuple(x_next)} in state {state} "
-                                      "is not among its replies")
+        for x_next, allowed, meets in moves(state, classes, formulas):
             best, best_key, best_memory = None, None, None
             for nxt in allowed:
                 j2, met2 = advance(state, nxt, j, met, meets)
