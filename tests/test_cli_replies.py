@@ -27,10 +27,11 @@ def test_reply_rule_is_used_and_verified(capsys, reply):
 
 
 @pytest.mark.parametrize("solver", ["explicit", "bdd", "auto"])
-def test_default_reply_of_interleaved_is_progress(capsys, solver):
+def test_default_reply_of_interleaved_is_time_in_any_order(capsys, solver):
     code = main(["synth", EX2, "--solver", solver, "--encoding", "interleaved", "--json"])
     record = json.loads(capsys.readouterr().out)
-    assert code == 10 and record["stats"]["reply"] == "progress" and record["verified"]
+    assert code == 10 and record["stats"]["reply"] == "time" and record["verified"]
+    assert record["stats"]["goal_order"] == "any"
 
 
 @pytest.mark.parametrize("solver", ["pysat", "z3"])

@@ -69,7 +69,7 @@ def test_example2_interleaved_robots_move_at_once_and_never_share_a_region(examp
     comes on while robot 2 leaves r6 and goes off again later; from then on the sensor toggles at
     random."""
     bg, strategy = example2["interleaved"]
-    assert strategy.meta["reply"] == "progress"       # the default of interleaved motion
+    assert strategy.meta["reply"] == "time"           # the default on explicit and bdd
     events = [SensorEvent(0.6, (("robot1_glass", True),)),
               SensorEvent(3.0, (("robot1_glass", False),))]
     env = ScriptedEnvironment(DiscreteModel(bg).sensors, events)
@@ -92,11 +92,14 @@ def test_example2_interleaved_robots_move_at_once_and_never_share_a_region(examp
 
 
 def test_example2_progress_keeps_robot2_in_r4_and_canonical_shuttles_it(example2):
-    """Progress replies: once in r4 robot 2 stays there (its goal holds at every step) while
-    robot 1 answers the glass; canonical replies send it back and forth between r4 and r5."""
-    bg, strategy = example2["interleaved"]
+    """Progress and time replies: once in r4 robot 2 stays there (its goal holds at every step)
+    while robot 1 answers the glass; canonical replies send it back and forth between r4 and
+    r5."""
+    bg, strategy = example2["interleaved"]  # the default: time replies, goals in any order
     canonical = synthesize(bg, "explicit", reply="canonical").strategy
-    for rule, controller in (("progress", strategy), ("canonical", canonical)):
+    progress = synthesize(bg, "explicit", reply="progress").strategy
+    for rule, controller in (("progress", progress), ("time", strategy),
+                             ("canonical", canonical)):
         trace = random_run(bg, controller, seed=2, steps=120)
         check_trace(trace)
         where = [s.robots["robot2"].sensed for s in trace.steps]

@@ -28,15 +28,14 @@ def add_reply_option(p: argparse.ArgumentParser, what: str = "of the strategy") 
                    help=f"reply rule {what}: the first reply of the preferred class (canonical: "
                         "robots not needed for the goal pursued keep still) or one that also "
                         "advances the other goals (progress: robots move together and rest once "
-                        "their goal holds). Default: progress for interleaved motion on the "
-                        "explicit, bdd and auto back ends, canonical otherwise (pysat/z3 extract "
-                        "progress several times slower); time: the one that meets the pursued "
-                        "goal soonest by the time model, the other robots heading for their next "
-                        "goals")
+                        "their goal holds), or the one that meets the pursued goal soonest by "
+                        "the time model, the other robots heading for their next goals (time). "
+                        "Default: time for task files on the explicit, bdd and auto back ends, "
+                        "canonical otherwise (pysat/z3 score replies several times slower)")
     p.add_argument("--goal-order", choices=GOAL_ORDERS, default=None,
-                   help=f"order the goals are pursued in {what}: round-robin (default) or any "
-                        "(the nearest goal not yet met in the current round; a round ends when "
-                        "every goal has held)")
+                   help=f"order the goals are pursued in {what}: round-robin or any (the "
+                        "nearest goal not yet met in the current round; a round ends when every "
+                        "goal has held). Default: any with time replies, else round-robin")
 
 
 def add_spec_options(p: argparse.ArgumentParser) -> None:

@@ -77,10 +77,16 @@ PROGRESS_BACKENDS = ("explicit", "bdd")
 def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
     """The reply rule used when none is given.
 
-    ``progress`` for a task's game in the interleaved motion model solved by the explicit or the
-    bdd back end (so also by ``auto``, which picks one of them), ``canonical`` otherwise.
+    ``time`` (with the goals in any order, :func:`default_goal_order`) for a task's game, in
+    either motion model, solved by the explicit or the bdd back end (so also by ``auto``, which
+    picks one of them), ``canonical`` otherwise.
 
-    Why (``experiments/results/interleaving_speedup.md``): with interleaved motion the canonical
+    Why (``experiments/results/interleaving_speedup.md``, 20 seeds, simulated time to the first
+    full round of goals): time replies with the goals in any order finished sooner than every
+    other rule on every task measured, interleaved (1.25-1.29x faster than ``progress`` on
+    Example 1 and the 2-robot 3x3 patrols) and one robot at a time (1.1-1.2x faster than
+    ``canonical``); they cost more to extract (every reply of a move is enumerated and scored).
+    Before them, ``progress`` was the default of interleaved motion: with interleaved motion the canonical
     rule keeps every robot but the one of the goal pursued still, so the robots seldom move
     together (0-5 % of the steps on the patrol family, and the interleaved controller is barely
     faster than one robot at a time), while ``progress`` moves two or more robots in 60-90 % of
@@ -89,16 +95,18 @@ def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
     to extract (one solver session per move; Example 1: 55 s against 10 s with pysat), so
     they keep ``canonical`` unless asked.
     """
-    motion = bitgame.source.meta.get("motion")
-    if motion == "interleaved" and solver in PROGRESS_BACKENDS:
-        return "progress"
+    meta = bitgame.source.meta
+    if meta.get("motion") in ("interleaved", "one-at-a-time") and solver in PROGRESS_BACKENDS \
+            and meta.get("travel_times") is not None:
+        return "time"
     return "canonical"
 
 
 def default_goal_order(bitgame: BitGame, reply: str) -> str:
-    """The goal order used when none is given: ``round-robin`` (the standard construction's,
-    and the only one ``progress`` replies follow)."""
-    return "round-robin"
+    """The goal order used when none is given: ``any`` with ``time`` replies (the pair the
+    measurements favour, see :func:`default_reply`), else ``round-robin`` (the standard
+    construction's, and the only one ``progress`` replies follow)."""
+    return "any" if reply == "time" else "round-robin"
 
 
 def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
