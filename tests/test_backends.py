@@ -169,21 +169,31 @@ def test_paper_examples(spec, motion, expected, region_encoding, config):
         _check(bitgame, result)
 
 
-@pytest.mark.parametrize("reply,goal_order", REPLIES_AND_ORDERS)
 @pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
-def test_example2_interleaved_both_replies(config, reply, goal_order):
-    """Example 2 interleaved under every reply rule and goal order, minimised, on every back
-    end."""
+def test_example2_interleaved_every_reply_rule(config):
+    """Example 2 interleaved under every reply rule and goal order on every back end: one
+    fixpoint, a strategy per rule, each verified and minimised (the default's through
+    ``synthesize``)."""
     from pathlib import Path
 
+    from mrsynth.controller.minimize import minimize
+    from mrsynth.solvers import get_backend
+    from mrsynth.solvers.extract import extract_strategy
+    from mrsynth.solvers.fixpoint import winning_region
     from mrsynth.spec.loading import LoadOptions, load_bitgame
 
     name, options = config
     path = Path(__file__).resolve().parent.parent / "examples" / "example2.yaml"
     bitgame = load_bitgame(path, LoadOptions(motion="interleaved"))
-    result = synthesize(bitgame, name, options=options, reply=reply, goal_order=goal_order)
+    backend = get_backend(name)(bitgame, **options)
+    fp = winning_region(backend)
+    for reply, goal_order in REPLIES_AND_ORDERS:
+        strategy = extract_strategy(backend, fp, reply=reply, goal_order=goal_order)
+        for controller in (strategy, minimize(bitgame, strategy)):
+            report = verify(bitgame, controller)
+            assert report.ok, (reply, goal_order, report.problems)
+    result = synthesize(bitgame, name, options=options)
     assert result.realizable
-    assert (result.stats["reply"], result.stats["goal_order"]) == (reply, goal_order)
     _check(bitgame, result)
 
 
