@@ -41,11 +41,12 @@ def test_default_reply_of_sat_back_ends_is_canonical(capsys, solver):
     assert code == 10 and record["stats"]["reply"] == "canonical" and record["verified"]
 
 
-def test_one_at_a_time_default_is_canonical(capsys):
+def test_one_at_a_time_default_is_time_in_any_order(capsys):
     code = main(["synth", str(ROOT / "examples" / "example1.yaml"), "--solver", "explicit",
                  "--encoding", "one-at-a-time", "--json"])
     record = json.loads(capsys.readouterr().out)
-    assert code == 10 and record["stats"]["reply"] == "canonical" and record["verified"]
+    assert code == 10 and record["stats"]["reply"] == "time" and record["verified"]
+    assert record["stats"]["goal_order"] == "any"
 
 
 def test_json_sizes_before_and_after(capsys):
