@@ -82,11 +82,11 @@ def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
     picks one of them), ``canonical`` otherwise.
 
     Why (``experiments/results/interleaving_speedup.md``, 20 seeds, simulated time to the first
-    full round of goals): time replies with the goals in any order finished sooner than every
-    other rule on every task measured, interleaved (1.25-1.38x faster than ``progress`` on
-    Example 1, the 2-robot 3x3 patrols and the 3-robot 3x3 patrol) and one robot at a time
-    (1.1-1.2x faster than ``canonical``); they cost more to extract (every reply of a move is
-    enumerated and scored).
+    full round of goals): interleaved, time replies with the goals in any order finished sooner
+    than every other rule on every task measured (1.25-1.76x faster than ``progress`` on
+    Example 1 and the 3x3 and 4x4 patrols); one robot at a time they were 1.1-1.2x faster than
+    ``canonical``, the default before, and within 1 % of the best rule.  They cost more to
+    extract (every reply of a move is enumerated and scored).
     Before them, ``progress`` was the default of interleaved motion: with interleaved motion the canonical
     rule keeps every robot but the one of the goal pursued still, so the robots seldom move
     together (0-5 % of the steps on the patrol family, and the interleaved controller is barely
