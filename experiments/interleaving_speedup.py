@@ -580,6 +580,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 sizes[(solver, reply)] = ctl.nodes if isinstance(ctl, Controller) else ctl
                 print(f"example1 interleaved {solver} {reply}: {sizes[(solver, reply)]} nodes",
                       flush=True)
+    if args.no_minimize:
+        sizes = {}  # the paper's 204 states compare with minimised controllers only
     for s in report(sizes):
         print(s)
     return 0
