@@ -79,10 +79,17 @@ PROGRESS_BACKENDS = ("explicit", "bdd")
 def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
     """The reply rule used when none is given.
 
-    ``progress`` for a task's game in the interleaved motion model solved by the explicit or the
-    bdd back end (so also by ``auto``, which picks one of them), ``canonical`` otherwise.
+    ``time`` (with the goals in any order, :func:`default_goal_order`) for a task's game, in
+    either motion model, solved by the explicit or the bdd back end (so also by ``auto``, which
+    picks one of them), ``canonical`` otherwise.
 
-    Why (``experiments/results/interleaving_speedup.md``): with interleaved motion the canonical
+    Why (``experiments/results/interleaving_speedup.md``, 20 seeds, simulated time to the first
+    full round of goals): interleaved, time replies with the goals in any order finished sooner
+    than every other rule on every task measured (1.25-1.76x faster than ``progress`` on
+    Example 1 and the 3x3 and 4x4 patrols); one robot at a time they were 1.1-1.2x faster than
+    ``canonical``, the default before, and within 1 % of the best rule.  They cost more to
+    extract (every reply of a move is enumerated and scored).
+    Before them, ``progress`` was the default of interleaved motion: with interleaved motion the canonical
     rule keeps every robot but the one of the goal pursued still, so the robots seldom move
     together (0-5 % of the steps on the patrol family, and the interleaved controller is barely
     faster than one robot at a time), while ``progress`` moves two or more robots in 60-90 % of
@@ -91,16 +98,24 @@ def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
     to extract (one solver session per move; Example 1: 55 s against 10 s with pysat), so
     they keep ``canonical`` unless asked.
     """
-    motion = bitgame.source.meta.get("motion")
-    if motion == "interleaved" and solver in PROGRESS_BACKENDS:
-        return "progress"
+    meta = bitgame.source.meta
+    if meta.get("motion") in ("interleaved", "one-at-a-time") and solver in PROGRESS_BACKENDS \
+            and meta.get("travel_times") is not None:
+        return "time"
     return "canonical"
+
+
+def default_goal_order(bitgame: BitGame, reply: str) -> str:
+    """The goal order used when none is given: ``any`` with ``time`` replies (the pair the
+    measurements favour, see :func:`default_reply`), else ``round-robin`` (the standard
+    construction's, and the only one ``progress`` replies follow)."""
+    return "any" if reply == "time" else "round-robin"
 
 
 def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool = True,
                counterstrategy: bool = True, options: dict[str, Any] | None = None,
                monitor: Monitor | None = None, reply: str | None = None,
-               minimize: bool | str = True, controller: str = "explicit",
+               goal_order: str | None = None, minimize: bool | str = True, controller: str = "explicit",
                on_answer: Callable[[bool], None] | None = None) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
 
@@ -122,6 +137,9 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     reply
         The strategy's reply rule (:data:`mrsynth.solvers.extract.REPLY_RULES`); default
         :func:`default_reply`.
+    goal_order
+        The order the strategy pursues the system goals in
+        (:data:`mrsynth.solvers.timed_extract.GOAL_ORDERS`); default :func:`default_goal_order`.
     minimize
         Minimise the strategy (:func:`mrsynth.controller.minimize.minimize_result`): ``True`` or a mode of
         :data:`mrsynth.controller.minimize.MODES` (``True`` is ``keep-progress``), ``False`` to keep it as
@@ -175,9 +193,13 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         result.stats["controller"], result.stats["controller_reason"] = "explicit", "asked for"
     if realizable and strategy and form == "explicit":
         rule = default_reply(bitgame, solver) if reply is None else reply
-        result.strategy = extract_strategy(backend, fp, reply=rule, monitor=monitor)
+        order = default_goal_order(bitgame, rule) if goal_order is None else goal_order
+        result.strategy = extract_strategy(backend, fp, reply=rule, monitor=monitor,
+                                           goal_order=order)
         result.strategy.meta["reply"] = rule
+        result.strategy.meta["goal_order"] = order
         result.stats["reply"] = rule
+        result.stats["goal_order"] = order
     elif not realizable and counterstrategy:
         efp = env_winning_region(backend, monitor=monitor)
         result.stats["env_fixpoint_iterations"] = dict(efp.iterations)
