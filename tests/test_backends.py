@@ -338,11 +338,13 @@ def test_default_reply_rule_by_motion_and_back_end():
     path = Path(__file__).resolve().parent.parent / "examples" / "example2.yaml"
     inter = load_bitgame(path, LoadOptions(motion="interleaved"))
     one = load_bitgame(path, LoadOptions(motion="one-at-a-time"))
-    for game in (inter, one):
-        assert [default_reply(game, s) for s in ("explicit", "bdd", "pysat", "z3")] == [
-            "time", "time", "canonical", "canonical"]
+    assert [default_reply(inter, s) for s in ("explicit", "bdd", "pysat", "z3")] == [
+        "progress", "progress", "canonical", "canonical"]
+    assert [default_reply(one, s) for s in ("explicit", "bdd", "pysat", "z3")] == ["canonical"] * 4
     made = synthesize(inter, "auto")
-    assert (made.stats["reply"], made.stats["goal_order"]) == ("time", "any")
+    assert (made.stats["reply"], made.stats["goal_order"]) == ("progress", "round-robin")
+    timed = synthesize(inter, "auto", reply="time")
+    assert (timed.stats["reply"], timed.stats["goal_order"]) == ("time", "any")
     assert synthesize(inter, "auto", reply="progress").stats["goal_order"] == "round-robin"
     assert synthesize(inter, "auto", reply="canonical").stats["reply"] == "canonical"
     slugs = sorted((path.parent.parent / "tests" / "data" / "slugs").glob("*.structuredslugs"))

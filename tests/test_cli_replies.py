@@ -27,11 +27,11 @@ def test_reply_rule_is_used_and_verified(capsys, reply):
 
 
 @pytest.mark.parametrize("solver", ["explicit", "bdd", "auto"])
-def test_default_reply_of_interleaved_is_time_in_any_order(capsys, solver):
+def test_default_reply_of_interleaved_is_progress(capsys, solver):
     code = main(["synth", EX2, "--solver", solver, "--encoding", "interleaved", "--json"])
     record = json.loads(capsys.readouterr().out)
-    assert code == 10 and record["stats"]["reply"] == "time" and record["verified"]
-    assert record["stats"]["goal_order"] == "any"
+    assert code == 10 and record["stats"]["reply"] == "progress" and record["verified"]
+    assert record["stats"]["goal_order"] == "round-robin"
 
 
 @pytest.mark.parametrize("solver", ["pysat", "z3"])
@@ -41,12 +41,12 @@ def test_default_reply_of_sat_back_ends_is_canonical(capsys, solver):
     assert code == 10 and record["stats"]["reply"] == "canonical" and record["verified"]
 
 
-def test_one_at_a_time_default_is_time_in_any_order(capsys):
+def test_one_at_a_time_default_is_canonical(capsys):
     code = main(["synth", str(ROOT / "examples" / "example1.yaml"), "--solver", "explicit",
                  "--encoding", "one-at-a-time", "--json"])
     record = json.loads(capsys.readouterr().out)
-    assert code == 10 and record["stats"]["reply"] == "time" and record["verified"]
-    assert record["stats"]["goal_order"] == "any"
+    assert code == 10 and record["stats"]["reply"] == "canonical" and record["verified"]
+    assert record["stats"]["goal_order"] == "round-robin"
 
 
 def test_json_sizes_before_and_after(capsys):

@@ -69,7 +69,7 @@ def test_example2_interleaved_robots_move_at_once_and_never_share_a_region(examp
     comes on while robot 2 leaves r6 and goes off again later; from then on the sensor toggles at
     random."""
     bg, strategy = example2["interleaved"]
-    assert strategy.meta["reply"] == "time"           # the default on explicit and bdd
+    assert strategy.meta["reply"] == "progress"       # the default on explicit and bdd
     events = [SensorEvent(0.6, (("robot1_glass", True),)),
               SensorEvent(3.0, (("robot1_glass", False),))]
     env = ScriptedEnvironment(DiscreteModel(bg).sensors, events)

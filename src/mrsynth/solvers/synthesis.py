@@ -79,17 +79,10 @@ PROGRESS_BACKENDS = ("explicit", "bdd")
 def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
     """The reply rule used when none is given.
 
-    ``time`` (with the goals in any order, :func:`default_goal_order`) for a task's game, in
-    either motion model, solved by the explicit or the bdd back end (so also by ``auto``, which
-    picks one of them), ``canonical`` otherwise.
+    ``progress`` for a task's game in the interleaved motion model solved by the explicit or the
+    bdd back end (so also by ``auto``, which picks one of them), ``canonical`` otherwise.
 
-    Why (``experiments/results/interleaving_speedup.md``, 20 seeds, simulated time to the first
-    full round of goals): interleaved, time replies with the goals in any order finished sooner
-    than every other rule on every task measured (1.25-1.76x faster than ``progress`` on
-    Example 1 and the 3x3 and 4x4 patrols); one robot at a time they were 1.1-1.2x faster than
-    ``canonical``, the default before, and within 1 % of the best rule.  They cost more to
-    extract (every reply of a move is enumerated and scored).
-    Before them, ``progress`` was the default of interleaved motion: with interleaved motion the canonical
+    Why (``experiments/results/interleaving_speedup.md``): with interleaved motion the canonical
     rule keeps every robot but the one of the goal pursued still, so the robots seldom move
     together (0-5 % of the steps on the patrol family, and the interleaved controller is barely
     faster than one robot at a time), while ``progress`` moves two or more robots in 60-90 % of
@@ -97,11 +90,16 @@ def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
     and slugs files have no motion model.  On pysat and z3 ``progress`` is several times slower
     to extract (one solver session per move; Example 1: 55 s against 10 s with pysat), so
     they keep ``canonical`` unless asked.
+
+    ``time`` replies with the goals in any order (``--reply time --goal-order any``) finish
+    sooner still in simulated time (1.25-1.77x faster than ``progress`` on Example 1 and the 3x3
+    and 4x4 patrols, 20 seeds), but they are not the default: they score every reply of every
+    move, and on Example 1 interleaved their extraction took 31 s against 2.1 s for ``progress``
+    (one run each, side by side), which a default must not cost every user.
     """
-    meta = bitgame.source.meta
-    if meta.get("motion") in ("interleaved", "one-at-a-time") and solver in PROGRESS_BACKENDS \
-            and meta.get("travel_times") is not None:
-        return "time"
+    motion = bitgame.source.meta.get("motion")
+    if motion == "interleaved" and solver in PROGRESS_BACKENDS:
+        return "progress"
     return "canonical"
 
 
