@@ -11,12 +11,14 @@ from typing import Any
 
 from ..errors import GameTooLargeError, SolverError
 from ..game.bits import BitGame
+from ..game.game import InitSemantics
 from ..solvers.extract import extract_counterstrategy, extract_strategy
 from ..solvers.fixpoint import env_winning_region, winning_region
 from ..solvers.registry import get_backend
 from ..solvers.synthesis import SynthesisResult, is_realizable
 from .graph import initial_groups, winning_graph
 from .machine import Machine, fixpoint_machine_size, to_strategy
+from .qbf_encoding import QbfEncoding, solve_depqbf
 from .sat_encoding import dangerous_components, rank_schedule, ranks_needed
 from .sat_search import SatSearch
 from .search import ExhaustiveSearch
@@ -25,7 +27,7 @@ from .timeout import Timeout
 
 log = logging.getLogger(__name__)
 
-ENCODINGS: tuple[str, ...] = ("pysat", "z3", "explicit")
+ENCODINGS: tuple[str, ...] = ("pysat", "z3", "explicit", "qbf")
 """The encodings :func:`bounded_synthesize` offers."""
 
 CHOICES: tuple[str, ...] = ("auto",) + ENCODINGS
@@ -80,10 +82,13 @@ def bounded_synthesize(bitgame: BitGame, *, solver: str = "auto", max_states: in
         ``"pysat"``: the explicit-state SAT encoding (:mod:`~mrsynth.bounded.sat_encoding`);
         ``"z3"``: the input-symbolic SMT encoding (:mod:`~mrsynth.bounded.smt_encoding`);
         ``"explicit"``: exhaustive search over machines (:mod:`~mrsynth.bounded.search`), the
-        reference for tiny games.
+        reference for tiny games;
+        ``"qbf"``: the QBF encoding with the controller's states explicit and the inputs
+        symbolic (:mod:`~mrsynth.bounded.qbf_encoding`, DepQBF through pyqbf), which minimises
+        the controller's states (its strategy's nodes) rather than its memory.
     max_states
         The largest ``k`` to try (default: up to the fixpoint strategy's memory, where a
-        controller is sure to exist).
+        controller is sure to exist); for ``"qbf"`` the largest number of controller states.
     timeout
         Seconds for the whole call (the winning region is computed regardless; the solver calls
         after it are interrupted).
@@ -175,9 +180,12 @@ def bounded_synthesize(bitgame: BitGame, *, solver: str = "auto", max_states: in
     limit = upper if max_states is None else min(upper, max_states)
     meta = {"solver": name}
 
+    if solver in ("z3", "qbf") and initial_groups(backend, fp.z) == []:
+        return _vacuous(bitgame, result, stats, meta)
+    if solver == "qbf":
+        return _run_qbf(bitgame, backend, len(reference), max_states, deadline, stats, result,
+                        meta)
     if solver == "z3":
-        if initial_groups(backend, fp.z) == []:
-            return _vacuous(bitgame, result, stats, meta)
         return _run_z3(bitgame, backend, fp, prune, limit, upper, max_states, deadline, stats,
                        result, meta)
     try:
@@ -316,6 +324,76 @@ def _run_z3(bitgame, backend, fp, prune, limit, upper, max_states, deadline, sta
             return result(True, strategy=strategy)
     stats["sat_calls"] = stats.get("smt_calls", 0)
     return _exhausted(result, stats, limit, upper, max_states)
+
+
+def _run_qbf(bitgame, backend, upper, max_states, deadline, stats, result, meta
+             ) -> SynthesisResult:
+    """The fewest controller states on the QBF encoding: doubling from a lower bound until a
+    controller is found, then bisection below the states it uses."""
+    game = backend.game
+    if game.init_semantics is InitSemantics.ROBOTICS:
+        init = backend.conj(backend.from_formula(game.theta_e), backend.from_formula(game.theta_s))
+        lower = sum(1 for _ in backend.states(init))
+    else:
+        lower = sum(1 for _ in backend.initial_inputs())
+    lower = max(1, lower)              # every initial state (input) needs a state of its own
+    limit = upper if max_states is None else min(upper, max_states)
+    stats.update(controller_states_lower_bound=lower, qbf_calls=0)
+    best = None
+
+    def attempt(n: int):
+        t0 = time.perf_counter()
+        entry: dict[str, Any] = {"k": None, "controller_states": n, "satisfiable": None}
+        stats["k_tried"].append(entry)
+        try:
+            encoding = QbfEncoding(bitgame, n)
+            formula = encoding.qbf()
+            entry.update(variables=formula.n_vars, clauses=len(formula.clauses))
+            value = solve_depqbf(formula, deadline, stats)
+        finally:
+            entry["seconds"] = round(time.perf_counter() - t0, 6)
+            stats["sat_calls"] = stats["qbf_calls"]
+        entry["satisfiable"] = value is not None
+        if value is None:
+            return None
+        strategy = encoding.strategy(value, backend)
+        strategy.meta.update(meta)
+        return strategy
+
+    n = lower
+    try:
+        while n <= limit:
+            best = attempt(n)
+            if best is not None:
+                break
+            lower = n + 1
+            n = min(2 * n, limit) if n < limit else n + 1
+        if best is None:
+            if max_states is None or limit >= upper:
+                raise SolverError("internal: no controller with as many states as the fixpoint "
+                                  "strategy has")
+            stats.update(bounded_exhausted=True, controller_states_lower_bound=limit + 1,
+                         memory_lower_bound=1)
+            return result(True)
+        high = len(best)
+        while lower < high:
+            mid = (lower + high - 1) // 2
+            found = attempt(mid)
+            if found is None:
+                lower = mid + 1
+            else:
+                best, high = found, len(found)
+    except Timeout:
+        stats.update(timed_out=True, controller_states_lower_bound=lower)
+        if best is None:
+            stats["memory_lower_bound"] = 1
+            return result(True)
+    if stats.pop("timed_out", False):
+        stats["minimize_timed_out"] = True     # a controller, its size not proved minimal
+    stats.update(memory_states=best.meta["memory_states"], strategy_states=len(best),
+                 strategy_states_minimal=not stats.get("minimize_timed_out", False),
+                 memory_states_minimal=False)
+    return result(True, strategy=best)
 
 
 def _vacuous(bitgame, result, stats, meta) -> SynthesisResult:
