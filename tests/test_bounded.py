@@ -31,6 +31,10 @@ from mrsynth.verifier import verify
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
+#: the encodings that minimise memory states (qbf minimises controller states instead:
+#: tests/test_bounded_qbf.py)
+MEMORY_ENCODINGS = tuple(e for e in ENCODINGS if e != "qbf")
+
 x, y = ast.Var("x"), ast.Var("y")
 xp, yp = ast.Var("x", True), ast.Var("y", True)
 
@@ -107,7 +111,7 @@ def _check_controller(bitgame, result, reference) -> None:
 # ---------------------------------------------------------------------------- known games
 
 
-@pytest.mark.parametrize("solver", ENCODINGS)
+@pytest.mark.parametrize("solver", MEMORY_ENCODINGS)
 @pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
 def test_hand_solved(make, solver):
     bitgame = bit_blast(make())
@@ -125,7 +129,7 @@ def test_hand_solved(make, solver):
 
 
 @pytest.mark.parametrize("make", [hub, stay_and_rise])
-@pytest.mark.parametrize("solver", ENCODINGS)
+@pytest.mark.parametrize("solver", MEMORY_ENCODINGS)
 def test_memory_needed(make, solver):
     bitgame = bit_blast(make())
     result = bounded_synthesize(bitgame, solver=solver)
@@ -170,7 +174,7 @@ def test_eager_and_lazy_rankings_agree(lazy):
 
 def test_robotics_semantics():
     bitgame = bit_blast(hub().with_semantics(InitSemantics.ROBOTICS))
-    for solver in ENCODINGS:
+    for solver in MEMORY_ENCODINGS:
         result = bounded_synthesize(bitgame, solver=solver)
         _verified(bitgame, result)
         assert result.stats["memory_states"] == 2

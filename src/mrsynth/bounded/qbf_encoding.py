@@ -404,10 +404,20 @@ def solve_depqbf(formula: Qbf, deadline: float | None, stats: dict[str, Any]
     """The outermost block's assignment of a true ``formula`` (DepQBF through pyqbf), or None.
 
     DepQBF cannot be interrupted from Python here: the deadline is checked before the call.
-    """
-    from pyqbf.formula import PCNF
-    from pyqbf.solvers import DepQBF
 
+    Raises
+    ------
+    SolverError
+        When pyqbf is not installed.
+    Timeout
+        When the deadline has passed.
+    """
+    try:
+        from pyqbf.formula import PCNF
+        from pyqbf.solvers import DepQBF
+    except ImportError as err:
+        raise SolverError("the qbf encoding of bounded synthesis needs pyqbf, which is not "
+                          f"installed (pip install 'mrsynth[qbf]'): {err}") from err
     if deadline is not None and time.perf_counter() >= deadline:
         raise Timeout
     pcnf = PCNF(from_clauses=formula.clauses)

@@ -61,7 +61,7 @@ size limit:
                         "and why in --json and -v), bdd (BDDs on CUDD), explicit (reference, "
                         "enumerates states), pysat (SAT), z3 (SMT); with --bounded: the "
                         "encoding, auto (pysat, or z3 when the game is too large to list), "
-                        "pysat, z3 or explicit")
+                        "pysat, z3, explicit or qbf (fewest controller states)")
     p.add_argument("--cpre-method", choices=("cegar", "qe"), default=None,
                    help="z3 only, not with --bounded: cube learning on z3 solvers (cegar, "
                         "default) or z3's quantifier elimination (qe)")
