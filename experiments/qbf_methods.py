@@ -34,19 +34,23 @@ GAMES = {
     "example2 one-at-a-time": ("example2", "one-at-a-time"),
     "example2 interleaved": ("example2", "interleaved"),
     "patrol-2r-3x3 interleaved": ("patrol:2:3x3", "interleaved"),
+    "patrol-2r-4x4 interleaved": ("patrol:2:4x4", "interleaved"),
     "crowd-2p-8": ("crowd:2:8", None),
     "crowd-1p-16": ("crowd:1:16", None),
     "crowd-3p-8": ("crowd:3:8", None),
 }
 FIXPOINT_SOLVERS = ("bdd", "pysat", "z3", "interpolation", "qbf")
+#: games on which only some fixpoint solvers run (the 4x4 patrol: the fixpoint time bounded
+#: synthesis is measured against)
+SOLVERS_OF = {"patrol-2r-4x4 interleaved": ("bdd",)}
 #: bounded synthesis: label -> game label, and the encodings tried
 BOUNDED_GAMES = {
     "example1 interleaved": "example1 interleaved",
     "example2 interleaved": "example2 interleaved",
     "patrol-2r-3x3 interleaved": "patrol-2r-3x3 interleaved",
-    "patrol-2r-4x4 interleaved": ("patrol:2:4x4", "interleaved"),
+    "patrol-2r-4x4 interleaved": "patrol-2r-4x4 interleaved",
 }
-BOUNDED_SOLVERS = ("pysat", "z3")
+BOUNDED_SOLVERS = ("pysat", "z3", "qbf")
 COUNTS = ("sat_calls", "losing_cubes", "answered_cubes", "qbf_calls", "interpolants",
           "interpolant_fallbacks")
 
@@ -121,6 +125,8 @@ def _run_bounded(conn, spec_text: str, motion: str | None, solver: str) -> None:
         conn.send({"realizable": result.realizable, "total": t1 - t0, "verified": ok,
                    "memory": result.stats.get("memory_states"),
                    "states": result.stats.get("strategy_states"),
+                   "minimal": result.stats.get("strategy_states_minimal"),
+                   "calls": len(result.stats.get("k_tried", ())),
                    "fixpoint": result.stats.get("fixpoint_seconds")})
     except Exception as err:  # noqa: BLE001
         conn.send({"error": f"{type(err).__name__}: {err}"})
@@ -180,12 +186,12 @@ def main(argv=None) -> int:
     _preload()
     rows, bounded = [], []
     for label, (spec_text, motion) in GAMES.items():
-        for solver in filter(keep, FIXPOINT_SOLVERS):
+        for solver in filter(keep, SOLVERS_OF.get(label, FIXPOINT_SOLVERS)):
             res = run_one(_run_fixpoint, (spec_text, motion, solver), args.timeout)
             rows.append({"game": label, "solver": solver, **res})
             print(label, solver, res.get("error") or f"{res['total']:.2f} s", flush=True)
     for label, game in BOUNDED_GAMES.items():
-        spec_text, motion = GAMES[game] if isinstance(game, str) else game
+        spec_text, motion = GAMES[game]
         for solver in filter(keep, BOUNDED_SOLVERS):
             res = run_one(_run_bounded, (spec_text, motion, solver), args.timeout)
             bounded.append({"game": label, "solver": solver, **res})
@@ -247,14 +253,21 @@ def write(rows, bounded, args, command: str, *, csv_too: bool = True) -> None:
             f"{r.get('verified', '-')} |")
     lines += ["", "Bounded synthesis (the smallest controller; seconds of the whole call, its "
               "winning region included):", "",
-              "| game | encoding | total s | memory states | strategy states | verified |",
-              "|---|---|---|---|---|---|"]
+              "| game | encoding | total s | ratio to bdd's synthesis | memory states "
+              "| strategy states | minimal | solver calls | verified |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for r in bounded:
         if "error" in r:
-            lines.append(f"| {r['game']} | {r['solver']} | {r['error']} | | | |")
+            lines.append(f"| {r['game']} | {r['solver']} | {r['error']} |" + " |" * 6)
             continue
-        lines.append(f"| {r['game']} | {r['solver']} | {fmt_seconds(r['total'])} | "
-                     f"{r.get('memory')} | {r.get('states', '-')} | {r.get('verified', '-')} |")
+        base = bdd.get(r["game"])
+        ratio = f"{r['total'] / base:.1f}" if base else "-"
+        lines.append(f"| {r['game']} | {r['solver']} | {fmt_seconds(r['total'])} | {ratio} | "
+                     f"{r.get('memory')} | {r.get('states', '-')} | {r.get('minimal', '-')} | "
+                     f"{r.get('calls', '-')} | {r.get('verified', '-')} |")
+    lines += ["", "Minimal: the memory states (pysat, z3: the smallest k; pysat also the fewest "
+              "nodes among k-state controllers) or, for qbf, the controller's states (strategy "
+              "nodes, over all controllers) proved smallest; z3 does not minimise nodes."]
     missing = sorted({r["solver"] for r in rows if "No module named" in str(r.get("error", ""))})
     if missing:
         lines += ["", f"Not installed on the machine of this run: {', '.join(missing)} (its "
@@ -285,8 +298,20 @@ def targets(rows, bounded) -> list[str]:
     best = min(ex1, default=None)
     out.append(f"- Bounded synthesis of Example 1 interleaved in 5 s: "
                + ("not met (no encoding finished)" if best is None else
-                  f"{'met' if best[0] <= 5 else 'not met'} (best {best[0]:.1f} s, {best[1]}; "
-                  f"no QBF encoding of bounded synthesis was built)"))
+                  f"{'met' if best[0] <= 5 else 'not met'} (best {best[0]:.1f} s, {best[1]})"))
+    for game in ("patrol-2r-3x3 interleaved", "patrol-2r-4x4 interleaved"):
+        base = _total(rows, game, "bdd")
+        done = sorted((r["total"], r["solver"]) for r in bounded
+                      if r["game"] == game and "error" not in r)
+        if base is None or not done:
+            out.append(f"- Bounded synthesis of {game} within 10x of the fixpoint (bdd's "
+                       f"synthesis): not met (" + ("bdd did not finish" if base is None else
+                                                   "no encoding finished") + ")")
+        else:
+            t, s = done[0]
+            out.append(f"- Bounded synthesis of {game} within 10x of the fixpoint (bdd's "
+                       f"synthesis): {'met' if t <= 10 * base else 'not met'} ({s} "
+                       f"{t / base:.1f}x)")
     patrol = "patrol-2r-3x3 interleaved"
     base = _total(rows, patrol, "bdd")
     new = [(t, s) for s in ("qbf", "interpolation") if (t := _total(rows, patrol, s)) is not None]

@@ -18,7 +18,8 @@ listed); the reply and the successor, functions of the move, are existential ins
     used_t & rho_e(L_t, x') & !J^s_j(L_t, x', y'_t)  ->
         R_j,t < rank_j(t)  |  (R_j,t = rank_j(t) & W_j,t = wait_j(t)
                                & /\\_i (wait_j,i(t) -> !J^e_i(L_t, x', y'_t)))
-    used_t -> \\/_i wait_j,i(t)          used_{t+1} -> used_t  (symmetry)
+    used_t -> \\/_i wait_j,i(t)
+    used_{t+1} -> used_t & L_t <= L_{t+1}        (symmetry: the used states first, by label)
 
 and the initial obligation (``FORALL_EXISTS``: ``theta_e(x') -> \\/_u I_u``, ``I_u -> used_u &
 L_u.x = x' & theta_s(L_u)``; ``ROBOTICS``: the state's output bits are universal too, and every
@@ -184,10 +185,11 @@ class QbfEncoding:
         self.clauses.append(g + [-a, b])
         self.clauses.append(g + [a, -b])
 
-    def _less(self, a: list[int], b: list[int]) -> int:
-        """A literal for ``a < b`` on bit vectors (least significant bit first)."""
+    def _less(self, a: list[int], b: list[int], *, strict: bool = True) -> int:
+        """A literal for ``a < b`` (``a <= b`` unless ``strict``) on bit vectors (least
+        significant bit first)."""
         c = self.c
-        lt = -c.true
+        lt = -c.true if strict else c.true
         for p in range(len(a)):          # from the least significant bit up
             lt = c.OR([c.AND([-a[p], b[p]]),
                        c.AND([c.OR([c.AND([a[p], b[p]]), c.AND([-a[p], -b[p]])]), lt])])
@@ -202,6 +204,9 @@ class QbfEncoding:
         for t in range(n):
             if t + 1 < n:
                 add([-self.used[t + 1], self.used[t]])
+                nxt = [self.label[t + 1][b] for b in self.names]
+                add([-self.used[t + 1],
+                     self._less([self.label[t][b] for b in self.names], nxt, strict=False)])
             for j in range(self.n_sys):
                 add([-self.used[t]] + self.wait[j][t])
             y = {b: var(("y'", t, b), INNER) for b in self.outputs}
