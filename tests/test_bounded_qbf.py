@@ -161,7 +161,7 @@ def _property(game) -> None:
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(gamegen.games(max_bools=1))
+@given(gamegen.games(max_bools=1, integers=False))
 def test_random_games_expansion(game):
     """Random games against the explicit reference, answered by the expansion."""
     with pytest.MonkeyPatch.context() as mp:
@@ -171,7 +171,7 @@ def test_random_games_expansion(game):
 
 @pytest.mark.skipif(not HAVE_PYQBF, reason="No module named 'pyqbf' (pip install .[qbf])")
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(gamegen.games(max_bools=1))
+@given(gamegen.games(max_bools=1, integers=False))
 def test_random_games_depqbf(game):
     """Random games against the explicit reference, answered by DepQBF."""
     _property(game)

@@ -429,6 +429,9 @@ def solve_depqbf(formula: Qbf, deadline: float | None, stats: dict[str, Any]
     for q, vs in formula.prefix:
         (pcnf.exists if q == "e" else pcnf.forall)(*vs)
     solver = DepQBF()
+    # dynamic blocked-clause elimination keeps the answer but not the model (the outermost
+    # block's assignment may then violate the formula)
+    solver.configure("--no-qbce-dynamic")
     solver.load(pcnf)
     stats["qbf_calls"] = stats.get("qbf_calls", 0) + 1
     answer = solver.solve()

@@ -97,6 +97,9 @@ class QbfBackend(PysatBackend):
         if inner:
             pcnf.exists(*inner)
         solver = DepQBF(incr=True)
+        # dynamic blocked-clause elimination keeps the answer but not the model: with it on,
+        # DepQBF's assignment of the outermost block need not satisfy the formula
+        solver.configure("--no-qbce-dynamic")
         solver.load(pcnf)
         return solver
 
