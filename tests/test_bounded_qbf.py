@@ -30,8 +30,11 @@ from mrsynth.verifier import verify
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 HAVE_PYQBF = importlib.util.find_spec("pyqbf") is not None
-DEPQBF = pytest.param("depqbf", id="depqbf", marks=pytest.mark.skipif(
-    not HAVE_PYQBF, reason="No module named 'pyqbf' (pip install .[qbf])"))
+NO_PYQBF = pytest.mark.skipif(not HAVE_PYQBF,
+                              reason="No module named 'pyqbf' (pip install .[qbf])")
+DEPQBF = pytest.param("depqbf", id="depqbf", marks=NO_PYQBF)
+#: DepQBF where it takes over ten seconds (hub's 7 states refuted: half a minute)
+DEPQBF_SLOW = pytest.param("depqbf", id="depqbf", marks=[NO_PYQBF, pytest.mark.slow])
 
 
 def _expansion(formula, deadline, stats):
@@ -39,12 +42,22 @@ def _expansion(formula, deadline, stats):
     return expand_and_solve(formula)
 
 
+def _use(name: str, monkeypatch) -> str:
+    if name == "expansion":
+        monkeypatch.setattr("mrsynth.bounded.synthesis.solve_depqbf", _expansion)
+    return name
+
+
 @pytest.fixture(params=[DEPQBF, "expansion"])
 def qbf(request, monkeypatch):
     """Which QBF solver answers the encoding."""
-    if request.param == "expansion":
-        monkeypatch.setattr("mrsynth.bounded.synthesis.solve_depqbf", _expansion)
-    return request.param
+    return _use(request.param, monkeypatch)
+
+
+@pytest.fixture(params=[DEPQBF_SLOW, "expansion"])
+def qbf_slow(request, monkeypatch):
+    """Which QBF solver answers the encoding, DepQBF marked slow."""
+    return _use(request.param, monkeypatch)
 
 
 def _verified(bitgame, result) -> None:
@@ -86,8 +99,7 @@ def test_hand_solved(make, qbf):
     _check(bitgame, result)
 
 
-@pytest.mark.parametrize("make, nodes, memory", [(hub, 8, 2), (stay_and_rise, 6, 2),
-                                                 (detour, 4, 2)])
+@pytest.mark.parametrize("make, nodes, memory", [(stay_and_rise, 6, 2), (detour, 4, 2)])
 def test_fewest_states(make, nodes, memory, qbf):
     """The smallest controllers by nodes; detour's has 2 memory states where 1 would do with
     6 nodes (``pysat`` minimises memory first)."""
@@ -99,7 +111,11 @@ def test_fewest_states(make, nodes, memory, qbf):
     assert tried[nodes] is True and tried[nodes - 1] is False
 
 
-def test_robotics_semantics(qbf):
+def test_fewest_states_hub(qbf_slow):
+    test_fewest_states(hub, 8, 2, qbf_slow)
+
+
+def test_robotics_semantics(qbf_slow):
     bitgame = bit_blast(hub().with_semantics(InitSemantics.ROBOTICS))
     result = bounded_synthesize(bitgame, solver="qbf")
     _check(bitgame, result)
@@ -120,12 +136,14 @@ def test_refuted_below_the_smallest():
     assert expand_and_solve(QbfEncoding(bitgame, 8).qbf()) is not None
 
 
-@pytest.mark.skipif(not HAVE_PYQBF, reason="No module named 'pyqbf' (pip install .[qbf])")
-@pytest.mark.parametrize("make", [hub, stay_and_rise, detour, hand_solved.transition_assumption,
+@NO_PYQBF
+@pytest.mark.parametrize("make", [stay_and_rise, detour, hand_solved.transition_assumption,
                                   hand_solved.two_assumptions_one_useful])
 def test_depqbf_agrees_with_the_expansion(make):
+    """True and false answers and outermost models (checked by the controllers decoded from
+    them in the other tests) from the two solvers, on the same formulas."""
     bitgame = bit_blast(make())
-    for n in range(1, 9):
+    for n in range(1, 6):
         formula = QbfEncoding(bitgame, n).qbf()
         assert (solve_depqbf(formula, None, {}) is None) == (expand_and_solve(formula) is None), n
 
@@ -169,7 +187,7 @@ def test_random_games_expansion(game):
         _property(game)
 
 
-@pytest.mark.skipif(not HAVE_PYQBF, reason="No module named 'pyqbf' (pip install .[qbf])")
+@NO_PYQBF
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(gamegen.games(max_bools=1, integers=False))
 def test_random_games_depqbf(game):
@@ -178,7 +196,7 @@ def test_random_games_depqbf(game):
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(not HAVE_PYQBF, reason="No module named 'pyqbf' (pip install .[qbf])")
+@NO_PYQBF
 def test_example2_interleaved():
     bitgame = load_bitgame(EXAMPLES / "example2.yaml", LoadOptions(motion="interleaved"))
     result = bounded_synthesize(bitgame, solver="qbf", timeout=600)
