@@ -1,4 +1,4 @@
-"""Bounded synthesis: the controller with the fewest memory states, found with SAT and SMT.
+"""Bounded synthesis: the controller with the fewest memory states, found with SAT, SMT and QBF.
 
 For ``k = 1, 2, ...`` ask whether a controller with ``k`` memory states wins the GR(1) game, and
 stop at the first yes (Schewe and Finkbeiner 2007).  The question is a satisfiability problem
@@ -84,6 +84,12 @@ The encodings
     Input-symbolic: the controller's output and memory functions, ``reach``, ranks and waiting
     sets are uninterpreted functions over the state and input bits, constrained by one
     quantified formula per memory state; the winning region prunes it as a z3 term.
+``qbf`` (:mod:`~mrsynth.bounded.qbf_encoding`)
+    FFRT's QBF encoding: the controller's states explicit, each labelled (outermost block) with
+    the game state it stands for, its rank and waiting sets; the environment's move universal;
+    the reply and successor existential inside it (DepQBF through pyqbf, the ``qbf`` extra).
+    Nothing of the game is listed.  The bound is on the controller's states (its strategy's
+    nodes), as in FFRT, so it minimises nodes over all controllers, not memory.
 ``explicit`` (:mod:`~mrsynth.bounded.search`)
     Exhaustive search over the machines, lazily along the run graph, for tiny games: the
     reference the encodings are tested against.
