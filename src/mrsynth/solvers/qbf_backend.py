@@ -19,10 +19,13 @@ the formula is false.  No answered pair is ever learned: the QBF solver does tha
 Sets, strategy extraction and every explicit query are the SAT back end's; the inner fixpoint
 ``nu`` is Kleene iteration over this ``cpre``.
 
-Status: this back end has not yet run against pyqbf's DepQBF. pyqbf builds its solvers from
-source and the build did not finish on the project's machines (CI does not install it); the
-conformance tests in ``tests/test_backends.py`` run over it wherever pyqbf is installed and skip,
-naming the missing module, elsewhere. Do not rely on it before they have passed.
+Status: run against pyqbf 1.1.1.3's DepQBF (built from source: 26 minutes on a shared 2-core
+machine, so CI does not install it).  It passes the hand-solved games and the random-game
+agreement with the explicit reference in ``tests/test_backends.py`` (every strategy verified);
+DepQBF runs without dynamic blocked-clause elimination (``--no-qbce-dynamic``), which keeps
+the answer but not the model, so that the outermost block's assignment is a real losing state.
+On the 12-bit wide-input game of ``test_method_state_space_too_large_to_list`` it did not finish
+within ten minutes.  The tests skip, naming the missing module, where pyqbf is not installed.
 
 References
 ----------
