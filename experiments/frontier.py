@@ -1,4 +1,4 @@
-"""The frontier of issue 25, one row per target: bigger interleaved teams and slugs' basicEvasion.
+"""The frontier of bigger teams, one row per target: bigger interleaved teams and slugs' basicEvasion.
 
 Every row is one command line, run as a user would run it, in its own process under a
 ``--timeout`` (60 s by default) and a wall-clock limit a little above it:

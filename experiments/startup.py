@@ -5,7 +5,7 @@ Each command runs ``--runs`` times in a fresh interpreter, the checkouts taking 
 both see the same load); the table gives the medians of wall and CPU seconds (user + system of
 the child) and their ratios, a bare ``python -c pass`` beside them, and, from one ``python -X
 importtime`` run of each, the modules loaded and the cumulative import time of the largest
-top-level imports.  Issue 23's target: ``synth`` of a small slugs file in at most a third of the
+top-level imports.  The target: ``synth`` of a small slugs file in at most a third of the
 time of commit c61e4a2's version.
 """
 
