@@ -81,3 +81,10 @@ def test_command_named():
     assert app.command_named(["--help"]) is None
     assert app.command_named(["nonsense"]) is None
     assert app.EXIT_ERROR == options.EXIT_ERROR
+
+
+def test_an_unrealizable_answer_loads_no_sat_solver():
+    """pysat is for synth's warnings on realizable answers: an unrealizable one never loads it."""
+    loaded = _modules_after("synth", "--realizability", str(DATA / "add_exact.structuredslugs"))
+    assert "mrsynth.cli.synth" in loaded
+    assert not _under(loaded, ("pysat",))

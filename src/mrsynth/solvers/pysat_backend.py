@@ -24,10 +24,6 @@ import itertools
 import logging
 from typing import Any, Sequence
 
-from pysat.card import CardEnc, EncType
-from pysat.formula import IDPool
-from pysat.solvers import Solver
-
 from ..errors import SolverError
 from ..logic import ast
 from .base import InSet
@@ -40,6 +36,8 @@ class Circuit:
     """Hash-consed and-inverter circuit with cardinality gates; literals are signed ints."""
 
     def __init__(self) -> None:
+        from pysat.formula import IDPool  # a heavy library: imported when a solve needs it
+
         self.pool = IDPool()
         self.true = self.pool.id(("const", True))
         self.gates: dict[int, tuple] = {self.true: ("true",)}
@@ -102,6 +100,8 @@ class Circuit:
             clauses = [[-g, c] for c in lits] + [[g] + [-c for c in lits]]
             return clauses, lits
         # g <-> at most one of lits, reified from CardEnc: g -> AMO, !g -> at least two
+        from pysat.card import CardEnc, EncType
+
         amo = CardEnc.atmost(lits=lits, bound=1, vpool=self.pool, encoding=EncType.seqcounter)
         alo2 = CardEnc.atleast(lits=lits, bound=2, vpool=self.pool, encoding=EncType.seqcounter)
         clauses = [[-g] + c for c in amo.clauses] + [[g] + c for c in alo2.clauses]
@@ -160,6 +160,8 @@ class PysatBackend(CegarBackend):
         self.nxt = {n: self.c.var(("nxt", n)) for n in self.names}
         self._prime_map = {self.cur[n]: self.nxt[n] for n in self.names}
         try:
+            from pysat.solvers import Solver
+
             self.solvers = {role: Solver(name=sat_solver) for role in (ENV, SYS, SETS)}
         except Exception as exc:  # pysat raises its own error types for unknown names
             raise SolverError(f"python-sat cannot create solver {sat_solver!r}: {exc}") from exc
