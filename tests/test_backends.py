@@ -145,10 +145,17 @@ PAPER_RUNS = [(spec, motion, expected, config) for spec, motion, expected in PAP
               if not (spec == "example1.yaml" and motion == "interleaved" and config[1])]
 
 
+def _paper_param(spec, motion, expected, config):
+    # z3's cube learning decides Example 1 interleaved in 30-60 s: slow (pysat decides it here,
+    # and z3 the other examples, the hand-solved and the random games)
+    slow = spec == "example1.yaml" and motion == "interleaved" and config[0] == "z3"
+    return pytest.param(spec, motion, expected, config,
+                        id=f"{spec[:-5]}-{motion}-{config[0]}{'-qe' if config[1] else ''}",
+                        marks=[pytest.mark.slow] if slow else [])
+
+
 @pytest.mark.parametrize("region_encoding", ["binary", "onehot"])
-@pytest.mark.parametrize(
-    "spec,motion,expected,config", PAPER_RUNS,
-    ids=[f"{s[:-5]}-{m}-{c[0]}{'-qe' if c[1] else ''}" for s, m, _, c in PAPER_RUNS])
+@pytest.mark.parametrize("spec,motion,expected,config", [_paper_param(*run) for run in PAPER_RUNS])
 def test_paper_examples(spec, motion, expected, region_encoding, config):
     """The paper's result: Example 2 needs interleaving, Example 1 is realizable either way."""
     from pathlib import Path

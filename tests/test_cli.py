@@ -42,7 +42,10 @@ def test_default_encoding_is_interleaved(capsys):
 
 @pytest.mark.parametrize("encoding", ["one-at-a-time", "interleaved"])
 def test_example1_realizable(capsys, encoding):
-    code, out, _ = run(capsys, "synth", EX1, "--encoding", encoding, "--solver", "explicit")
+    # interleaved: the answer only (its 2,779-node strategy is minimised and verified by
+    # test_backends.test_example1_interleaved_both_replies)
+    flags = ["--realizability"] if encoding == "interleaved" else []
+    code, out, _ = run(capsys, "synth", EX1, "--encoding", encoding, "--solver", "explicit", *flags)
     assert (code, out.splitlines()[0]) == (10, "REALIZABLE")
 
 
