@@ -21,12 +21,14 @@ _BACKENDS: dict[str, tuple[str, str]] = {
 
 SOLVERS: tuple[str, ...] = tuple(_BACKENDS)
 
-#: back ends on optional libraries (the extras of pyproject.toml), measured slower than the four
-#: above on every game of experiments/results/qbf_methods.md: named on request, left out of
-#: ``compare``'s default set and of ``auto``
+#: back ends on optional libraries (the extras of pyproject.toml): named on request, left out of
+#: ``compare``'s default set and of ``auto``.  interpolation and qbf are measured slower than the
+#: four above on every game of experiments/results/qbf_methods.md; oxidd is the bdd back end's
+#: algorithms on another BDD engine (experiments/results/oxidd_backend.md)
 _METHODS: dict[str, tuple[str, str]] = {
     "interpolation": ("mrsynth.solvers.interpolation_backend", "InterpolationBackend"),
     "qbf": ("mrsynth.solvers.qbf_backend", "QbfBackend"),
+    "oxidd": ("mrsynth.solvers.oxidd_backend", "OxiddBackend"),
 }
 METHODS: tuple[str, ...] = tuple(_METHODS)
 
