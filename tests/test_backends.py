@@ -22,11 +22,36 @@ from mrsynth.game.bits import bit_blast
 from mrsynth.solvers.extract import REPLY_RULES
 from mrsynth.verifier import verify
 
-#: every back end, the z3 back end's second cpre method, and the BDD back end's partitioned
-#: relations with dynamic reordering
+def _unavailable(name: str) -> str | None:
+    """Why the back end ``name`` cannot be used here (its library does not import), or None."""
+    from mrsynth.errors import SolverError
+    from mrsynth.solvers import get_backend
+
+    try:
+        get_backend(name)
+    except SolverError as exc:
+        return str(exc)
+    return None
+
+
+def _skip_unless_available(name: str):
+    reason = _unavailable(name)
+    return pytest.mark.skipif(reason is not None, reason=reason or "")
+
+
+#: every back end, the z3 back end's second cpre method, the BDD back end's partitioned
+#: relations with dynamic reordering, and the bdd back end's algorithms on OxiDD (an extra: its
+#: tests are skipped, with the reason, where ``oxidd`` is not installed)
 CONFIGS = [(name, {}) for name in SOLVERS] + [("z3", {"cpre_method": "qe"}),
-                                              ("bdd", {"relation": "partitioned", "reorder": True})]
+                                              ("bdd", {"relation": "partitioned", "reorder": True}),
+                                              ("oxidd", {})]
 CONFIG_IDS = [name + ("-" + "-".join(map(str, o.values())) if o else "") for name, o in CONFIGS]
+CONFIG_PARAMS = [pytest.param(c, id=i, marks=_skip_unless_available(c[0]))
+                 for c, i in zip(CONFIGS, CONFIG_IDS)]
+#: the back ends the random games compare with the explicit reference: those installed
+AGREE_CONFIGS = [c for c in CONFIGS[1:] if _unavailable(c[0]) is None]
+#: the back ends that build the same controllers as explicit, least reply first
+BDD_LIKE = ("bdd", "oxidd")
 
 
 def _check(bitgame, result) -> None:
@@ -36,7 +61,7 @@ def _check(bitgame, result) -> None:
     assert report.ok, "\n".join(report.problems)
 
 
-@pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
+@pytest.mark.parametrize("config", CONFIG_PARAMS)
 @pytest.mark.parametrize("encoding", ["binary", "onehot"])
 @pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
 def test_hand_solved(make, encoding, config):
@@ -47,7 +72,7 @@ def test_hand_solved(make, encoding, config):
     _check(bitgame, result)
 
 
-@pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
+@pytest.mark.parametrize("config", CONFIG_PARAMS)
 @pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
 def test_hand_solved_progress_replies(make, config):
     """The progress reply rule (binary integers; canonical is the default above)."""
@@ -78,7 +103,7 @@ def test_strategy_replays_against_game():
     assert len(states) > len(set(states)) or len(strategy.nodes) >= 2
 
 
-def _agree(game, encoding="binary", configs=CONFIGS[1:], reply="canonical"):
+def _agree(game, encoding="binary", configs=AGREE_CONFIGS, reply="canonical"):
     bitgame = bit_blast(game, encoding)
     reference = synthesize(bitgame, "explicit", reply=reply)
     _check(bitgame, reference)
@@ -101,7 +126,7 @@ def test_random_games_agree_onehot(game):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("config", CONFIGS[1:], ids=CONFIG_IDS[1:])
+@pytest.mark.parametrize("config", CONFIG_PARAMS[1:])
 def test_random_games_agree_many(config):
     """5,000 random games per back end against the explicit reference, both reply rules (one
     back end a test, so that ``-k "many and bdd"`` runs one of them)."""
@@ -120,15 +145,14 @@ PAPER = [("example2.yaml", "one-at-a-time", False), ("example2.yaml", "interleav
 
 #: every (example, back end) pair but z3's quantifier elimination on Example 1 interleaved, which
 #: takes minutes and is measured by experiments/benchmark_backends.py instead
-PAPER_RUNS = [(spec, motion, expected, config) for spec, motion, expected in PAPER
-              for config in CONFIGS
+PAPER_RUNS = [pytest.param(spec, motion, expected, config, marks=_skip_unless_available(config[0]),
+                           id=f"{spec[:-5]}-{motion}-{config[0]}{'-qe' if config[1] else ''}")
+              for spec, motion, expected in PAPER for config in CONFIGS
               if not (spec == "example1.yaml" and motion == "interleaved" and config[1])]
 
 
 @pytest.mark.parametrize("region_encoding", ["binary", "onehot"])
-@pytest.mark.parametrize(
-    "spec,motion,expected,config", PAPER_RUNS,
-    ids=[f"{s[:-5]}-{m}-{c[0]}{'-qe' if c[1] else ''}" for s, m, _, c in PAPER_RUNS])
+@pytest.mark.parametrize("spec,motion,expected,config", PAPER_RUNS)
 def test_paper_examples(spec, motion, expected, region_encoding, config):
     """The paper's result: Example 2 needs interleaving, Example 1 is realizable either way."""
     from pathlib import Path
@@ -138,7 +162,7 @@ def test_paper_examples(spec, motion, expected, region_encoding, config):
     name, options = config
     path = Path(__file__).resolve().parent.parent / "examples" / spec
     bitgame = load_bitgame(path, LoadOptions(motion=motion, region_encoding=region_encoding))
-    small = spec == "example2.yaml" or name == "bdd"  # Example 1's strategies: bdd is fast
+    small = spec == "example2.yaml" or name in BDD_LIKE  # Example 1's strategies: BDDs are fast
     # Example 1 interleaved with progress replies (the default) takes seconds to minimise; it is
     # test_example1_interleaved_both_replies' job
     reply = "canonical" if spec == "example1.yaml" and motion == "interleaved" else None
@@ -150,7 +174,7 @@ def test_paper_examples(spec, motion, expected, region_encoding, config):
 
 
 @pytest.mark.parametrize("reply", REPLY_RULES)
-@pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
+@pytest.mark.parametrize("config", CONFIG_PARAMS)
 def test_example2_interleaved_both_replies(config, reply):
     """Example 2 interleaved under both reply rules, minimised, on every back end."""
     from pathlib import Path
@@ -189,13 +213,13 @@ def _wide_game(n_noise: int, assumption: bool):
 
 # z3's quantifier elimination is left out of the unrealizable game: eliminating the 25 input
 # bits of the environment's fixpoint did not finish in 10 minutes (the cube learning needs 0.3 s).
-WIDE_CASES = [(c, a) for c in zip(CONFIGS[1:], CONFIG_IDS[1:]) for a in (True, False)
-              if a or c[1] != "z3-qe"]
+WIDE_CASES = [pytest.param(c, a, id=f"{i}-{'realizable' if a else 'unrealizable'}",
+                           marks=_skip_unless_available(c[0]))
+              for c, i in zip(CONFIGS[1:], CONFIG_IDS[1:]) for a in (True, False)
+              if a or i != "z3-qe"]
 
 
-@pytest.mark.parametrize("config,assumption", [(c[0], a) for c, a in WIDE_CASES],
-                         ids=[f"{c[1]}-{'realizable' if a else 'unrealizable'}"
-                              for c, a in WIDE_CASES])
+@pytest.mark.parametrize("config,assumption", WIDE_CASES)
 def test_state_space_too_large_to_list(config, assumption):
     """50 state bits (2^50 states, 2^25 environment moves in each): the explicit reference
     refuses the game; the SAT and SMT back ends decide it, since their sets stay small."""
@@ -242,7 +266,8 @@ def _refined_options(backend, fp, state):
     return [(InSet(fp.z_care), groups), (ast.TRUE, groups[::-1])]
 
 
-@pytest.mark.parametrize("name", ["explicit", "bdd", "pysat", "z3"])
+@pytest.mark.parametrize("name", ["explicit", "bdd", "pysat", "z3",
+                                  pytest.param("oxidd", marks=_skip_unless_available("oxidd"))])
 @pytest.mark.parametrize("make", list(hand_solved.EXPECTED), ids=lambda f: f.__name__)
 def test_batched_refined_answers_match_the_one_move_at_a_time_default(make, name):
     """Each back end's ``answer_moves_refined`` gives, move by move, the option of the default
@@ -262,7 +287,7 @@ def test_batched_refined_answers_match_the_one_move_at_a_time_default(make, name
         fast = backend.answer_moves_refined(state, options)
         slow = Backend.answer_moves_refined(backend, state, options)
         assert [(x, k) for x, _, k in fast] == [(x, k) for x, _, k in slow]
-        if name in ("explicit", "bdd"):
+        if name in ("explicit",) + BDD_LIKE:
             assert fast == slow
         for (x, y, k), (_, y_slow, _) in zip(fast, slow):
             if k is None:
@@ -278,7 +303,8 @@ def test_batched_refined_answers_match_the_one_move_at_a_time_default(make, name
 
 @pytest.mark.parametrize("reply", REPLY_RULES)
 @pytest.mark.parametrize("name", ["bdd", pytest.param("explicit", marks=pytest.mark.slow),
-                                  pytest.param("pysat", marks=pytest.mark.slow)])
+                                  pytest.param("pysat", marks=pytest.mark.slow),
+                                  pytest.param("oxidd", marks=_skip_unless_available("oxidd"))])
 def test_example1_interleaved_both_replies(name, reply):
     """Example 1 interleaved, both reply rules, minimised and verified; ``smallest`` is within the
     paper's 204 states."""
@@ -309,6 +335,7 @@ def test_default_reply_rule_by_motion_and_back_end():
     assert [default_reply(inter, s) for s in ("explicit", "bdd", "pysat", "z3")] == [
         "progress", "progress", "canonical", "canonical"]
     assert {default_reply(one, s) for s in ("explicit", "bdd", "pysat", "z3")} == {"canonical"}
+    assert (default_reply(inter, "oxidd"), default_reply(one, "oxidd")) == ("progress", "canonical")
     assert synthesize(inter, "auto").stats["reply"] == "progress"
     assert synthesize(inter, "auto", reply="canonical").stats["reply"] == "canonical"
     slugs = sorted((path.parent.parent / "tests" / "data" / "slugs").glob("*.structuredslugs"))
@@ -320,16 +347,7 @@ def test_default_reply_rule_by_motion_and_back_end():
 #: the back ends on optional libraries (pyproject's extras): the same known answers, random-game
 #: agreement and verification; skipped, with the reason, where the library is not installed
 def _method_param(name):
-    from mrsynth.errors import SolverError
-    from mrsynth.solvers import get_backend
-
-    try:
-        get_backend(name)
-        reason = None
-    except SolverError as exc:
-        reason = str(exc)
-    return pytest.param(name, id=name, marks=pytest.mark.skipif(reason is not None,
-                                                                  reason=reason or ""))
+    return pytest.param(name, id=name, marks=_skip_unless_available(name))
 
 
 METHOD_PARAMS = [_method_param(name) for name in METHODS]

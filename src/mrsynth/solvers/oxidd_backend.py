@@ -57,9 +57,12 @@ class OxiddBackend(Backend):
     threads
         Worker threads of OxiDD's pool (1: sequential, the measured default on a shared machine).
     node_capacity
-        The most inner BDD nodes the manager may hold (OxiDD's table does not grow past it).
+        The most inner BDD nodes the manager may hold (OxiDD's table does not grow past it;
+        its memory is taken as nodes are made).
     cache_size
-        Entries of OxiDD's apply cache.
+        Entries of OxiDD's apply cache, allocated at once (about 20 bytes each).  262,144 by
+        default, dd.cudd's default for CUDD: on the patrols of 2 and 3 robots, 65,536 to 4M
+        entries decide the game within 10 % of each other.
     """
 
     name = "oxidd"
@@ -68,7 +71,7 @@ class OxiddBackend(Backend):
                "node_capacity": "most BDD nodes", "cache_size": "apply cache entries"}
 
     def __init__(self, bitgame: BitGame, *, order: str = "structural", threads: int = 1,
-                 node_capacity: int = 1 << 24, cache_size: int = 1 << 20) -> None:
+                 node_capacity: int = 1 << 24, cache_size: int = 1 << 18) -> None:
         super().__init__(bitgame)
         if order not in ("structural", "declaration"):
             raise SolverError(f"unknown variable order {order!r} (choose structural or declaration)")

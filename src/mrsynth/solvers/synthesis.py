@@ -73,14 +73,15 @@ CONTROLLERS = ("explicit", "symbolic", "auto")
 
 #: back ends that extract ``progress`` replies about as fast as ``canonical`` ones (a relational
 #: step or an array evaluation per target); pysat and z3 need one solver session per move
-PROGRESS_BACKENDS = ("explicit", "bdd")
+PROGRESS_BACKENDS = ("explicit", "bdd", "oxidd")
 
 
 def default_reply(bitgame: BitGame, solver: str | None = None) -> str:
     """The reply rule used when none is given.
 
-    ``progress`` for a task's game in the interleaved motion model solved by the explicit or the
-    bdd back end (so also by ``auto``, which picks one of them), ``canonical`` otherwise.
+    ``progress`` for a task's game in the interleaved motion model solved by the explicit or a
+    BDD back end (bdd, oxidd; so also by ``auto``, which picks explicit or bdd), ``canonical``
+    otherwise.
 
     Why (``experiments/results/interleaving_speedup.md``): with interleaved motion the canonical
     rule keeps every robot but the one of the goal pursued still, so the robots seldom move
