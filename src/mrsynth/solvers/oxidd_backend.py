@@ -93,6 +93,9 @@ class OxiddBackend(Backend):
         self._yp_names = [self._nxt[b] for b in bitgame.output_bits]
         self._subst = self._true.make_substitution(
             [(m.name_to_var(self._cur[b]), self._var[self._nxt[b]]) for b in bits])
+        #: per variable, the substitutions setting it to 0 and to 1 (cofactors)
+        self._fixers = {name: tuple(self._true.make_substitution([(m.name_to_var(name), c)])
+                                    for c in (self._false, self._true)) for name in declared}
         self._cubes: dict[tuple[str, ...], Any] = {}
         self._xp_cube = self._cube(self._xp_names)
         self._yp_cube = self._cube(self._yp_names)
@@ -282,24 +285,51 @@ class OxiddBackend(Backend):
         return next(self._assignments(bad, self._in_names), None)
 
     # ------------------------------------------------------------------ explicit queries
-    def _fix(self, u: Any, name: str, value: bool) -> Any:
-        """The cofactor of ``u`` with ``name`` set to ``value``."""
-        v = self._var[name]
-        return u.apply_exists(_AND, v if value else ~v, v)
-
     def _assignments(self, u: Any, names: list[str]) -> Iterator[tuple[int, ...]]:
         """The assignments to ``names`` (all of ``u``'s support) in lexicographic order, lazily."""
-        if not u.satisfiable():
-            return
-        if not names:
+        if u.satisfiable():
+            yield from self._walk(u, names, 0)
+
+    def _walk(self, u: Any, names: list[str], k: int) -> Iterator[tuple[int, ...]]:
+        """:meth:`_assignments` of a satisfiable ``u`` over ``names[k:]``: each bit set in turn by
+        a substitution made once (cheaper in OxiDD than a conjunction and a quantification)."""
+        if k == len(names):
             yield ()
             return
-        head, rest = names[0], names[1:]
-        for value in (False, True):
-            sub = self._fix(u, head, value)
+        for value, subst in enumerate(self._fixers[names[k]]):
+            sub = u.substitute(subst)
             if sub.satisfiable():
-                for tail in self._assignments(sub, rest):
-                    yield (int(value),) + tail
+                for tail in self._walk(sub, names, k + 1):
+                    yield (value,) + tail
+
+    def _all_assignments(self, u: Any, names: list[str]) -> list[tuple[int, ...]]:
+        """The assignments to ``names`` (all of ``u``'s support), sorted: found by walking ``u``'s
+        nodes in BDD order (constant-time cofactors), each bit ``u`` skips taken both ways."""
+        m = self.manager
+        by_level = sorted(range(len(names)), key=lambda k: m.var_to_level(m.name_to_var(names[k])))
+        levels = [m.var_to_level(m.name_to_var(names[k])) for k in by_level]
+        out: list[tuple[int, ...]] = []
+        values = [0] * len(names)
+        false = self._false
+
+        def walk(v: Any, i: int) -> None:
+            if v == false:
+                return
+            if i == len(by_level):
+                out.append(tuple(values))
+                return
+            if v.node_level() == levels[i]:
+                high, low = v.cofactors()
+            else:
+                high = low = v
+            values[by_level[i]] = 0
+            walk(low, i + 1)
+            values[by_level[i]] = 1
+            walk(high, i + 1)
+
+        walk(u, 0)
+        out.sort()
+        return out
 
     def _state_cube(self, state: State) -> Any:
         """The minterm of the current state (asked for again and again during extraction)."""
@@ -382,9 +412,9 @@ class OxiddBackend(Backend):
                     undecided = undecided & ~c.exists(ycube)
                 b = chosen | (b & undecided)
             # one reply per move left: the assignments over x', y' are the (move, reply) pairs
-            for bits in self._assignments(self._least_replies(b), names):
+            for bits in self._all_assignments(self._least_replies(b), names):
                 found.append((bits[:n_x], bits[n_x:], k))
-        found.extend((x, None, None) for x in self._assignments(remaining, self._xp_names))
+        found.extend((x, None, None) for x in self._all_assignments(remaining, self._xp_names))
         found.sort(key=lambda t: t[0])
         return found
 
