@@ -129,42 +129,8 @@ class QbfEncoding:
 
     def _compile(self, f: ast.Formula, leaf: Callable[[str, bool], int]) -> int:
         """Circuit literal of the bit-level formula ``f`` with the leaves ``leaf(name, primed)``."""
-        c = self.c
-        memo: dict[int, int] = {}
-
-        def go(g) -> int:
-            key = id(g)
-            if key in memo:
-                return memo[key]
-            if isinstance(g, ast.Const):
-                r = c.true if g.value else -c.true
-            elif isinstance(g, ast.Var):
-                r = leaf(g.name, g.primed)
-            elif isinstance(g, ast.Not):
-                r = -go(g.arg)
-            elif isinstance(g, ast.And):
-                r = c.AND([go(a) for a in g.args])
-            elif isinstance(g, ast.Or):
-                r = c.OR([go(a) for a in g.args])
-            elif isinstance(g, ast.Implies):
-                r = c.OR([-go(g.left), go(g.right)])
-            elif isinstance(g, ast.Iff):
-                a, b = go(g.left), go(g.right)
-                r = c.OR([c.AND([a, b]), c.AND([-a, -b])])
-            elif isinstance(g, ast.Xor):
-                a, b = go(g.left), go(g.right)
-                r = c.OR([c.AND([a, -b]), c.AND([-a, b])])
-            elif isinstance(g, ast.AtMostOne):
-                r = c.AMO([go(a) for a in g.args])
-            elif isinstance(g, ast.ExactlyOne):
-                kids = [go(a) for a in g.args]
-                r = c.AND([c.AMO(kids), c.OR(kids)])
-            else:
-                raise SolverError(f"not a bit-level formula: {g!r}")
-            memo[key] = r
-            return r
-
-        return go(f)
+        return self.c.formula(f, lambda g: leaf(g.name, g.primed)
+                              if isinstance(g, ast.Var) else None)
 
     def _step_leaf(self, t: int, reply: dict[str, int]) -> Callable[[str, bool], int]:
         """Leaves of a formula on the transition from state ``t`` with the move ``x'``."""

@@ -197,16 +197,28 @@ def winning_region(backend: Backend, *, recycle: bool = True,
             if not backend.subset(z, y):
                 z = backend.conj(z, y)
                 changed = True
-        log.debug("Z iteration %d done (changed=%s)", counts["z"], changed)
-        if not changed or lost is not None:
-            outside = backend.cpre(InSet(z), within=backend.neg(care))
-            whole = backend.disj(z, outside)
-            if not changed:
-                return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care)
-            if lost(whole):
-                log.info("unrealizable after Z iteration %d: an initial state is lost", counts["z"])
-                return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care,
-                                complete=False)
+        done = _z_iteration_done(backend, z, care, goals, counts, changed, lost)
+        if done is not None:
+            return done
+
+
+def _z_iteration_done(backend: Backend, z, care, goals: list[GoalRanks], counts: dict,
+                      changed: bool, lost) -> Fixpoint | None:
+    """The fixpoint when the Z iteration that just ended settles it, else ``None``: Z did not
+    change (the winning region, the states outside the care set added), or ``lost`` says an
+    initial state is already lost (early unrealizability; ``complete=False``)."""
+    log.debug("Z iteration %d done (changed=%s)", counts["z"], changed)
+    if changed and lost is None:
+        return None
+    outside = backend.cpre(InSet(z), within=backend.neg(care))
+    whole = backend.disj(z, outside)
+    if not changed:
+        return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care)
+    if lost(whole):
+        log.info("unrealizable after Z iteration %d: an initial state is lost", counts["z"])
+        return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care,
+                        complete=False)
+    return None
 
 
 def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
@@ -265,16 +277,9 @@ def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
             if not backend.subset(z, y):
                 z = backend.conj(z, y)
                 changed = True
-        log.debug("Z iteration %d done (changed=%s)", counts["z"], changed)
-        if not changed or lost is not None:
-            outside = backend.cpre(InSet(z), within=backend.neg(care))
-            whole = backend.disj(z, outside)
-            if not changed:
-                return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care)
-            if lost(whole):
-                log.info("unrealizable after Z iteration %d: an initial state is lost", counts["z"])
-                return Fixpoint(z=whole, goals=goals, iterations=counts, z_care=z, care=care,
-                                complete=False)
+        done = _z_iteration_done(backend, z, care, goals, counts, changed, lost)
+        if done is not None:
+            return done
 
 
 @dataclass

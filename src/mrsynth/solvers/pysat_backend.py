@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import itertools
 import logging
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from ..errors import SolverError
 from ..logic import ast
@@ -107,6 +107,45 @@ class Circuit:
         clauses = [[-g] + c for c in amo.clauses] + [[g] + c for c in alo2.clauses]
         return clauses, lits
 
+    def formula(self, f: Any, leaf: Callable[[Any], int | None]) -> int:
+        """Circuit literal of the bit-level formula ``f``; ``leaf(g)`` gives the literal of a
+        node that is no Boolean connective (a variable, a set), or ``None`` when it has none."""
+        memo: dict[int, int] = {}
+
+        def go(g) -> int:
+            key = id(g)
+            if key in memo:
+                return memo[key]
+            if isinstance(g, ast.Const):
+                r = self.true if g.value else -self.true
+            elif isinstance(g, ast.Not):
+                r = -go(g.arg)
+            elif isinstance(g, ast.And):
+                r = self.AND([go(a) for a in g.args])
+            elif isinstance(g, ast.Or):
+                r = self.OR([go(a) for a in g.args])
+            elif isinstance(g, ast.Implies):
+                r = self.OR([-go(g.left), go(g.right)])
+            elif isinstance(g, ast.Iff):
+                a, b = go(g.left), go(g.right)
+                r = self.OR([self.AND([a, b]), self.AND([-a, -b])])
+            elif isinstance(g, ast.Xor):
+                a, b = go(g.left), go(g.right)
+                r = self.OR([self.AND([a, -b]), self.AND([-a, b])])
+            elif isinstance(g, ast.AtMostOne):
+                r = self.AMO([go(a) for a in g.args])
+            elif isinstance(g, ast.ExactlyOne):
+                kids = [go(a) for a in g.args]
+                r = self.AND([self.AMO(kids), self.OR(kids)])
+            else:
+                r = leaf(g)
+                if r is None:
+                    raise SolverError(f"not a bit-level formula: {g!r}")
+            memo[key] = r
+            return r
+
+        return go(f)
+
     def rename(self, lit: int, mapping: dict[int, int]) -> int:
         """``lit`` with the leaf variables renamed by ``mapping`` (cached per mapping identity)."""
         tag = id(mapping)
@@ -181,44 +220,16 @@ class PysatBackend(CegarBackend):
     # ------------------------------------------------------------------ formulas -> circuit
     def compile(self, f: Any) -> int:
         """Circuit literal of a bit-level formula whose leaves may be :class:`InSet`."""
-        memo: dict[int, int] = {}
         c = self.c
 
-        def go(g) -> int:
-            key = id(g)
-            if key in memo:
-                return memo[key]
+        def leaf(g) -> int | None:
             if isinstance(g, InSet):
-                r = c.rename(g.set, self._prime_map) if g.primed else g.set
-            elif isinstance(g, ast.Const):
-                r = c.true if g.value else -c.true
-            elif isinstance(g, ast.Var):
-                r = (self.nxt if g.primed else self.cur)[g.name]
-            elif isinstance(g, ast.Not):
-                r = -go(g.arg)
-            elif isinstance(g, ast.And):
-                r = c.AND([go(a) for a in g.args])
-            elif isinstance(g, ast.Or):
-                r = c.OR([go(a) for a in g.args])
-            elif isinstance(g, ast.Implies):
-                r = c.OR([-go(g.left), go(g.right)])
-            elif isinstance(g, ast.Iff):
-                a, b = go(g.left), go(g.right)
-                r = c.OR([c.AND([a, b]), c.AND([-a, -b])])
-            elif isinstance(g, ast.Xor):
-                a, b = go(g.left), go(g.right)
-                r = c.OR([c.AND([a, -b]), c.AND([-a, b])])
-            elif isinstance(g, ast.AtMostOne):
-                r = c.AMO([go(a) for a in g.args])
-            elif isinstance(g, ast.ExactlyOne):
-                kids = [go(a) for a in g.args]
-                r = c.AND([c.AMO(kids), c.OR(kids)])
-            else:
-                raise SolverError(f"not a bit-level formula: {g!r}")
-            memo[key] = r
-            return r
+                return c.rename(g.set, self._prime_map) if g.primed else g.set
+            if isinstance(g, ast.Var):
+                return (self.nxt if g.primed else self.cur)[g.name]
+            return None
 
-        return go(f)
+        return c.formula(f, leaf)
 
     def _ensure(self, role: str, lit: int) -> None:
         defined = self.defined[role]
