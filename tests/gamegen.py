@@ -81,3 +81,32 @@ def games(draw, *, max_bools: int = 2, integers: bool = True, semantics: bool = 
     return Game(tuple(inputs), tuple(outputs), env_init=env_init, sys_init=sys_init,
                 env_safety=env_safety, sys_safety=sys_safety, env_liveness=env_liveness,
                 sys_liveness=sys_liveness, init_semantics=init, name="random").validate()
+
+
+@st.composite
+def guarded_games(draw, *, max_bools: int = 2) -> Game:
+    """A random game (:func:`games`) with env goals of disjoint guards added: a variable ``g``
+    (0..3, of the environment or the system) and goals ``g = k -> psi_k`` for two or more ``k``,
+    ``psi_k`` random over every variable, current and next; sometimes also ``x0 -> psi`` and
+    ``!x0 -> psi'`` (a pair guarded by a Boolean input)."""
+    base = draw(games(max_bools=max_bools, semantics=True))
+    owner = draw(st.sampled_from(["env", "sys"]))
+    g = int_variable("g", owner, 0, 3)
+    inputs = base.inputs + ((g,) if owner == "env" else ())
+    outputs = base.outputs + ((g,) if owner == "sys" else ())
+    bools = [(v.name, p) for v in inputs + outputs if v.is_bool for p in (False, True)]
+    ints = [(v.name, p, v.domain.lo, v.domain.hi) for v in inputs + outputs if not v.is_bool
+            for p in (False, True)]
+    psi = formulas(bools, ints, max_leaves=4)
+    values = draw(st.lists(st.integers(0, 3), min_size=2, max_size=4, unique=True))
+    goals = [ast.Implies(ast.Compare("=", ast.IntVar("g", False), ast.IntConst(k)), draw(psi))
+             for k in values]
+    if draw(st.booleans()):
+        x0 = ast.Var(inputs[0].name, False)
+        goals += [ast.Implies(x0, draw(psi)), ast.Or((x0, draw(psi)))]
+    goals = list(base.env_liveness) + goals
+    order = draw(st.permutations(range(len(goals))))
+    return Game(inputs, outputs, env_init=base.env_init, sys_init=base.sys_init,
+                env_safety=base.env_safety, sys_safety=base.sys_safety,
+                env_liveness=tuple(goals[k] for k in order), sys_liveness=base.sys_liveness,
+                init_semantics=base.init_semantics, name="random-guarded").validate()

@@ -22,7 +22,9 @@ same ``(j, k, i)`` had in the previous Z iteration (slugs' fixed-point recycling
 because every ``X_{j,k,i}`` only shrinks as Z shrinks.  Without strategy memory (realizability
 only) the mu Y iteration takes in each env goal's ``nu X`` at once (``y_update="each-goal"``, a
 chaotic iteration to the same least fixpoint), so that the next env goal's ``nu X`` already
-targets it.
+targets it.  Env goals whose guards (what must hold now for the goal to fail) are pairwise
+disjoint, such as the per-region fairness goals of one robot, are decided in one ``nu X`` per
+group (:mod:`~mrsynth.solvers.goal_groups`), with the same sets as one per goal.
 
 References
 ----------
@@ -40,6 +42,7 @@ from typing import Any, Callable
 
 from ..logic import ast
 from .base import Backend, InSet
+from .goal_groups import GoalGroup, env_goal_groups, group_nu
 from .progress import Monitor, unlimited
 
 log = logging.getLogger(__name__)
@@ -103,7 +106,8 @@ def winning_region(backend: Backend, *, recycle: bool = True,
                    lost: Callable[[Any], bool] | None = None,
                    monitor: Monitor | None = None, keep_ranks: bool = True,
                    y_update: str | None = None,
-                   env_order: Sequence[int] | None = None) -> Fixpoint:
+                   env_order: Sequence[int] | None = None,
+                   group_goals: bool = True) -> Fixpoint:
     """Compute the system's winning region Z of ``backend``'s game.
 
     Parameters
@@ -143,6 +147,10 @@ def winning_region(backend: Backend, *, recycle: bool = True,
     env_order
         The order of the env goals in each rank (a permutation of their indices; the game's
         order by default).
+    group_goals
+        Decide env goals with pairwise disjoint guards together, in one inner fixpoint per group
+        (:mod:`~mrsynth.solvers.goal_groups`); the ranks (every ``X`` set) are the same as
+        without it, only computed with fewer ``nu X``.
     """
     if y_update is None:
         y_update = "rounds" if keep_ranks else "each-goal"
@@ -150,7 +158,8 @@ def winning_region(backend: Backend, *, recycle: bool = True,
         raise ValueError(f"unknown y_update {y_update!r} (choose from {', '.join(Y_UPDATES)})")
     if y_update == "each-goal":
         return _winning_region_each_goal(backend, recycle=recycle, lost=lost, monitor=monitor,
-                                         keep_ranks=keep_ranks, env_order=env_order)
+                                         keep_ranks=keep_ranks, env_order=env_order,
+                                         group_goals=group_goals)
     monitor = monitor or unlimited()
     game = backend.game
     sys_goals = game.sys_goals
@@ -158,6 +167,8 @@ def winning_region(backend: Backend, *, recycle: bool = True,
     counts = {"z": 0, "y": 0, "x": 0}
     memo: dict[tuple[int, int, int], Any] = {}
     care = backend.from_formula(care_formula(game))
+    groups = _groups(backend, care, env_order, group_goals)
+    run = object()      # families of nu calls (see Backend.nu) never span two computations
     z = care
     while True:
         counts["z"] += 1
@@ -172,16 +183,22 @@ def winning_region(backend: Backend, *, recycle: bool = True,
                 y_next = backend.false()
                 xs = []
                 stable = ast.disj(ast.conj(js, InSet(z)), InSet(y))  # the same for every env goal
-                for i in (range(len(env_goals)) if env_order is None else env_order):
-                    je = env_goals[i]
-                    x = memo.get((j, k, i)) if recycle else None
+                for g, group in enumerate(groups):
+                    i = group.members[0]
+                    x = memo.get((j, k, g)) if recycle else None
                     if x is None:
                         x = z
                     counts["x"] += 1
                     monitor.check("fixpoint", z=counts["z"], goal=j, rank=k, env_goal=i)
-                    x = backend.nu(stable, ast.neg(je), x, family=(counts["z"], j))
-                    memo[(j, k, i)] = x
-                    xs.append((i, x))
+                    if group.joint:
+                        x, parts = group_nu(backend, group, stable, x,
+                                            family=(run, counts["z"], j, g))
+                        xs.extend(zip(group.members, parts))
+                    else:
+                        x = backend.nu(stable, ast.neg(env_goals[i]), x,
+                                       family=(run, counts["z"], j))
+                        xs.append((i, x))
+                    memo[(j, k, g)] = x
                     y_next = backend.disj(y_next, x)
                 if backend.equal(y_next, y):
                     break
@@ -200,6 +217,14 @@ def winning_region(backend: Backend, *, recycle: bool = True,
         done = _z_iteration_done(backend, z, care, goals, counts, changed, lost)
         if done is not None:
             return done
+
+
+def _groups(backend: Backend, care, env_order, group_goals: bool) -> list[GoalGroup]:
+    """The env goals in the groups the inner fixpoints are computed by, in ``env_order``."""
+    if group_goals:
+        return env_goal_groups(backend, care, env_order)
+    order = range(len(backend.game.env_goals)) if env_order is None else env_order
+    return [GoalGroup((i,)) for i in order]
 
 
 def _z_iteration_done(backend: Backend, z, care, goals: list[GoalRanks], counts: dict,
@@ -222,18 +247,20 @@ def _z_iteration_done(backend: Backend, z, care, goals: list[GoalRanks], counts:
 
 
 def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
-                              keep_ranks: bool, env_order) -> Fixpoint:
-    """:func:`winning_region` with ``y_update="each-goal"`` (see there)."""
+                              keep_ranks: bool, env_order, group_goals: bool) -> Fixpoint:
+    """:func:`winning_region` with ``y_update="each-goal"`` (see there); a group of env goals
+    with disjoint guards (:mod:`~mrsynth.solvers.goal_groups`) is one step."""
     monitor = monitor or unlimited()
     game = backend.game
     sys_goals = game.sys_goals
     env_goals = game.env_goals
-    m = len(env_goals)
-    order = list(range(m)) if env_order is None else list(env_order)
     bounded = getattr(backend, "nu_bound", False)
     counts = {"z": 0, "y": 0, "x": 0}
     memo: dict[tuple[int, int], Any] = {}
     care = backend.from_formula(care_formula(game))
+    groups = _groups(backend, care, env_order, group_goals)
+    m = len(groups)
+    run = object()      # families of nu calls (see Backend.nu) never span two computations
     z = care
     while True:
         counts["z"] += 1
@@ -246,8 +273,8 @@ def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
             idle = 0            # consecutive steps that added nothing
             while idle < m:
                 counts["y"] += 1
-                i = order[step % m]     # the game has at least one env goal (true)
-                guard = ast.neg(env_goals[i])
+                group = groups[step % m]     # the game has at least one env goal (true)
+                i = group.members[0]
                 stable = ast.disj(ast.conj(js, InSet(z)), InSet(y))
                 x = memo.get((j, step)) if recycle else None
                 if x is None:
@@ -258,8 +285,14 @@ def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
                 # an X inside Y adds nothing: its nu may stop as soon as an iterate is inside Y
                 # (an over-approximation of X, which recycling may start from); the steps that
                 # grow Y run to the fixpoint
-                x = backend.nu(stable, guard, x, family=(counts["z"], j),
-                               **({"bound": y} if bounded else {}))
+                extra = {"bound": y} if bounded else {}
+                if group.joint:
+                    x, parts = group_nu(backend, group, stable, x,
+                                        family=(run, counts["z"], j, step % m), **extra)
+                else:
+                    x = backend.nu(stable, ast.neg(env_goals[i]), x, family=(run, counts["z"], j),
+                                   **extra)
+                    parts = [x]
                 memo[(j, step)] = x
                 step += 1
                 if backend.subset(x, y):
@@ -268,8 +301,10 @@ def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
                 idle = 0
                 y = backend.disj(y, x)
                 if keep_ranks:
+                    mine = dict(zip(group.members, parts))
                     goal_ranks.y.append(y)
-                    goal_ranks.x.append([x if e == i else backend.false() for e in range(m)])
+                    goal_ranks.x.append([mine.get(e, backend.false())
+                                         for e in range(len(env_goals))])
                 if backend.equal(y, z):  # Y cannot grow past Z
                     break
             if keep_ranks:
