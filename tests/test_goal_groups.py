@@ -48,8 +48,8 @@ def test_per_region_fairness_groups_by_robot_or_region(tmp_path, solver):
     assert sorted(i for g in groups for i in g.members) == list(range(18))
     assert [len(g.members) for g in groups] == [9, 9]           # the fewest groups: 2 lines
     for g in groups:                                            # pairwise disjoint guards
-        for x, p in enumerate(g.guards):
-            for q in g.guards[x + 1:]:
+        for x, p in enumerate(g.sets):
+            for q in g.sets[x + 1:]:
                 assert backend.is_empty(backend.conj(p, q))
 
 

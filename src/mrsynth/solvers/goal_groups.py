@@ -84,12 +84,13 @@ def guard(goal: ast.Formula) -> ast.Formula | None:
 class GoalGroup:
     """Environment goals (indices into ``game.env_goals``) whose guards are pairwise disjoint.
 
-    ``guards`` are the back end's sets of the guards, in the order of ``members``; a group of one
-    has none (it is decided as before).
+    ``guards`` are the guard formulas and ``sets`` the back end's sets of them (inside the care
+    set), in the order of ``members``; a group of one has neither (it is decided as before).
     """
 
     members: tuple[int, ...]
-    guards: tuple[Any, ...] = ()
+    guards: tuple[ast.Formula, ...] = ()
+    sets: tuple[Any, ...] = ()
 
     @property
     def joint(self) -> bool:
@@ -108,13 +109,14 @@ def env_goal_groups(backend: Backend, care: Any, order: Sequence[int] | None = N
     goals = backend.game.env_goals
     order = list(range(len(goals))) if order is None else list(order)
     sets: dict[int, Any] = {}
+    formulas: dict[int, ast.Formula] = {}
     for i in order:
         g = guard(goals[i])
         if g is None:
             continue
         s = backend.conj(backend.from_formula(g), care)
         if not backend.is_empty(s):
-            sets[i] = s
+            sets[i], formulas[i] = s, g
     colour: dict[int, int] = {}
     if len(sets) > 1:
         import networkx as nx
@@ -137,7 +139,8 @@ def env_goal_groups(backend: Backend, care: Any, order: Sequence[int] | None = N
             by_colour[colour[i]] = []
             groups.append(by_colour[colour[i]])
         by_colour[colour[i]].append(i)
-    out = [GoalGroup(tuple(g), tuple(sets[i] for i in g) if len(g) > 1 else ()) for g in groups]
+    out = [GoalGroup(tuple(g), tuple(formulas[i] for i in g), tuple(sets[i] for i in g))
+           if len(g) > 1 else GoalGroup(tuple(g)) for g in groups]
     joint = [g for g in out if g.joint]
     if joint:
         log.info("env goals: %d in %d groups of disjoint guards (%s), %d alone",
@@ -159,7 +162,8 @@ def group_nu(backend: Backend, group: GoalGroup, stable: ast.Formula, start: Any
     fails = [ast.neg(goals[i]) for i in group.members]
     c = backend.cpre(stable, within=start)
     joint_stable = ast.disj(stable, ast.conj(ast.disj(*fails), InSet(c)))
-    joint_guard = ast.disj(*(ast.conj(f, InSet(p)) for f, p in zip(fails, group.guards)))
+    # X' & P_i' with the guard's formula: every iterate lies inside the care set already
+    joint_guard = ast.disj(*(ast.conj(f, ast.prime(p)) for f, p in zip(fails, group.guards)))
     extra = {} if bound is None else {"bound": bound}
     x = backend.nu(joint_stable, joint_guard, start, family=family, **extra)
-    return x, [backend.disj(c, backend.conj(x, p)) for p in group.guards]
+    return x, [backend.disj(c, backend.conj(x, p)) for p in group.sets]
