@@ -17,7 +17,12 @@ check only: the fixpoint and the answer, no strategy):
   ``nu X`` joins Y at once), as ``synth --realizability`` does; ``no-ranks rounds`` without it;
 * ``each-goal``: the each-goal mu Y iteration with the strategy memory kept (not the default
   there: its finer ranks give larger strategies);
-* ``cache-4M``: CUDD's computed table started at 4M entries (dd's default: 262,144).
+* ``cache-4M``: CUDD's computed table started at 4M entries (dd's default: 262,144);
+* ``no-groups``, ``no-ranks no-groups``: every env goal its own inner fixpoint (by default env
+  goals with disjoint guards are decided together, :mod:`mrsynth.solvers.goal_groups`);
+* ``oxidd no-ranks``: the realizability-only configuration on the OxiDD engine;
+* ``final``: what ``synth --realizability`` runs (``auto``'s back end, its choice included in
+  the time).
 
 The early fixpoint detection of the mu Y iteration (stop once ``Y = Z``) is part of every
 configuration.  Peers: ``slugs --fixedPointRecycling`` (realizability only) and omega, on the
@@ -54,6 +59,8 @@ GAMES = (
     ("patrol-2r-3x3 per-region", "patrol:2:3x3", "interleaved", "per-region"),
     ("patrol-3r-3x3 per-robot", "patrol:3:3x3", "interleaved", "per-robot"),
     ("patrol-3r-3x3 per-region", "patrol:3:3x3", "interleaved", "per-region"),
+    ("patrol-3r-4x4 per-region", "patrol:3:4x4", "interleaved", "per-region"),
+    ("patrol-4r-3x3 per-region", "patrol:4:3x3", "interleaved", "per-region"),
     ("basicEvasion", str(ROOT / "examples" / "slugs" / "basicEvasion.structuredslugs"),
      "interleaved", "per-robot"),
 )
@@ -69,9 +76,16 @@ CONFIGS = {
     "no-ranks rounds": ({}, {"keep_ranks": False, "y_update": "rounds"}),
     "each-goal": ({}, {"y_update": "each-goal"}),
     "cache-4M": ({"cache_size": 1 << 22}, {}),
+    "no-groups": ({}, {"group_goals": False}),
+    "no-ranks no-groups": ({}, {"keep_ranks": False, "group_goals": False}),
+    "oxidd no-ranks": ({}, {"keep_ranks": False}),
+    "final": (None, None),
     "slugs": (None, None),
     "omega": (None, None),
 }
+
+#: configurations on another back end than bdd
+SOLVER_OF = {"oxidd no-ranks": "oxidd"}
 
 
 def _bitgame(spec: str, motion: str, fairness: str):
@@ -99,8 +113,14 @@ def run_one(spec: str, motion: str, fairness: str, config: str) -> dict:
 
         result = omega_peer.solve(game)
         return {"realizable": result.realizable, "seconds": time.perf_counter() - start}
+    if config == "final":          # what ``synth --realizability`` runs: auto's back end
+        from mrsynth.solvers.synthesis import synthesize
+
+        result = synthesize(game, "auto", strategy=False, counterstrategy=False, minimize=False)
+        return {"realizable": result.realizable, "seconds": time.perf_counter() - start,
+                "solver": result.solver}
     backend_options, fixpoint_options = CONFIGS[config]
-    backend = get_backend("bdd")(game, **backend_options)
+    backend = get_backend(SOLVER_OF.get(config, "bdd"))(game, **backend_options)
     options = dict(fixpoint_options)
     if options.pop("lost", True):
         options["lost"] = lambda z: not initial_states_win(backend, z)
