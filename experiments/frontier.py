@@ -1,11 +1,12 @@
 """The frontier of bigger teams, one row per target: bigger interleaved teams and slugs' basicEvasion.
 
-Every row is one command line, run as a user would run it, in its own process under a
-``--timeout`` (60 s by default) and a wall-clock limit a little above it:
+Every row is one command line, run as a user would run it (the default back end, ``auto``), in
+its own process under the row's ``--timeout`` and a wall-clock limit a little above it:
 
-* 3 robots on 3x3, interleaved, per-region fairness: a verified controller (``synth``, bdd and
-  auto), and the answer only (``synth --realizability``, bdd);
-* 3 robots on 4x4 and 4 robots on 3x3, interleaved, per-region: decided (``--realizability``);
+* 3 robots on 3x3, interleaved, per-region fairness: a verified controller (``synth``) and the
+  answer only (``synth --realizability``), 60 s;
+* 3 robots on 4x4 and 4 robots on 3x3, interleaved, per-region: decided (``--realizability``,
+  60 s) and a verified controller (180 s);
 * slugs' ``examples/slugs/basicEvasion.structuredslugs``: decided by mrsynth (``--realizability``)
   and by slugs (``--fixedPointRecycling``, the binary named by ``SLUGS``) in the same run.
 
@@ -45,8 +46,10 @@ def patrol_yaml(k: int, rows: int, cols: int) -> str:
             f"robots:\n{robots}\nsys_liveness:\n{goals}\n")
 
 
-def rows_to_run(folder: Path, slugs: str | None) -> list[tuple[str, list[str]]]:
-    """``(label, command)`` of every row."""
+def rows_to_run(folder: Path, slugs: str | None) -> list[tuple[str, list[str], float]]:
+    """``(label, command, seconds allowed)`` of every row: the targets' limits (60 s to decide,
+    180 s for a verified controller of the bigger teams, 10 s asked of 3 robots on 3x3 but run
+    under the common limit so that a miss still gives its time)."""
     files = {}
     for k, r, c in ((3, 3, 3), (3, 4, 4), (4, 3, 3)):
         path = folder / f"patrol-{k}r-{r}x{c}.yaml"
@@ -55,23 +58,22 @@ def rows_to_run(folder: Path, slugs: str | None) -> list[tuple[str, list[str]]]:
     synth = [sys.executable, "-m", "mrsynth.cli", "synth"]
     region = ["--fairness", "per-region"]
     out = [
-        ("3r 3x3 per-region, verified controller, bdd",
-         synth + [files[(3, 3, 3)], "--solver", "bdd"] + region),
-        ("3r 3x3 per-region, verified controller, auto",
-         synth + [files[(3, 3, 3)], "--solver", "auto"] + region),
-        ("3r 3x3 per-region, decided (bdd --realizability)",
-         synth + [files[(3, 3, 3)], "--solver", "bdd", "--realizability"] + region),
-        ("3r 4x4 per-region, decided (bdd --realizability)",
-         synth + [files[(3, 4, 4)], "--solver", "bdd", "--realizability"] + region),
-        ("4r 3x3 per-region, decided (bdd --realizability)",
-         synth + [files[(4, 3, 3)], "--solver", "bdd", "--realizability"] + region),
-        ("basicEvasion, decided (bdd --realizability)",
-         synth + [str(EVASION), "--solver", "bdd", "--realizability"]),
+        ("3r 3x3 per-region, verified controller (auto)", synth + [files[(3, 3, 3)]] + region, 60),
+        ("3r 3x3 per-region, decided (auto --realizability)",
+         synth + [files[(3, 3, 3)], "--realizability"] + region, 60),
+        ("3r 4x4 per-region, decided (auto --realizability)",
+         synth + [files[(3, 4, 4)], "--realizability"] + region, 60),
+        ("4r 3x3 per-region, decided (auto --realizability)",
+         synth + [files[(4, 3, 3)], "--realizability"] + region, 60),
+        ("3r 4x4 per-region, verified controller (auto)", synth + [files[(3, 4, 4)]] + region, 180),
+        ("4r 3x3 per-region, verified controller (auto)", synth + [files[(4, 3, 3)]] + region, 180),
+        ("basicEvasion, decided (auto --realizability)",
+         synth + [str(EVASION), "--realizability"], 60),
     ]
     if slugs:
         # slugs reads slugsin: the bit-level game written by mrsynth's writer, as in peers.py
         out.append(("basicEvasion, slugs --fixedPointRecycling",
-                    [sys.executable, "-c", SLUGS_ROW, str(EVASION)]))
+                    [sys.executable, "-c", SLUGS_ROW, str(EVASION)], 60))
     return out
 
 
@@ -117,18 +119,18 @@ def main(argv=None) -> int:
     loads = []
     lines = [header("The frontier: bigger interleaved teams and basicEvasion",
                     command_line("frontier.py", argv)),
-             f"One run per row, each its own process, one at a time, `--timeout {args.timeout:g}` "
-             "(slugs: killed past it); seconds of wall clock, the interpreter's start and the "
+             "One run per row, each its own process, one at a time, under `--timeout` (the "
+             f"row's limit, at least {args.timeout:g} s; slugs: killed past it); seconds of wall clock, the interpreter's start and the "
              "game's construction included.  Load: the 1-minute load average before each row.",
              "", "| target | answer | seconds | load | last line |", "|---|---|---|---|---|"]
     with tempfile.TemporaryDirectory() as tmp:
-        for label, command in rows_to_run(Path(tmp), slugs):
+        for label, command, limit in rows_to_run(Path(tmp), slugs):
             if args.match not in label:
                 continue
             load = os.getloadavg()[0]
             loads.append(load)
             is_slugs = command[1:2] == ["-c"]
-            r = run_row(command, args.timeout, is_slugs)
+            r = run_row(command, max(limit, args.timeout), is_slugs)
             line = r["line"].replace("|", "/").replace(tmp + "/", "")[:110]
             lines.append(f"| {label} | {r['status']} | {r['seconds']:.1f} | {load:.1f} | "
                          f"{line} |")
