@@ -233,10 +233,20 @@ def test_a_controller_of_another_game_is_refused():
 # ---------------------------------------------------------------------- choice, API, CLI
 def test_auto_keeps_small_games_explicit_and_large_ones_symbolic():
     bitgame = bit_blast(hand_solved.two_goals_need_memory(), "binary")
-    result = synthesize(bitgame, "bdd", controller="auto")
+    result = synthesize(bitgame, "bdd", controller="auto", minimize=False)
     assert result.strategy is not None and result.symbolic is None
     assert result.stats["controller"] == "explicit"
     assert "within the explicit budget" in result.stats["controller_reason"]
+    # the budget counts the explicit machine actually built: exactly its moves fit, one less not
+    moves = sum(len(n.successors) for n in result.strategy.nodes.values())
+    assert result.stats["strategy_moves"] == moves > 0
+    assert f"{len(result.strategy)} states and {moves} moves" in result.stats["controller_reason"]
+    fits = synthesize(bitgame, "bdd", controller="auto", explicit_budget=moves)
+    assert fits.stats["controller"] == "explicit" and fits.symbolic is None
+    over = synthesize(bitgame, "bdd", controller="auto", explicit_budget=moves - 1)
+    assert over.stats["controller"] == "symbolic" and over.strategy is None
+    assert isinstance(over.symbolic, SymbolicController)
+    assert f"budget of {moves - 1} moves" in over.stats["controller_reason"]
     c = _symbolic(bitgame)
     stats: dict = {}
     assert choose_controller(c, stats, budget=0)[0] == "symbolic"

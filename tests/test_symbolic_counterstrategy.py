@@ -225,6 +225,14 @@ def test_auto_chooses_the_counterstrategy_form_by_the_count():
     assert result.counterstrategy is not None and result.symbolic is None
     assert result.stats["controller"] == "explicit"
     assert "within the explicit budget" in result.stats["controller_reason"]
+    moves = sum(len(n.successors) for n in result.counterstrategy.nodes.values())
+    assert result.stats["strategy_moves"] == moves > 0
+    fits = synthesize(bitgame, "bdd", controller="auto", explicit_budget=moves)
+    assert fits.stats["controller"] == "explicit" and fits.symbolic is None
+    over = synthesize(bitgame, "bdd", controller="auto", explicit_budget=moves - 1)
+    assert over.stats["controller"] == "symbolic" and over.counterstrategy is None
+    assert isinstance(over.symbolic, SymbolicCounterstrategy)
+    assert f"budget of {moves - 1} moves" in over.stats["controller_reason"]
     c = _symbolic(bitgame)
     stats: dict = {}
     assert choose_counterstrategy(c, stats, budget=0)[0] == "symbolic"

@@ -89,7 +89,7 @@ size limit:
                    help="the form of the strategy or counterstrategy: auto (default: the "
                         "explicit machine while the game "
                         f"reachable from the initial states has at most {EXPLICIT_BUDGET:,} moves, "
-                        "counted on the BDDs, else symbolic; "
+                        "counted as the explicit extraction builds it, else symbolic; "
                         "--json and -v say which and why), explicit (a Mealy machine), symbolic "
                         "(BDDs, as slugs' --symbolicStrategy; bdd back end only). -o writes a "
                         "symbolic controller as a JSON header with DDDMP roots, read back by "

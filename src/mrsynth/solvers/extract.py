@@ -45,7 +45,7 @@ import logging
 from typing import Any
 
 from ..controller.strategy import NodeNumbering, Strategy
-from ..errors import SolverError
+from ..errors import GameTooLargeError, SolverError
 from ..game.game import InitSemantics
 from ..logic import ast
 from ..logic.predicate import step_predicate
@@ -64,6 +64,34 @@ def _first_index(backend: Backend, sets: list[Any], state: State) -> int | None:
     return None
 
 
+class _FirstIndex:
+    """The least ``k`` with a state in ``sets[k]``, by binary search on the unions
+    ``sets[0] | ... | sets[k]`` (an increasing chain: the state is in the ``k``-th union iff it
+    is in one of ``sets[:k + 1]``): about ``log2(len(sets)) + 1`` membership tests instead of
+    up to ``len(sets)``, for ``len(sets) - 1`` unions made once."""
+
+    def __init__(self, backend: Backend, sets: list[Any]) -> None:
+        self.backend = backend
+        self.unions = []
+        acc = None
+        for s in sets:
+            acc = s if acc is None else backend.disj(acc, s)
+            self.unions.append(acc)
+
+    def __call__(self, state: State) -> int | None:
+        contains, unions = self.backend.contains, self.unions
+        if not unions or not contains(unions[-1], state):
+            return None
+        lo, hi = 0, len(unions) - 1
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if contains(unions[mid], state):
+                hi = mid
+            else:
+                lo = mid + 1
+        return lo
+
+
 def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
     game = backend.game
     good = backend.conj(backend.from_formula(game.theta_s), z)
@@ -79,6 +107,11 @@ def _strategy_initial_states(backend: Backend, z: Any) -> list[State]:
     return out
 
 
+def count_moves(strategy: Strategy) -> int:
+    """The moves (edges) of an explicit strategy or counterstrategy."""
+    return sum(len(n.successors) for n in strategy.nodes.values())
+
+
 #: the reply rules of :func:`extract_strategy`
 REPLY_RULES = ("canonical", "progress", "time")
 #: ``Strategy.meta`` key of each node's ranks: node id -> the rank of its state for every system
@@ -89,7 +122,7 @@ _UNRANKED = 1 << 30
 
 def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000,
                      reply: str = "canonical", monitor: Monitor | None = None,
-                     goal_order: str = "round-robin") -> Strategy:
+                     goal_order: str = "round-robin", max_moves: int | None = None) -> Strategy:
     """The system's explicit strategy over the part reachable from the initial states.
 
     Parameters
@@ -110,6 +143,12 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
         ``goal_order="any"`` are built by
         :func:`mrsynth.solvers.timed_extract.extract_timed_strategy` (``progress`` replies are
         round-robin only).
+    max_moves
+        Stop with :class:`~mrsynth.errors.GameTooLargeError` once the machine built has more
+        than this many moves (edges, one per node and environment move), counted node by node
+        as it is built (the budget of ``controller="auto"``, see
+        :func:`mrsynth.solvers.synthesis.synthesize`); the ``time`` and ``any`` extraction is
+        counted once built.  ``None``: no limit.
     """
     if reply not in REPLY_RULES:
         raise SolverError(f"unknown reply rule {reply!r}: use one of {', '.join(REPLY_RULES)}")
@@ -123,9 +162,14 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
     if not fp.complete:
         raise SolverError("the fixpoint stopped early (unrealizable): it has no strategy")
     if reply == "time" or goal_order == "any":
-        return extract_timed_strategy(backend, fp, _strategy_initial_states(backend, fp.z),
-                                      reply=reply, goal_order=goal_order, max_nodes=max_nodes,
-                                      monitor=monitor, ranks_key=RANKS)
+        timed = extract_timed_strategy(backend, fp, _strategy_initial_states(backend, fp.z),
+                                       reply=reply, goal_order=goal_order, max_nodes=max_nodes,
+                                       monitor=monitor, ranks_key=RANKS)
+        moves = count_moves(timed)
+        if max_moves is not None and moves > max_moves:
+            raise GameTooLargeError(f"the explicit strategy has {moves} moves ({len(timed)} "
+                                    f"states), past the budget of {max_moves} moves")
+        return timed
     game = backend.game
     sys_goals, env_goals = game.sys_goals, game.env_goals
     n_goals = len(sys_goals)
@@ -154,18 +198,31 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
             option_lists[key] = options
         return option_lists[key]
 
+    searches: dict[tuple[int, int | None], _FirstIndex] = {}   # per goal, and per (goal, rank)
+
+    def first_index(j: int, k: int | None, state: State) -> int | None:
+        search = searches.get((j, k))
+        if search is None:
+            ranks = fp.goals[j]
+            search = searches[(j, k)] = _FirstIndex(backend, ranks.y if k is None
+                                                    else ranks.x[k])
+        return search(state)
+
     def rank_of(j: int, state: State) -> tuple[int | None, int | None]:
-        ranks = fp.goals[j]
-        k = _first_index(backend, ranks.y, state)
-        return k, (None if k is None else _first_index(backend, ranks.x[k], state))
+        k = first_index(j, None, state)
+        return k, (None if k is None else first_index(j, k, state))
 
     helpers = _progress_order(sys_goals) if reply == "progress" else None
     inertia = _inertia_targets(backend) if reply == "progress" else []
     rank_vectors: dict[int, list[int]] = {}
 
     initial = tuple(dict.fromkeys(node(s, 0) for s in _strategy_initial_states(backend, fp.z)))
+    moves = 0
     for (state, j), me in numbering.unexpanded():
         monitor.check("strategy", nodes=len(numbering.ids))
+        if max_moves is not None and moves > max_moves:
+            raise GameTooLargeError(f"the explicit strategy passed the budget of {max_moves} "
+                                    f"moves after {len(succ)} of {len(numbering.ids)} states")
         k, i = rank_of(j, state)
         if k is None:
             if not backend.contains(fp.z, state):
@@ -205,6 +262,7 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
                     raise SolverError(f"no winning reply in state {state} to input {x_next}")
                 out.append(node(x_next + y_next, options[chosen][1]))
             succ[me] = out
+            moves += len(out)
             continue
         refined = []
         for target, j_next in options:
@@ -216,16 +274,22 @@ def extract_strategy(backend: Backend, fp: Fixpoint, *, max_nodes: int = 200_000
                 raise SolverError(f"no winning reply in state {state} to input {x_next}")
             out.append(node(x_next + y_next, options[chosen][1]))
         succ[me] = out
+        moves += len(out)
+    if max_moves is not None and moves > max_moves:
+        raise GameTooLargeError(f"the explicit strategy has {moves} moves ({len(succ)} states), "
+                                f"past the budget of {max_moves} moves")
     nodes = numbering.nodes(succ, memory=lambda key: key[1])
     return Strategy("strategy", backend.bitgame.state_bits, backend.n_inputs, nodes, initial,
                     {RANKS: rank_vectors})
 
 
 def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
-                            max_nodes: int = 200_000, monitor: Monitor | None = None) -> Strategy:
+                            max_nodes: int = 200_000, monitor: Monitor | None = None,
+                            max_moves: int | None = None) -> Strategy:
     """The environment's explicit counterstrategy from a losing initial state.
 
-    ``monitor`` may stop the extraction, as in :func:`extract_strategy`.
+    ``monitor`` may stop the extraction and ``max_moves`` bounds the moves built (one per node
+    and system reply), as in :func:`extract_strategy`.
     """
     monitor = monitor or unlimited()
     game = backend.game
@@ -270,8 +334,13 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
         meta["initial_inputs"] = list(x0)
         starts = list(backend.states(backend.from_formula(game.theta_s), inputs=x0))
         initial = tuple(fresh(s) for s in starts)
+    moves = 0
     for (state, m, j, i), me in numbering.unexpanded():
         monitor.check("counterstrategy", nodes=len(numbering.ids))
+        if max_moves is not None and moves > max_moves:
+            raise GameTooLargeError(f"the explicit counterstrategy passed the budget of "
+                                    f"{max_moves} moves after {len(succ)} of "
+                                    f"{len(numbering.ids)} states")
         if m < 0:
             x_next = backend.env_choice(state, InSet(efp.zb_care))
             if x_next is None:
@@ -280,6 +349,7 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
             if not out:
                 meta["dead_end_moves"][me] = list(x_next)
             succ[me] = out
+            moves += len(out)
             continue
         layer = efp.layers[m]
         iterates = layer.xb[j][i]
@@ -304,6 +374,10 @@ def extract_counterstrategy(backend: Backend, fp: Fixpoint, efp: EnvFixpoint, *,
         if not out:
             meta["dead_end_moves"][me] = list(x_next)
         succ[me] = out
+        moves += len(out)
+    if max_moves is not None and moves > max_moves:
+        raise GameTooLargeError(f"the explicit counterstrategy has {moves} moves ({len(succ)} "
+                                f"states), past the budget of {max_moves} moves")
     nodes = numbering.nodes(succ, memory=lambda key: key[3])
     return Strategy("counterstrategy", backend.bitgame.state_bits, backend.n_inputs, nodes,
                     tuple(dict.fromkeys(initial)), meta)

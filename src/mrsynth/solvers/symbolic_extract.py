@@ -140,19 +140,25 @@ def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
 
 
 
-#: the most moves (edges of the explicit machine reachable from the initial states, counted on
-#: the BDDs) for which ``controller="auto"`` keeps the explicit machine
+#: the most moves (edges of the explicit machine reachable from the initial states) for which
+#: ``controller="auto"`` keeps the explicit machine: :func:`mrsynth.solvers.synthesis.synthesize`
+#: counts them on the explicit machine as it is built, :func:`choose_controller` on a symbolic
+#: controller's BDDs
 EXPLICIT_BUDGET = 20_000
 
 
 def choose_controller(controller: SymbolicController, stats: dict | None = None,
                       budget: int = EXPLICIT_BUDGET) -> tuple[str, str]:
-    """``("explicit" | "symbolic", reason)``: explicit while the reachable game is small.
+    """``("explicit" | "symbolic", reason)`` for a symbolic controller already built: explicit
+    while its machine is small.
 
-    The measure is the work of the explicit machine, not the clock: its reachable (state,
-    memory) pairs and their moves, counted on the symbolic controller's BDDs
-    (:meth:`~mrsynth.controller.symbolic.SymbolicController.count`).  ``stats`` gets the counts
-    (``reachable_nodes``, ``reachable_moves``).
+    The measure is the work of the explicit machine of *this* controller (its canonical least
+    replies), not the clock: its reachable (state, memory) pairs and their moves, counted on the
+    BDDs (:meth:`~mrsynth.controller.symbolic.SymbolicController.count`).  ``stats`` gets the
+    counts (``reachable_nodes``, ``reachable_moves``).  ``controller="auto"`` of
+    :func:`~mrsynth.solvers.synthesis.synthesize` does not use it: it counts the explicit
+    machine it builds (whose reply rule may differ), and builds no symbolic controller when that
+    one fits.
     """
     counted = controller.count()
     if stats is not None:

@@ -11,16 +11,16 @@ from ..controller.minimize import minimize_result
 from ..controller.strategy import Strategy
 from ..controller.symbolic import SymbolicController
 from ..controller.symbolic_counterstrategy import SymbolicCounterstrategy
-from ..errors import SolverError
+from ..errors import GameTooLargeError, SolverError
 from ..game.bits import BitGame
 from ..game.game import InitSemantics
 from .auto import build
-from .extract import RANKS, extract_counterstrategy, extract_strategy
+from .extract import RANKS, count_moves, extract_counterstrategy, extract_strategy
 from .fixpoint import env_winning_region, winning_region
 from .progress import Monitor
 from .registry import DEFAULT_SOLVER
-from .symbolic_counter_extract import choose_counterstrategy, extract_symbolic_counterstrategy
-from .symbolic_extract import choose_controller, extract_symbolic_strategy
+from .symbolic_counter_extract import extract_symbolic_counterstrategy
+from .symbolic_extract import EXPLICIT_BUDGET, extract_symbolic_strategy
 
 log = logging.getLogger(__name__)
 
@@ -115,7 +115,8 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
                counterstrategy: bool = True, options: dict[str, Any] | None = None,
                monitor: Monitor | None = None, reply: str | None = None,
                goal_order: str | None = None, minimize: bool | str = True, controller: str = "explicit",
-               on_answer: Callable[[bool], None] | None = None) -> SynthesisResult:
+               on_answer: Callable[[bool], None] | None = None,
+               explicit_budget: int = EXPLICIT_BUDGET) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
 
     Parameters
@@ -145,14 +146,20 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         extracted; the size before is kept in ``stats['strategy_states_unminimized']``.
     controller
         The form of the strategy (:data:`CONTROLLERS`): ``explicit`` (a Mealy machine),
-        ``symbolic`` (BDDs, bdd back end only: :class:`SolverError` on another) or ``auto``
-        (symbolic past :data:`~mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET` moves of the
-        reachable game, counted on the BDDs; explicit on back ends without BDDs).  The choice and
-        its reason are in ``stats["controller"]`` and ``stats["controller_reason"]``.  The same
-        holds for a counterstrategy
+        ``symbolic`` (BDDs, bdd back end only: :class:`SolverError` on another) or ``auto``:
+        on the bdd back end the explicit extraction runs with a budget of ``explicit_budget``
+        moves, counted on the machine as it is built, and the symbolic controller is built
+        instead once the budget is passed (so the explicit machine kept is always within it, and
+        no symbolic controller is built when it fits); explicit on back ends without BDDs.  The
+        choice and what was counted are in ``stats["controller"]`` and
+        ``stats["controller_reason"]``, the moves of the explicit machine in
+        ``stats["strategy_moves"]``.  The same holds for a counterstrategy
         (:mod:`~mrsynth.solvers.symbolic_counter_extract`).
     on_answer
         Called with the answer the moment the fixpoint decides it, before any extraction.
+    explicit_budget
+        The budget of ``controller="auto"`` in moves (default
+        :data:`~mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET`).
     """
     if controller not in CONTROLLERS:
         raise SolverError(f"unknown controller form {controller!r} (choose from "
@@ -173,52 +180,38 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
     if chosen is not None:
         result.stats["auto"] = {"solver": chosen.solver, "reason": chosen.reason}
     t0 = time.perf_counter()
-    form = "explicit"
-    if realizable and strategy and controller != "explicit":
-        form, reason = "symbolic", "asked for (--controller symbolic)"
-        if backend.name != "bdd":
-            form, reason = "explicit", f"the {backend.name} back end keeps no BDDs"
-        else:
-            result.symbolic = extract_symbolic_strategy(backend, fp)
-            if controller == "auto":
-                form, reason = choose_controller(result.symbolic, result.stats)
-        result.stats["controller"], result.stats["controller_reason"] = form, reason
-        if form == "symbolic":
-            result.symbolic.meta["solver"] = solver
-            result.stats["symbolic_bdd_nodes"] = result.symbolic.bdd_nodes
-        else:
-            result.symbolic = None
-    elif realizable and strategy:
-        result.stats["controller"], result.stats["controller_reason"] = "explicit", "asked for"
-    if realizable and strategy and form == "explicit":
+    if realizable and strategy:
         rule = default_reply(bitgame, solver) if reply is None else reply
         order = default_goal_order(bitgame, rule) if goal_order is None else goal_order
-        result.strategy = extract_strategy(backend, fp, reply=rule, monitor=monitor,
-                                           goal_order=order)
-        result.strategy.meta["reply"] = rule
-        result.strategy.meta["goal_order"] = order
-        result.stats["reply"] = rule
-        result.stats["goal_order"] = order
+
+        def explicit(max_moves: int | None) -> Strategy:
+            built = extract_strategy(backend, fp, reply=rule, monitor=monitor, goal_order=order,
+                                     max_moves=max_moves)
+            built.meta["reply"] = rule
+            built.meta["goal_order"] = order
+            result.stats["reply"] = rule
+            result.stats["goal_order"] = order
+            return built
+
+        form, reason, result.strategy = _choose(
+            controller, backend.name, result.stats, explicit_budget, explicit, "strategy")
+        if form == "symbolic":
+            result.symbolic = extract_symbolic_strategy(backend, fp)
+        result.stats["controller"], result.stats["controller_reason"] = form, reason
     elif not realizable and counterstrategy:
         efp = env_winning_region(backend, monitor=monitor)
         result.stats["env_fixpoint_iterations"] = dict(efp.iterations)
-        form, reason = "explicit", "asked for"
-        if controller != "explicit":
-            form, reason = "symbolic", "asked for (--controller symbolic)"
-            if backend.name != "bdd":
-                form, reason = "explicit", f"the {backend.name} back end keeps no BDDs"
-            else:
-                result.symbolic = extract_symbolic_counterstrategy(backend, fp, efp)
-                if controller == "auto":
-                    form, reason = choose_counterstrategy(result.symbolic, result.stats)
-            if form == "symbolic":
-                result.symbolic.meta["solver"] = solver
-                result.stats["symbolic_bdd_nodes"] = result.symbolic.bdd_nodes
-            else:
-                result.symbolic = None
-        if form == "explicit":
-            result.counterstrategy = extract_counterstrategy(backend, fp, efp, monitor=monitor)
+        form, reason, result.counterstrategy = _choose(
+            controller, backend.name, result.stats, explicit_budget,
+            lambda max_moves: extract_counterstrategy(backend, fp, efp, monitor=monitor,
+                                                      max_moves=max_moves),
+            "counterstrategy")
+        if form == "symbolic":
+            result.symbolic = extract_symbolic_counterstrategy(backend, fp, efp)
         result.stats["controller"], result.stats["controller_reason"] = form, reason
+    if result.symbolic is not None:
+        result.symbolic.meta["solver"] = solver
+        result.stats["symbolic_bdd_nodes"] = result.symbolic.bdd_nodes
     if result.strategy is not None or result.counterstrategy is not None \
             or result.symbolic is not None:
         result.timings["extraction"] = time.perf_counter() - t0
@@ -235,3 +228,33 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         if s is not None:
             s.meta.setdefault("solver", solver)
     return result
+
+
+def _choose(controller: str, backend_name: str, stats: dict[str, Any], budget: int,
+            explicit: Callable[[int | None], Strategy], kind: str
+            ) -> tuple[str, str, Strategy | None]:
+    """``(form, reason, explicit machine or None)`` of a strategy or counterstrategy.
+
+    ``explicit(max_moves)`` extracts the explicit machine (raising
+    :class:`~mrsynth.errors.GameTooLargeError` past ``max_moves``); the symbolic form is built
+    by the caller when ``form`` is ``"symbolic"``.  ``auto`` on bdd: the explicit extraction
+    within ``budget`` moves, else symbolic; the reason says what was counted.
+    """
+    if controller == "symbolic":
+        return "symbolic", "asked for (--controller symbolic)", None
+    if controller == "explicit":
+        built = explicit(None)
+        stats["strategy_moves"] = count_moves(built)
+        return "explicit", "asked for", built
+    if backend_name != "bdd":
+        built = explicit(None)
+        stats["strategy_moves"] = count_moves(built)
+        return "explicit", f"the {backend_name} back end keeps no BDDs", built
+    try:
+        built = explicit(budget)
+    except GameTooLargeError as err:
+        log.info("%s kept symbolic: %s", kind, err)
+        return "symbolic", f"{err}: symbolic", None
+    moves = stats["strategy_moves"] = count_moves(built)
+    return "explicit", (f"the explicit {kind} built has {len(built)} states and {moves} moves: "
+                        f"within the explicit budget of {budget} moves"), built

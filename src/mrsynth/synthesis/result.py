@@ -206,7 +206,7 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
         Minimise the controller (:mod:`mrsynth.controller.minimize`): ``True`` (``keep-progress``), a mode,
         or ``False``.
     controller
-        The strategy's form: ``auto`` (default: the explicit machine while the reachable game is
+        The strategy's form: ``auto`` (default: the explicit machine while the machine built is
         within :data:`mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET` moves, else symbolic; on
         back ends without BDDs always explicit), ``explicit``, or ``symbolic`` (bdd back end
         only); not with ``bounded``.
