@@ -120,6 +120,9 @@ class BddBackend(Backend):
         self._compiled: dict[int, tuple[ast.Formula, Any]] = {}
         self._targets: dict[int, tuple[ast.Formula, Any]] = {}
         self._primed: dict[int, tuple[Any, Any]] = {}
+        self._reads_state: dict[int, tuple[ast.Formula, bool]] = {}
+        self._cur_set = frozenset(self._cur_names)
+        self._yp_vars = [self.bdd.var(v) for v in self._yp_names]
         self._counts = {"cpre": 0, "nu_iterations": 0}
         self._last_state: tuple[State | None, dict[str, bool]] = (None, {})
         g = self.game
@@ -378,6 +381,12 @@ class BddBackend(Backend):
             return dict(self._last_state[1])
         return {n: bool(v) for n, v in zip(names, state)}
 
+    def _state_values(self, state: State) -> dict[str, bool]:
+        """The current state's assignment, the cached dict itself (not to be changed)."""
+        if self._last_state[0] != state:
+            self._last_state = (state, {n: bool(v) for n, v in zip(self._cur_names, state)})
+        return self._last_state[1]
+
     def _restrict(self, u: Any, state: State, x_next: tuple[int, ...] | None = None) -> Any:
         values = self._assign(state)
         if x_next is not None:
@@ -397,7 +406,7 @@ class BddBackend(Backend):
         yield from self._assignments(a, self._cur_names)
 
     def contains(self, a, state) -> bool:
-        return self._let(self._assign(state), a) == self.bdd.true
+        return self._let(self._state_values(state), a) == self.bdd.true
 
     def env_moves(self, state):
         yield from self._assignments(self._restrict(self.rho_e, state), self._xp_names)
@@ -417,8 +426,13 @@ class BddBackend(Backend):
 
     def answer_moves_refined(self, state, options):
         """Every move of ``state`` answered at once, each option's replies narrowed group by group:
-        one relational step per option and formula tried, not one query per move."""
-        values = self._assign(state)
+        one relational step per option and formula tried, not one query per move.
+
+        Targets over the next state only (most of them: goals, ranks) are used as they are; only
+        those that read the current state are restricted to it.  The (move, reply) pairs of an
+        option are read off its least-reply BDD in one walk (:meth:`_function_minterms`).
+        """
+        values = self._state_values(state)
         let, false, exist = self.bdd.let, self.bdd.false, self.bdd.exist
         replies = let(values, self.rho_s)
         remaining = let(values, self.rho_e)
@@ -427,13 +441,13 @@ class BddBackend(Backend):
         def here(f: ast.Formula) -> Any:
             hit = restricted.get(id(f))
             if hit is None:
-                hit = restricted[id(f)] = (f, let(values, self._target(f)))
+                u, reads_state = self._extraction_target(f)
+                hit = restricted[id(f)] = (f, let(values, u) if reads_state else u)
             return hit[1]
 
-        names = self._xp_names + self._yp_names
+        yp = self._yp_names
         n_x = len(self._xp_names)
-        bits_of = operator.itemgetter(*names) if len(names) > 1 else (
-            lambda a: tuple(a[n] for n in names))
+        names = self._xp_names + yp
         found = []
         for k, (target, groups) in enumerate(options):
             if remaining == false:
@@ -441,7 +455,7 @@ class BddBackend(Backend):
             b = replies & here(target) & remaining
             if b == false:
                 continue
-            moves = exist(self._yp_names, b)
+            moves = exist(yp, b)
             remaining &= ~moves
             for group in groups:
                 undecided, chosen = moves, false
@@ -452,20 +466,76 @@ class BddBackend(Backend):
                     if c == false:
                         continue
                     chosen |= c
-                    undecided &= ~exist(self._yp_names, c)
+                    undecided &= ~exist(yp, c)
                 b = chosen | (b & undecided)
-            for a in self.bdd.pick_iter(self._least_replies(b), care_vars=names):
-                bits = tuple(map(int, bits_of(a)))
+            for bits in self._function_minterms(self._least_replies(b), names):
                 found.append((bits[:n_x], bits[n_x:], k))
         found.extend((x, None, None) for x in self._assignments(remaining, self._xp_names))
         found.sort(key=lambda t: t[0])
         return found
 
+    def _extraction_target(self, target: ast.Formula) -> tuple[Any, bool]:
+        """The BDD of an extraction target and whether it reads the current state (cached by
+        the target object, as :meth:`_target`)."""
+        u = self._target(target)
+        hit = self._reads_state.get(id(target))
+        if hit is None or hit[0] is not target:
+            if len(self._reads_state) > 4096:
+                self._reads_state.clear()
+            hit = self._reads_state[id(target)] = (target,
+                                                   not self._cur_set.isdisjoint(u.support))
+        return u, hit[1]
+
+    def _function_minterms(self, u: Any, names: list[str]) -> list[tuple[int, ...]]:
+        """Every assignment to ``names`` (which hold ``u``'s support) satisfying ``u``, as bit
+        tuples in the order of ``names``, in no particular order: one walk of the BDD's paths,
+        a few Python steps per node on a path, not one query per assignment."""
+        b = self.bdd
+        if u == b.false:
+            return []
+        level = b.level_of_var
+        by_level = sorted(range(len(names)), key=lambda k: level(names[k]))
+        levels = [level(names[k]) for k in by_level]
+        n = len(levels)
+        succ, true, false = b.succ, b.true, b.false
+        vals = [0] * n
+        found: list[tuple[int, ...]] = []
+
+        def walk(v: Any, flip: bool, i: int) -> None:
+            """Extend ``vals[:i]`` by the satisfying suffixes of ``v`` (complemented when
+            ``flip``), which is not false."""
+            if i == n:
+                found.append(tuple(vals))
+                return
+            lv, low, high = succ(v)
+            if lv > levels[i]:   # the variable of level i is free here
+                vals[i] = 0
+                walk(v, flip, i + 1)
+                vals[i] = 1
+                walk(v, flip, i + 1)
+                return
+            flip ^= v.negated
+            dead = true if flip else false     # the child pointer that is the false function
+            if low != dead:
+                vals[i] = 0
+                walk(low, flip, i + 1)
+            if high != dead:
+                vals[i] = 1
+                walk(high, flip, i + 1)
+
+        walk(u, False, 0)
+        back = sorted(range(n), key=lambda k: by_level[k])   # level position of each name
+        if n == 1:
+            return found
+        pick = operator.itemgetter(*back)
+        return [pick(t) for t in found]
+
     def _least_replies(self, b: Any) -> Any:
         """``b`` (over x', y') with, for every x', only its least y' in the game's bit order."""
-        for v in self._yp_names:
-            can_zero = self.bdd.exist(self._yp_names, b & ~self.bdd.var(v))
-            b &= ~self.bdd.var(v) | ~can_zero
+        exist, yp = self.bdd.exist, self._yp_names
+        for lit in self._yp_vars:
+            can_zero = exist(yp, b & ~lit)
+            b &= ~lit | ~can_zero
         return b
 
     def env_choice(self, state, target):

@@ -102,6 +102,7 @@ class OxiddBackend(Backend):
         self._compiled: dict[int, tuple[ast.Formula, Any]] = {}
         self._targets: dict[int, tuple[ast.Formula, Any]] = {}
         self._primed: dict[int, tuple[Any, Any]] = {}
+        self._reads_state: dict[int, tuple[ast.Formula, bool]] = {}
         self._counts = {"cpre": 0, "nu_iterations": 0}
         self._last_state: tuple[State | None, Any] = (None, None)
         g = self.game
@@ -385,7 +386,8 @@ class OxiddBackend(Backend):
         def here(f: ast.Formula) -> Any:
             hit = restricted.get(id(f))
             if hit is None:
-                hit = restricted[id(f)] = (f, self._at(self._target(f), state))
+                u, reads_state = self._extraction_target(f)
+                hit = restricted[id(f)] = (f, self._at(u, state) if reads_state else u)
             return hit[1]
 
         names = self._xp_names + self._yp_names
@@ -417,6 +419,19 @@ class OxiddBackend(Backend):
         found.extend((x, None, None) for x in self._all_assignments(remaining, self._xp_names))
         found.sort(key=lambda t: t[0])
         return found
+
+    def _extraction_target(self, target: ast.Formula) -> tuple[Any, bool]:
+        """The BDD of an extraction target and whether it reads the current state (cached by
+        the target object, as :meth:`_target`): targets over the next state only are used as
+        they are, not restricted to each state."""
+        u = self._target(target)
+        hit = self._reads_state.get(id(target))
+        if hit is None or hit[0] is not target:
+            if len(self._reads_state) > 4096:
+                self._reads_state.clear()
+            reads = bool(self._cur_names) and u.exists(self._cube(self._cur_names)) != u
+            hit = self._reads_state[id(target)] = (target, reads)
+        return u, hit[1]
 
     def _least_replies(self, b: Any) -> Any:
         """``b`` (over x', y') with, for every x', only its least y' in the game's bit order."""
