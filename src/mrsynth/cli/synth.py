@@ -22,7 +22,7 @@ from ..controller.symbolic_counterstrategy import SYMBOLIC, write_symbolic_any
 from ..errors import MrsynthError, SynthesisTimeout
 from ..explanation.checks import synth_warnings
 from ..solvers import DEFAULT_SOLVER, SOLVER_CHOICES
-from ..solvers.symbolic_extract import EXPLICIT_BUDGET
+from ..solvers.symbolic_extract import EXPLICIT_BUILT_BUDGET
 from .options import (EXIT_ERROR, EXIT_REALIZABLE, EXIT_TIMEOUT, EXIT_UNREALIZABLE,
                       add_reply_option, add_spec_options, check_outputs, given_options,
                       load_options)
@@ -87,9 +87,9 @@ size limit:
                         "strategy=False in mrsynth.synthesize); any back end")
     p.add_argument("--controller", choices=("auto", "explicit", "symbolic"), default="auto",
                    help="the form of the strategy or counterstrategy: auto (default: the "
-                        "explicit machine while the game "
-                        f"reachable from the initial states has at most {EXPLICIT_BUDGET:,} moves, "
-                        "counted as the explicit extraction builds it, else symbolic; "
+                        "explicit machine while the machine reachable from the initial states "
+                        f"has at most {EXPLICIT_BUILT_BUDGET:,} moves, counted as the explicit "
+                        "extraction builds it, else symbolic; "
                         "--json and -v say which and why), explicit (a Mealy machine), symbolic "
                         "(BDDs, as slugs' --symbolicStrategy; bdd back end only). -o writes a "
                         "symbolic controller as a JSON header with DDDMP roots, read back by "

@@ -140,11 +140,21 @@ def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
 
 
 
-#: the most moves (edges of the explicit machine reachable from the initial states) for which
-#: ``controller="auto"`` keeps the explicit machine: :func:`mrsynth.solvers.synthesis.synthesize`
-#: counts them on the explicit machine as it is built, :func:`choose_controller` on a symbolic
-#: controller's BDDs
+#: the most moves (edges of the explicit machine reachable from the initial states, counted on
+#: a symbolic controller's BDDs, :func:`choose_controller`) for which the explicit machine is
+#: kept (by :mod:`mrsynth.explanation`; ``controller="auto"`` counts another way, see
+#: :data:`EXPLICIT_BUILT_BUDGET`)
 EXPLICIT_BUDGET = 20_000
+
+#: the most moves of the explicit machine for which ``controller="auto"``
+#: (:func:`mrsynth.solvers.synthesis.synthesize`) keeps it, counted on the machine as the
+#: explicit extraction builds it (its own reply rule: ``progress`` replies move several robots
+#: at once and make more moves than the canonical replies :data:`EXPLICIT_BUDGET` counts on the
+#: BDDs).  100,000 keeps the forms the former count chose on the paper's Example 1 interleaved
+#: (88,240 moves built, 16,384 counted on the symbolic controller: explicit) and on 3 robots on
+#: 3x3 (9,904 built: explicit); passing it costs at most this many moves of extraction before
+#: the symbolic controller is built.
+EXPLICIT_BUILT_BUDGET = 100_000
 
 
 def choose_controller(controller: SymbolicController, stats: dict | None = None,

@@ -20,7 +20,7 @@ from .fixpoint import env_winning_region, winning_region
 from .progress import Monitor
 from .registry import DEFAULT_SOLVER
 from .symbolic_counter_extract import extract_symbolic_counterstrategy
-from .symbolic_extract import EXPLICIT_BUDGET, extract_symbolic_strategy
+from .symbolic_extract import EXPLICIT_BUILT_BUDGET, extract_symbolic_strategy
 
 log = logging.getLogger(__name__)
 
@@ -116,7 +116,7 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
                monitor: Monitor | None = None, reply: str | None = None,
                goal_order: str | None = None, minimize: bool | str = True, controller: str = "explicit",
                on_answer: Callable[[bool], None] | None = None,
-               explicit_budget: int = EXPLICIT_BUDGET) -> SynthesisResult:
+               explicit_budget: int = EXPLICIT_BUILT_BUDGET) -> SynthesisResult:
     """Solve ``bitgame`` with back end ``solver``.
 
     Parameters
@@ -159,7 +159,7 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         Called with the answer the moment the fixpoint decides it, before any extraction.
     explicit_budget
         The budget of ``controller="auto"`` in moves (default
-        :data:`~mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET`).
+        :data:`~mrsynth.solvers.symbolic_extract.EXPLICIT_BUILT_BUDGET`).
     """
     if controller not in CONTROLLERS:
         raise SolverError(f"unknown controller form {controller!r} (choose from "

@@ -207,9 +207,9 @@ def synthesize(game_or_path: GameLike, solver: str = DEFAULT_SOLVER, *, strategy
         or ``False``.
     controller
         The strategy's form: ``auto`` (default: the explicit machine while the machine built is
-        within :data:`mrsynth.solvers.symbolic_extract.EXPLICIT_BUDGET` moves, else symbolic; on
-        back ends without BDDs always explicit), ``explicit``, or ``symbolic`` (bdd back end
-        only); not with ``bounded``.
+        within :data:`mrsynth.solvers.symbolic_extract.EXPLICIT_BUILT_BUDGET` moves, else
+        symbolic; on back ends without BDDs always explicit), ``explicit``, or ``symbolic`` (bdd
+        back end only); not with ``bounded``.
     on_answer
         Called with the answer (``True``: realizable) the moment the fixpoint decides it,
         before the controller is built.
