@@ -45,12 +45,29 @@ log = logging.getLogger(__name__)
 
 def least(bdd: Any, u: Any, names: list[str]) -> Any:
     """``u`` with, for every assignment of the other variables, only its least assignment of
-    ``names`` (in that order, 0 before 1)."""
+    ``names`` (in that order, 0 before 1).
+
+    Per variable one relational product (``exists names. u & !v``, CUDD's and-abstraction in one
+    pass on dd.cudd) and one conjunction.
+    """
+    and_exists = _and_exists(bdd)
     for v in names:
-        var = bdd.var(v)
-        can_zero = bdd.exist(names, u & ~var)
-        u &= ~var | ~can_zero
+        not_var = ~bdd.var(v)
+        can_zero = and_exists(u, not_var, names)
+        u &= not_var | ~can_zero
     return u
+
+
+def _and_exists(bdd: Any) -> Any:
+    """``exists qvars. u & v`` in one pass for a dd.cudd manager, else conjunction then
+    quantification."""
+    try:
+        from dd import cudd
+    except ImportError:  # pragma: no cover
+        cudd = None
+    if cudd is not None and isinstance(bdd, cudd.BDD):
+        return cudd.and_exists
+    return lambda u, v, qvars: bdd.exist(qvars, u & v)  # pragma: no cover
 
 
 def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
