@@ -120,11 +120,12 @@ class BddBackend(Backend):
         self._compiled: dict[int, tuple[ast.Formula, Any]] = {}
         self._targets: dict[int, tuple[ast.Formula, Any]] = {}
         self._primed: dict[int, tuple[Any, Any]] = {}
-        self._reads_state: dict[int, tuple[ast.Formula, bool]] = {}
+        self._split_targets: dict[int, tuple[ast.Formula, Any, Any]] = {}
         self._cur_set = frozenset(self._cur_names)
         self._yp_vars = [self.bdd.var(v) for v in self._yp_names]
         self._counts = {"cpre": 0, "nu_iterations": 0}
         self._last_state: tuple[State | None, dict[str, bool]] = (None, {})
+        self._state_cube: tuple[State | None, Any] = (None, None)
         g = self.game
         self._env_parts = [self._compile(f) for f in ast.split_conjuncts(g.env_safety)]
         self._sys_parts = [self._compile(f) for f in ast.split_conjuncts(g.sys_safety)]
@@ -406,7 +407,13 @@ class BddBackend(Backend):
         yield from self._assignments(a, self._cur_names)
 
     def contains(self, a, state) -> bool:
-        return self._let(self._state_values(state), a) == self.bdd.true
+        """Whether ``a`` holds in ``state`` whatever its other variables: the state's minterm
+        (made once per state) implies ``a``."""
+        if not self._cur_names:
+            return a == self.bdd.true
+        if self._state_cube[0] != state:
+            self._state_cube = (state, self.bdd.cube(self._state_values(state)))
+        return (self._state_cube[1] & ~a) == self.bdd.false
 
     def env_moves(self, state):
         yield from self._assignments(self._restrict(self.rho_e, state), self._xp_names)
@@ -428,12 +435,13 @@ class BddBackend(Backend):
         """Every move of ``state`` answered at once, each option's replies narrowed group by group:
         one relational step per option and formula tried, not one query per move.
 
-        Targets over the next state only (most of them: goals, ranks) are used as they are; only
-        those that read the current state are restricted to it.  The (move, reply) pairs of an
-        option are read off its least-reply BDD in one walk (:meth:`_function_minterms`).
+        Only the conjuncts of a target that read the current state (goals, inertia: small BDDs)
+        are restricted to it, not the rank sets over the next state (large; see
+        :meth:`_extraction_target`).  The (move, reply) pairs of an option are read off its
+        least-reply BDD in one walk (:meth:`_function_minterms`).
         """
         values = self._state_values(state)
-        let, false, exist = self.bdd.let, self.bdd.false, self.bdd.exist
+        let, true, false, exist = self.bdd.let, self.bdd.true, self.bdd.false, self.bdd.exist
         replies = let(values, self.rho_s)
         remaining = let(values, self.rho_e)
         restricted: dict[int, tuple[ast.Formula, Any]] = {}
@@ -441,8 +449,13 @@ class BddBackend(Backend):
         def here(f: ast.Formula) -> Any:
             hit = restricted.get(id(f))
             if hit is None:
-                u, reads_state = self._extraction_target(f)
-                hit = restricted[id(f)] = (f, let(values, u) if reads_state else u)
+                fixed, reading = self._extraction_target(f)
+                if reading is None:
+                    u = fixed
+                else:
+                    r = let(values, reading)
+                    u = fixed if r == true else r if fixed == true else r & fixed
+                hit = restricted[id(f)] = (f, u)
             return hit[1]
 
         yp = self._yp_names
@@ -474,17 +487,26 @@ class BddBackend(Backend):
         found.sort(key=lambda t: t[0])
         return found
 
-    def _extraction_target(self, target: ast.Formula) -> tuple[Any, bool]:
-        """The BDD of an extraction target and whether it reads the current state (cached by
-        the target object, as :meth:`_target`)."""
-        u = self._target(target)
-        hit = self._reads_state.get(id(target))
-        if hit is None or hit[0] is not target:
-            if len(self._reads_state) > 4096:
-                self._reads_state.clear()
-            hit = self._reads_state[id(target)] = (target,
-                                                   not self._cur_set.isdisjoint(u.support))
-        return u, hit[1]
+    def _extraction_target(self, target: ast.Formula) -> tuple[Any, Any]:
+        """An extraction target as ``(fixed, reading)``: the conjunction of its conjuncts that do
+        not read the current state (the rank sets, primed: large) and that of those that do
+        (goals, inertia: small), ``None`` when none does; cached by the target object, as
+        :meth:`_target`.  The target restricted to a state is ``fixed & reading|state``: only
+        the small part is restricted, state by state."""
+        hit = self._split_targets.get(id(target))
+        if hit is not None and hit[0] is target:
+            return hit[1], hit[2]
+        if len(self._split_targets) > 4096:
+            self._split_targets.clear()
+        fixed, reading = self.bdd.true, None
+        for part in ast.split_conjuncts([target]):
+            u = self._compile(part)
+            if self._cur_set.isdisjoint(u.support):
+                fixed &= u
+            else:
+                reading = u if reading is None else reading & u
+        self._split_targets[id(target)] = (target, fixed, reading)
+        return fixed, reading
 
     def _function_minterms(self, u: Any, names: list[str]) -> list[tuple[int, ...]]:
         """Every assignment to ``names`` (which hold ``u``'s support) satisfying ``u``, as bit
