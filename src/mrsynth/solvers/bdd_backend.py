@@ -121,6 +121,7 @@ class BddBackend(Backend):
         self._targets: dict[int, tuple[ast.Formula, Any]] = {}
         self._primed: dict[int, tuple[Any, Any]] = {}
         self._split_targets: dict[int, tuple[ast.Formula, Any, Any]] = {}
+        self._restricted: dict[tuple[int, Any], tuple[ast.Formula, Any]] = {}
         self._cur_set = frozenset(self._cur_names)
         self._yp_vars = [self.bdd.var(v) for v in self._yp_names]
         self._counts = {"cpre": 0, "nu_iterations": 0}
@@ -454,7 +455,8 @@ class BddBackend(Backend):
                     u = fixed
                 else:
                     r = let(values, reading)
-                    u = fixed if r == true else r if fixed == true else r & fixed
+                    u = fixed if r == true else r if fixed == true or r == false else \
+                        self._conj_restricted(f, r, fixed)
                 hit = restricted[id(f)] = (f, u)
             return hit[1]
 
@@ -508,6 +510,20 @@ class BddBackend(Backend):
         self._split_targets[id(target)] = (target, fixed, reading)
         return fixed, reading
 
+    def _conj_restricted(self, target: ast.Formula, r: Any, fixed: Any) -> Any:
+        """``r & fixed`` for the restricted reading part ``r`` of ``target``, cached by both:
+        ``r`` takes few values over the states (a goal read at a robot's region), while
+        ``fixed`` is a large set."""
+        key = (id(target), r)
+        hit = self._restricted.get(key)
+        if hit is not None and hit[0] is target:
+            return hit[1]
+        if len(self._restricted) > 65536:
+            self._restricted.clear()
+        u = r & fixed
+        self._restricted[key] = (target, u)
+        return u
+
     def _function_minterms(self, u: Any, names: list[str]) -> list[tuple[int, ...]]:
         """Every assignment to ``names`` (which hold ``u``'s support) satisfying ``u``, as bit
         tuples in the order of ``names``, in no particular order: one walk of the BDD's paths,
@@ -554,9 +570,9 @@ class BddBackend(Backend):
 
     def _least_replies(self, b: Any) -> Any:
         """``b`` (over x', y') with, for every x', only its least y' in the game's bit order."""
-        exist, yp = self.bdd.exist, self._yp_names
+        yp = self._yp_names
         for lit in self._yp_vars:
-            can_zero = exist(yp, b & ~lit)
+            can_zero = self._and_exists(b, ~lit, yp)
             b &= ~lit | ~can_zero
         return b
 
