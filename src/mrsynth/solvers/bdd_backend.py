@@ -120,8 +120,13 @@ class BddBackend(Backend):
         self._compiled: dict[int, tuple[ast.Formula, Any]] = {}
         self._targets: dict[int, tuple[ast.Formula, Any]] = {}
         self._primed: dict[int, tuple[Any, Any]] = {}
+        self._split_targets: dict[int, tuple[ast.Formula, Any, Any]] = {}
+        self._restricted: dict[tuple[int, Any], tuple[ast.Formula, Any]] = {}
+        self._cur_set = frozenset(self._cur_names)
+        self._yp_vars = [self.bdd.var(v) for v in self._yp_names]
         self._counts = {"cpre": 0, "nu_iterations": 0}
         self._last_state: tuple[State | None, dict[str, bool]] = (None, {})
+        self._state_cube: tuple[State | None, Any] = (None, None)
         g = self.game
         self._env_parts = [self._compile(f) for f in ast.split_conjuncts(g.env_safety)]
         self._sys_parts = [self._compile(f) for f in ast.split_conjuncts(g.sys_safety)]
@@ -378,6 +383,12 @@ class BddBackend(Backend):
             return dict(self._last_state[1])
         return {n: bool(v) for n, v in zip(names, state)}
 
+    def _state_values(self, state: State) -> dict[str, bool]:
+        """The current state's assignment, the cached dict itself (not to be changed)."""
+        if self._last_state[0] != state:
+            self._last_state = (state, {n: bool(v) for n, v in zip(self._cur_names, state)})
+        return self._last_state[1]
+
     def _restrict(self, u: Any, state: State, x_next: tuple[int, ...] | None = None) -> Any:
         values = self._assign(state)
         if x_next is not None:
@@ -397,7 +408,13 @@ class BddBackend(Backend):
         yield from self._assignments(a, self._cur_names)
 
     def contains(self, a, state) -> bool:
-        return self._let(self._assign(state), a) == self.bdd.true
+        """Whether ``a`` holds in ``state`` whatever its other variables: the state's minterm
+        (made once per state) implies ``a``."""
+        if not self._cur_names:
+            return a == self.bdd.true
+        if self._state_cube[0] != state:
+            self._state_cube = (state, self.bdd.cube(self._state_values(state)))
+        return (self._state_cube[1] & ~a) == self.bdd.false
 
     def env_moves(self, state):
         yield from self._assignments(self._restrict(self.rho_e, state), self._xp_names)
@@ -417,9 +434,15 @@ class BddBackend(Backend):
 
     def answer_moves_refined(self, state, options):
         """Every move of ``state`` answered at once, each option's replies narrowed group by group:
-        one relational step per option and formula tried, not one query per move."""
-        values = self._assign(state)
-        let, false, exist = self.bdd.let, self.bdd.false, self.bdd.exist
+        one relational step per option and formula tried, not one query per move.
+
+        Only the conjuncts of a target that read the current state (goals, inertia: small BDDs)
+        are restricted to it, not the rank sets over the next state (large; see
+        :meth:`_extraction_target`).  The (move, reply) pairs of an option are read off its
+        least-reply BDD in one walk (:meth:`_function_minterms`).
+        """
+        values = self._state_values(state)
+        let, true, false, exist = self.bdd.let, self.bdd.true, self.bdd.false, self.bdd.exist
         replies = let(values, self.rho_s)
         remaining = let(values, self.rho_e)
         restricted: dict[int, tuple[ast.Formula, Any]] = {}
@@ -427,13 +450,19 @@ class BddBackend(Backend):
         def here(f: ast.Formula) -> Any:
             hit = restricted.get(id(f))
             if hit is None:
-                hit = restricted[id(f)] = (f, let(values, self._target(f)))
+                fixed, reading = self._extraction_target(f)
+                if reading is None:
+                    u = fixed
+                else:
+                    r = let(values, reading)
+                    u = fixed if r == true else r if fixed == true or r == false else \
+                        self._conj_restricted(f, r, fixed)
+                hit = restricted[id(f)] = (f, u)
             return hit[1]
 
-        names = self._xp_names + self._yp_names
+        yp = self._yp_names
         n_x = len(self._xp_names)
-        bits_of = operator.itemgetter(*names) if len(names) > 1 else (
-            lambda a: tuple(a[n] for n in names))
+        names = self._xp_names + yp
         found = []
         for k, (target, groups) in enumerate(options):
             if remaining == false:
@@ -441,7 +470,7 @@ class BddBackend(Backend):
             b = replies & here(target) & remaining
             if b == false:
                 continue
-            moves = exist(self._yp_names, b)
+            moves = exist(yp, b)
             remaining &= ~moves
             for group in groups:
                 undecided, chosen = moves, false
@@ -452,20 +481,99 @@ class BddBackend(Backend):
                     if c == false:
                         continue
                     chosen |= c
-                    undecided &= ~exist(self._yp_names, c)
+                    undecided &= ~exist(yp, c)
                 b = chosen | (b & undecided)
-            for a in self.bdd.pick_iter(self._least_replies(b), care_vars=names):
-                bits = tuple(map(int, bits_of(a)))
+            for bits in self._function_minterms(self._least_replies(b), names):
                 found.append((bits[:n_x], bits[n_x:], k))
         found.extend((x, None, None) for x in self._assignments(remaining, self._xp_names))
         found.sort(key=lambda t: t[0])
         return found
 
+    def _extraction_target(self, target: ast.Formula) -> tuple[Any, Any]:
+        """An extraction target as ``(fixed, reading)``: the conjunction of its conjuncts that do
+        not read the current state (the rank sets, primed: large) and that of those that do
+        (goals, inertia: small), ``None`` when none does; cached by the target object, as
+        :meth:`_target`.  The target restricted to a state is ``fixed & reading|state``: only
+        the small part is restricted, state by state."""
+        hit = self._split_targets.get(id(target))
+        if hit is not None and hit[0] is target:
+            return hit[1], hit[2]
+        if len(self._split_targets) > 4096:
+            self._split_targets.clear()
+        fixed, reading = self.bdd.true, None
+        for part in ast.split_conjuncts([target]):
+            u = self._compile(part)
+            if self._cur_set.isdisjoint(u.support):
+                fixed &= u
+            else:
+                reading = u if reading is None else reading & u
+        self._split_targets[id(target)] = (target, fixed, reading)
+        return fixed, reading
+
+    def _conj_restricted(self, target: ast.Formula, r: Any, fixed: Any) -> Any:
+        """``r & fixed`` for the restricted reading part ``r`` of ``target``, cached by both:
+        ``r`` takes few values over the states (a goal read at a robot's region), while
+        ``fixed`` is a large set."""
+        key = (id(target), r)
+        hit = self._restricted.get(key)
+        if hit is not None and hit[0] is target:
+            return hit[1]
+        if len(self._restricted) > 65536:
+            self._restricted.clear()
+        u = r & fixed
+        self._restricted[key] = (target, u)
+        return u
+
+    def _function_minterms(self, u: Any, names: list[str]) -> list[tuple[int, ...]]:
+        """Every assignment to ``names`` (which hold ``u``'s support) satisfying ``u``, as bit
+        tuples in the order of ``names``, in no particular order: one walk of the BDD's paths,
+        a few Python steps per node on a path, not one query per assignment."""
+        b = self.bdd
+        if u == b.false:
+            return []
+        level = b.level_of_var
+        by_level = sorted(range(len(names)), key=lambda k: level(names[k]))
+        levels = [level(names[k]) for k in by_level]
+        n = len(levels)
+        succ, true, false = b.succ, b.true, b.false
+        vals = [0] * n
+        found: list[tuple[int, ...]] = []
+
+        def walk(v: Any, flip: bool, i: int) -> None:
+            """Extend ``vals[:i]`` by the satisfying suffixes of ``v`` (complemented when
+            ``flip``), which is not false."""
+            if i == n:
+                found.append(tuple(vals))
+                return
+            lv, low, high = succ(v)
+            if lv > levels[i]:   # the variable of level i is free here
+                vals[i] = 0
+                walk(v, flip, i + 1)
+                vals[i] = 1
+                walk(v, flip, i + 1)
+                return
+            flip ^= v.negated
+            dead = true if flip else false     # the child pointer that is the false function
+            if low != dead:
+                vals[i] = 0
+                walk(low, flip, i + 1)
+            if high != dead:
+                vals[i] = 1
+                walk(high, flip, i + 1)
+
+        walk(u, False, 0)
+        back = sorted(range(n), key=lambda k: by_level[k])   # level position of each name
+        if n == 1:
+            return found
+        pick = operator.itemgetter(*back)
+        return [pick(t) for t in found]
+
     def _least_replies(self, b: Any) -> Any:
         """``b`` (over x', y') with, for every x', only its least y' in the game's bit order."""
-        for v in self._yp_names:
-            can_zero = self.bdd.exist(self._yp_names, b & ~self.bdd.var(v))
-            b &= ~self.bdd.var(v) | ~can_zero
+        yp = self._yp_names
+        for lit in self._yp_vars:
+            can_zero = self._and_exists(b, ~lit, yp)
+            b &= ~lit | ~can_zero
         return b
 
     def env_choice(self, state, target):

@@ -45,12 +45,29 @@ log = logging.getLogger(__name__)
 
 def least(bdd: Any, u: Any, names: list[str]) -> Any:
     """``u`` with, for every assignment of the other variables, only its least assignment of
-    ``names`` (in that order, 0 before 1)."""
+    ``names`` (in that order, 0 before 1).
+
+    Per variable one relational product (``exists names. u & !v``, CUDD's and-abstraction in one
+    pass on dd.cudd) and one conjunction.
+    """
+    and_exists = _and_exists(bdd)
     for v in names:
-        var = bdd.var(v)
-        can_zero = bdd.exist(names, u & ~var)
-        u &= ~var | ~can_zero
+        not_var = ~bdd.var(v)
+        can_zero = and_exists(u, not_var, names)
+        u &= not_var | ~can_zero
     return u
+
+
+def _and_exists(bdd: Any) -> Any:
+    """``exists qvars. u & v`` in one pass for a dd.cudd manager, else conjunction then
+    quantification."""
+    try:
+        from dd import cudd
+    except ImportError:  # pragma: no cover
+        cudd = None
+    if cudd is not None and isinstance(bdd, cudd.BDD):
+        return cudd.and_exists
+    return lambda u, v, qvars: bdd.exist(qvars, u & v)  # pragma: no cover
 
 
 def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
@@ -141,18 +158,34 @@ def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
 
 
 #: the most moves (edges of the explicit machine reachable from the initial states, counted on
-#: the BDDs) for which ``controller="auto"`` keeps the explicit machine
+#: a symbolic controller's BDDs, :func:`choose_controller`) for which the explicit machine is
+#: kept (by :mod:`mrsynth.explanation`; ``controller="auto"`` counts another way, see
+#: :data:`EXPLICIT_BUILT_BUDGET`)
 EXPLICIT_BUDGET = 20_000
+
+#: the most moves of the explicit machine for which ``controller="auto"``
+#: (:func:`mrsynth.solvers.synthesis.synthesize`) keeps it, counted on the machine as the
+#: explicit extraction builds it (its own reply rule: ``progress`` replies move several robots
+#: at once and make more moves than the canonical replies :data:`EXPLICIT_BUDGET` counts on the
+#: BDDs).  100,000 keeps the forms the former count chose on the paper's Example 1 interleaved
+#: (88,240 moves built, 16,384 counted on the symbolic controller: explicit) and on 3 robots on
+#: 3x3 (9,904 built: explicit); passing it costs at most this many moves of extraction before
+#: the symbolic controller is built.
+EXPLICIT_BUILT_BUDGET = 100_000
 
 
 def choose_controller(controller: SymbolicController, stats: dict | None = None,
                       budget: int = EXPLICIT_BUDGET) -> tuple[str, str]:
-    """``("explicit" | "symbolic", reason)``: explicit while the reachable game is small.
+    """``("explicit" | "symbolic", reason)`` for a symbolic controller already built: explicit
+    while its machine is small.
 
-    The measure is the work of the explicit machine, not the clock: its reachable (state,
-    memory) pairs and their moves, counted on the symbolic controller's BDDs
-    (:meth:`~mrsynth.controller.symbolic.SymbolicController.count`).  ``stats`` gets the counts
-    (``reachable_nodes``, ``reachable_moves``).
+    The measure is the work of the explicit machine of *this* controller (its canonical least
+    replies), not the clock: its reachable (state, memory) pairs and their moves, counted on the
+    BDDs (:meth:`~mrsynth.controller.symbolic.SymbolicController.count`).  ``stats`` gets the
+    counts (``reachable_nodes``, ``reachable_moves``).  ``controller="auto"`` of
+    :func:`~mrsynth.solvers.synthesis.synthesize` does not use it: it counts the explicit
+    machine it builds (whose reply rule may differ), and builds no symbolic controller when that
+    one fits.
     """
     counted = controller.count()
     if stats is not None:
