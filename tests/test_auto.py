@@ -49,7 +49,9 @@ def test_large_game_goes_to_bdd():
 
 
 def test_without_cudd_small_games_are_explicit_and_large_ones_pysat(monkeypatch):
+    """Neither BDD engine installed."""
     monkeypatch.setattr(auto, "_cudd_available", lambda: False)
+    monkeypatch.setattr(auto, "_oxidd_available", lambda: False)
     assert auto.choose_backend(_game(str(ROOT / "examples" / "example2.yaml"))).solver == "explicit"
     monkeypatch.setattr(auto, "EXPLICIT_BITS", 4)
     assert auto.choose_backend(_game(str(ROOT / "examples" / "example2.yaml"))).solver == "pysat"
@@ -101,3 +103,88 @@ def test_three_robots_on_3x3_per_region_is_explicit():
                                               LoadOptions(fairness="per-region"))
     choice = auto.choose_backend(game)
     assert choice.solver == "explicit" and "910,536 transitions over 24 state bits" in choice.reason
+
+
+# ---------------------------------------------------------------- the answer only: oxidd
+@pytest.fixture
+def both_engines(monkeypatch):
+    """CUDD and OxiDD both found (the choice only: nothing is built)."""
+    monkeypatch.setattr(auto, "_cudd_available", lambda: True)
+    monkeypatch.setattr(auto, "_oxidd_available", lambda: True)
+
+
+def test_small_game_is_explicit_with_or_without_a_strategy(both_engines):
+    game = _game(str(ROOT / "examples" / "example2.yaml"))            # 530 transitions
+    for strategy in (True, False):
+        choice = auto.choose_backend(game, strategy)
+        assert choice.solver == "explicit" and "530 transitions" in choice.reason
+
+
+def test_large_game_answer_only_goes_to_oxidd_and_with_a_strategy_to_bdd(both_engines):
+    """Example 1 interleaved (4.4M transitions, 16 bits): dense, too many to list."""
+    game = _game(str(ROOT / "examples" / "example1.yaml"))
+    answer = auto.choose_backend(game, strategy=False)
+    assert answer.solver == "oxidd"
+    assert "the answer only" in answer.reason and "OxiDD" in answer.reason
+    wanted = auto.choose_backend(game, strategy=True)
+    assert wanted.solver == "bdd" and "when a strategy is wanted" in wanted.reason
+
+
+def test_sparse_game_is_explicit_for_a_strategy_and_oxidd_for_the_answer(both_engines,
+                                                                        monkeypatch):
+    """The sparse extension is taken for a strategy only: its gain is in the extraction."""
+    game = _game(str(ROOT / "examples" / "example2.yaml"))            # 530 transitions, 13 bits
+    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)
+    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)              # 1,024 >= 530: sparse
+    assert auto.choose_backend(game, strategy=True).solver == "explicit"
+    assert auto.choose_backend(game, strategy=False).solver == "oxidd"
+
+
+def test_without_oxidd_the_answer_only_follows_the_strategy_rule(monkeypatch):
+    monkeypatch.setattr(auto, "_cudd_available", lambda: True)
+    monkeypatch.setattr(auto, "_oxidd_available", lambda: False)
+    game = _game(str(ROOT / "examples" / "example1.yaml"))
+    for strategy in (True, False):
+        choice = auto.choose_backend(game, strategy)
+        assert choice.solver == "bdd" and "when a strategy is wanted" not in choice.reason
+    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)           # sparse: explicit again
+    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)
+    sparse = _game(str(ROOT / "examples" / "example2.yaml"))
+    assert auto.choose_backend(sparse, strategy=False).solver == "explicit"
+
+
+def test_without_cudd_oxidd_takes_the_large_games_strategy_or_not(monkeypatch):
+    monkeypatch.setattr(auto, "_cudd_available", lambda: False)
+    monkeypatch.setattr(auto, "_oxidd_available", lambda: True)
+    large = _game(str(ROOT / "examples" / "example1.yaml"))
+    for strategy, why in ((True, "dd.cudd is not available"), (False, "the answer only")):
+        choice = auto.choose_backend(large, strategy)
+        assert choice.solver == "oxidd" and why in choice.reason
+    assert auto.choose_backend(_game(str(ROOT / "examples" / "example2.yaml"))).solver == "explicit"
+    monkeypatch.setattr(auto, "_oxidd_available", lambda: False)   # neither: the bits decide
+    assert auto.choose_backend(large).solver == "explicit"             # 16 bits <= 20
+    monkeypatch.setattr(auto, "EXPLICIT_BITS", 4)
+    assert auto.choose_backend(large).solver == "pysat"
+
+
+def test_the_oxidd_finder_does_not_import_it():
+    """Found on disk as dd.cudd is: importing oxidd would cost start-up on every small game."""
+    import importlib.util
+    import subprocess
+    import sys
+
+    code = ("import sys; from mrsynth.solvers import auto; found = auto._oxidd_available(); "
+            "print(found, 'oxidd' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    installed = importlib.util.find_spec("oxidd") is not None
+    assert out.stdout.split() == [str(installed), "False"]
+
+
+@pytest.mark.parametrize("strategy, solver", [(False, "oxidd"), (True, "bdd")])
+def test_synthesize_tells_auto_whether_a_strategy_is_wanted(strategy, solver):
+    pytest.importorskip("oxidd", reason="the oxidd back end needs the oxidd package")
+    game = _game(str(ROOT / "examples" / "example1.yaml"))
+    result = synthesize(game, "auto", strategy=strategy, counterstrategy=strategy,
+                        minimize=False)
+    assert result.realizable and result.solver == result.stats["auto"]["solver"] == solver
+    assert (result.strategy is not None) is strategy

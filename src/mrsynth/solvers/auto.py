@@ -17,6 +17,17 @@ transitions over 24 bits) the explicit reference took 19.7 s and bdd 27.5 s, whi
 games of more than 60,000 transitions bdd was the faster.  Both limits count the game, not the clock, so the choice is the same on every run.  Without CUDD (``dd.autoref`` is pure Python and slow) it takes the explicit
 reference while the game is small enough to list (:data:`EXPLICIT_BITS` state bits), and the
 SAT back end otherwise.
+
+Whether a strategy (or counterstrategy) is wanted counts too.  With OxiDD installed (the
+``oxidd`` extra, found on disk as CUDD is), a game asked for its answer only (``synth
+--realizability``) that is not small enough for the explicit reference goes to ``oxidd``: the
+same fixpoint on a multi-threaded engine, 1.5-2.5x faster to the answer than ``bdd`` on the
+3-robot patrols (``experiments/results/auto_rule.md``), and the sparse extension above is not
+taken then (the explicit reference's gain on those games is in building the strategy, not in
+the answer).  When a strategy is wanted ``bdd`` stays the BDD back end: OxiDD's explicit
+extraction is slower than bdd's on the large games, and only ``bdd`` makes symbolic controllers,
+which games past the explicit budget need.  Without CUDD, OxiDD takes the games that are too
+large to list, strategy or not, in place of the SAT back end.
 """
 
 from __future__ import annotations
@@ -90,20 +101,47 @@ def _cudd_available() -> bool:
                for suffix in importlib.machinery.EXTENSION_SUFFIXES)
 
 
-def _choose(bitgame: BitGame) -> tuple[Choice, Backend | None]:
-    """The choice, and the explicit back end when the choice listed the game already."""
-    bits = len(bitgame.state_bits)
-    if _cudd_available():
+def _oxidd_available() -> bool:
+    """Whether the oxidd package and its compiled core are installed: found on disk, not imported
+    (as :func:`_cudd_available`)."""
+    if "oxidd" in sys.modules:
+        return True
+    try:
+        spec = importlib.util.find_spec("oxidd")
+    except (ImportError, ValueError):
+        return False
+    if spec is None or not spec.submodule_search_locations:
+        return False
+    return any(os.path.isfile(os.path.join(folder, "_oxidd" + suffix))
+               for folder in spec.submodule_search_locations
+               for suffix in importlib.machinery.EXTENSION_SUFFIXES)
 
+
+def _choose(bitgame: BitGame, strategy: bool = True) -> tuple[Choice, Backend | None]:
+    """The choice, and the explicit back end when the choice listed the game already;
+    ``strategy``: whether a strategy or counterstrategy will be built."""
+    bits = len(bitgame.state_bits)
+    cudd, oxidd = _cudd_available(), _oxidd_available()
+    answer_on_oxidd = oxidd and (not strategy or not cudd)
+    if cudd or oxidd:
         sparse = min(SPARSE_TRANSITIONS, int(SPARSE_FRACTION * 2 ** bits))
+        if answer_on_oxidd:        # the sparse games' gain is the strategy's: none for oxidd
+            sparse = 0
         limit, work = ((sparse, SPARSE_LISTING_WORK) if sparse > EXPLICIT_TRANSITIONS
                        else (EXPLICIT_TRANSITIONS, EXPLICIT_LISTING_WORK))
         try:
             listed = ExplicitBackend(bitgame, max_transitions=limit, max_listing_work=work)
         except GameTooLargeError as err:
             why = str(err).split(";")[0]
+            if answer_on_oxidd:
+                wanted = ("the answer only" if not strategy else
+                          "dd.cudd is not available")
+                return Choice("oxidd", f"{bits} state bits, not for the explicit back end "
+                                       f"({why}), {wanted}: BDDs on OxiDD are the fastest "
+                                       "back end to the answer on such games"), None
             return Choice("bdd", f"{bits} state bits, not for the explicit back end ({why}): "
-                                 "BDDs on CUDD are the fastest back end on such games"), None
+                                 "BDDs on CUDD are the fastest back end on such games"
+                                 + (" when a strategy is wanted" if oxidd else "")), None
         transitions = len(listed.triple_pair)
         if transitions <= EXPLICIT_TRANSITIONS and listed.listing_work <= EXPLICIT_LISTING_WORK:
             return Choice("explicit", f"{transitions:,} transitions (at most "
@@ -120,33 +158,35 @@ def _choose(bitgame: BitGame) -> tuple[Choice, Backend | None]:
                            f"(> {EXPLICIT_BITS}) are too many to list"), None
 
 
-def choose_backend(bitgame: BitGame) -> Choice:
-    """The back end for ``bitgame`` (see the module docstring)."""
-    choice, _ = _choose(bitgame)
+def choose_backend(bitgame: BitGame, strategy: bool = True) -> Choice:
+    """The back end for ``bitgame`` (see the module docstring); ``strategy``: whether a strategy
+    or counterstrategy is wanted (``False``: the answer only)."""
+    choice, _ = _choose(bitgame, strategy)
     log.info("auto: %s (%s)", choice.solver, choice.reason)
     return choice
 
 
-def resolve(bitgame: BitGame, solver: str) -> tuple[str, Choice | None]:
+def resolve(bitgame: BitGame, solver: str, strategy: bool = True) -> tuple[str, Choice | None]:
     """``solver`` itself, or the back end ``auto`` picks for ``bitgame`` and its :class:`Choice`."""
     if solver != AUTO:
         return solver, None
-    choice = choose_backend(bitgame)
+    choice = choose_backend(bitgame, strategy)
     return choice.solver, choice
 
 
-def build(bitgame: BitGame, solver: str,
-          options: dict[str, Any] | None = None) -> tuple[Backend, str, Choice | None]:
+def build(bitgame: BitGame, solver: str, options: dict[str, Any] | None = None, *,
+          strategy: bool = True) -> tuple[Backend, str, Choice | None]:
     """The back end ``solver`` (or the one ``auto`` picks) built on ``bitgame``.
 
     Returns the back end, its registry name and, for ``auto``, the :class:`Choice`.  When
     ``auto`` listed the game to decide, that listing is the back end returned (unless
-    ``options`` ask for another configuration).
+    ``options`` ask for another configuration).  ``strategy``: whether a strategy or
+    counterstrategy will be built (``False``: the answer only), which ``auto`` counts.
     """
 
     choice, built = (None, None)
     if solver == AUTO:
-        choice, built = _choose(bitgame)
+        choice, built = _choose(bitgame, strategy)
         log.info("auto: %s (%s)", choice.solver, choice.reason)
         solver = choice.solver
     if built is None or options:

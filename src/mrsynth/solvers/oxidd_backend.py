@@ -28,6 +28,7 @@ JCSS 78(3):911-938, 2012.
 from __future__ import annotations
 
 import logging
+import os
 from typing import Any, Iterator, Sequence
 
 from oxidd.bcdd import BCDDManager
@@ -43,6 +44,31 @@ log = logging.getLogger(__name__)
 
 _AND = BooleanOperator.AND
 
+#: the most worker threads taken by default
+MAX_DEFAULT_THREADS = 2
+
+#: the default apply cache: ``2**(bits - CACHE_BITS_BELOW)`` entries, clamped to these powers
+CACHE_BITS_BELOW = 4
+CACHE_LOG2_RANGE = (18, 22)
+
+
+def default_threads() -> int:
+    """OxiDD's worker threads by default: the cores this process may use, at most
+    :data:`MAX_DEFAULT_THREADS` (``experiments/results/oxidd_options.md``)."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:                     # not on Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(MAX_DEFAULT_THREADS, cores))
+
+
+def default_cache_size(bits: int) -> int:
+    """Apply cache entries by default for a game of ``bits`` state bits: grows with the game,
+    ``2**(bits - CACHE_BITS_BELOW)`` within :data:`CACHE_LOG2_RANGE`
+    (``experiments/results/oxidd_options.md``)."""
+    low, high = CACHE_LOG2_RANGE
+    return 1 << max(low, min(high, bits - CACHE_BITS_BELOW))
+
 
 class OxiddBackend(Backend):
     """Sets of states as BDDs with complement edges on OxiDD.
@@ -55,14 +81,14 @@ class OxiddBackend(Backend):
         ``"structural"`` (interaction order, see :mod:`~mrsynth.solvers.bdd_order`) or
         ``"declaration"`` (the game's bit order).
     threads
-        Worker threads of OxiDD's pool (1: sequential, the measured default on a shared machine).
+        Worker threads of OxiDD's pool (default :func:`default_threads`).  The answers do not
+        depend on it: BDDs are canonical.
     node_capacity
         The most inner BDD nodes the manager may hold (OxiDD's table does not grow past it;
         its memory is taken as nodes are made).
     cache_size
-        Entries of OxiDD's apply cache, allocated at once (about 20 bytes each).  262,144 by
-        default, dd.cudd's default for CUDD: on the patrols of 2 and 3 robots, 65,536 to 4M
-        entries decide the game within 10 % of each other.
+        Entries of OxiDD's apply cache, allocated at once (about 20 bytes each); default
+        :func:`default_cache_size` of the game's state bits.
     """
 
     name = "oxidd"
@@ -70,9 +96,12 @@ class OxiddBackend(Backend):
     options = {"order": "structural | declaration", "threads": "OxiDD worker threads",
                "node_capacity": "most BDD nodes", "cache_size": "apply cache entries"}
 
-    def __init__(self, bitgame: BitGame, *, order: str = "structural", threads: int = 1,
-                 node_capacity: int = 1 << 24, cache_size: int = 1 << 18) -> None:
+    def __init__(self, bitgame: BitGame, *, order: str = "structural", threads: int | None = None,
+                 node_capacity: int = 1 << 24, cache_size: int | None = None) -> None:
         super().__init__(bitgame)
+        threads = default_threads() if threads is None else threads
+        if cache_size is None:
+            cache_size = default_cache_size(len(bitgame.state_bits))
         if order not in ("structural", "declaration"):
             raise SolverError(f"unknown variable order {order!r} (choose structural or declaration)")
         if int(threads) < 1 or int(node_capacity) < 1 or int(cache_size) < 1:
