@@ -117,10 +117,11 @@ def compare_options(args: argparse.Namespace, argv: list[str]) -> int:
              f"built before the clock starts; median of {args.runs} runs, each its own process, "
              f"the settings interleaved in each round; limit {args.timeout:.0f} s a run) of the "
              "oxidd back end under each setting; in brackets the ratio to the first column.  "
-             f"`defaults`: the back end's own ({default_threads()} threads here, cache "
-             "`default_cache_size(bits)` entries).", "",
-             "| game | bits | answer | " + " | ".join(names) + " | defaults' cache |",
-             "|---|---|---|" + "---|" * (len(names) + 1)]
+             "`defaults`: the back end's own (`default_threads(bits)` threads, "
+             "`default_cache_size(bits)` cache entries; the last two columns).", "",
+             "| game | bits | answer | " + " | ".join(names) + " | defaults' threads | "
+             "defaults' cache |",
+             "|---|---|---|" + "---|" * (len(names) + 2)]
     for label, spec, motion, fairness in OPTION_GAMES:
         if args.match not in label:
             continue
@@ -139,8 +140,9 @@ def compare_options(args: argparse.Namespace, argv: list[str]) -> int:
         shown = [text if value is None or not first else f"{text} ({value / first:.2f})"
                  for text, value in (cells[name] for name in names)]
         cache = "-" if bits is None else f"2^{default_cache_size(bits).bit_length() - 1}"
+        threads = "-" if bits is None else default_threads(bits)
         lines.append(f"| {label} | {bits or '-'} | {answer} | " + " | ".join(shown)
-                     + f" | {cache} |")
+                     + f" | {threads} | {cache} |")
         print(lines[-1], file=sys.stderr, flush=True)
     load_after = os.getloadavg()
     lines += ["", "Load average (1, 5, 15 min) before the runs: "

@@ -77,3 +77,32 @@ def test_reported_unavailable_without_oxidd(monkeypatch):
     monkeypatch.delitem(sys.modules, "mrsynth.solvers.oxidd_backend", raising=False)
     with pytest.raises(SolverError, match="back end 'oxidd' is not available"):
         get_backend("oxidd")
+
+
+@pytest.mark.parametrize("spec, motion, fairness", [
+    (str(EX2), "one-at-a-time", "per-robot"), (str(EX2), "interleaved", "per-robot"),
+    ("patrol:2:2x3", "interleaved", "per-region"), ("patrol:3:2x2", "interleaved", "per-robot")])
+def test_one_and_two_threads_give_the_same_winning_region(spec, motion, fairness):
+    """BDDs are canonical: the engine's threads and cache change the time, never the answer."""
+    from mrsynth.comparison.specs import Spec
+
+    bitgame = Spec.parse(spec).bitgame(motion, "binary", LoadOptions(fairness=fairness))
+    regions = []
+    for options in ({"threads": 1, "cache_size": 1 << 10}, {"threads": 2, "cache_size": 1 << 18},
+                    {}):
+        backend = get_backend("oxidd")(bitgame, **options)
+        fp = winning_region(backend)
+        regions.append((list(backend.states(fp.z)), list(backend.states(fp.z_care))))
+    assert regions[0] == regions[1] == regions[2] and regions[0][0]
+
+
+def test_default_threads_and_cache_grow_with_the_game(monkeypatch):
+    from mrsynth.solvers import oxidd_backend as ox
+
+    assert ox.default_threads(16) == 1                      # small games: one thread
+    monkeypatch.setattr(ox.os, "sched_getaffinity", lambda pid: {0, 1, 2, 3}, raising=False)
+    assert ox.default_threads(24) == 2                      # large: at most 2
+    monkeypatch.setattr(ox.os, "sched_getaffinity", lambda pid: {0}, raising=False)
+    assert ox.default_threads(24) == 1                      # never more than the cores
+    assert [ox.default_cache_size(b) for b in (7, 16, 20, 22, 23, 24, 32)] == \
+        [1 << 18, 1 << 18, 1 << 18, 1 << 20, 1 << 21, 1 << 22, 1 << 22]

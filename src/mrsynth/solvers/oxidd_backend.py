@@ -44,17 +44,24 @@ log = logging.getLogger(__name__)
 
 _AND = BooleanOperator.AND
 
-#: the most worker threads taken by default
+#: games of fewer state bits than this run on one thread by default (the pool's start-up and
+#: synchronisation cost more than they gain on small BDDs) ...
+THREADS_FROM_BITS = 20
+#: ... larger ones on the cores this process may use, at most this many
 MAX_DEFAULT_THREADS = 2
 
 #: the default apply cache: ``2**(bits - CACHE_BITS_BELOW)`` entries, clamped to these powers
-CACHE_BITS_BELOW = 4
+#: of 2 (the cache is allocated at once: 2^22 entries cost 0.1 s on a small game)
+CACHE_BITS_BELOW = 2
 CACHE_LOG2_RANGE = (18, 22)
 
 
-def default_threads() -> int:
-    """OxiDD's worker threads by default: the cores this process may use, at most
+def default_threads(bits: int) -> int:
+    """OxiDD's worker threads by default for a game of ``bits`` state bits: 1 below
+    :data:`THREADS_FROM_BITS`, else the cores this process may use, at most
     :data:`MAX_DEFAULT_THREADS` (``experiments/results/oxidd_options.md``)."""
+    if bits < THREADS_FROM_BITS:
+        return 1
     try:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:                     # not on Linux
@@ -99,7 +106,7 @@ class OxiddBackend(Backend):
     def __init__(self, bitgame: BitGame, *, order: str = "structural", threads: int | None = None,
                  node_capacity: int = 1 << 24, cache_size: int | None = None) -> None:
         super().__init__(bitgame)
-        threads = default_threads() if threads is None else threads
+        threads = default_threads(len(bitgame.state_bits)) if threads is None else threads
         if cache_size is None:
             cache_size = default_cache_size(len(bitgame.state_bits))
         if order not in ("structural", "declaration"):
