@@ -113,26 +113,37 @@ def both_engines(monkeypatch):
     monkeypatch.setattr(auto, "_oxidd_available", lambda: True)
 
 
-def test_small_game_is_explicit_with_or_without_a_strategy(both_engines):
+def test_small_game_is_explicit_for_a_strategy_and_oxidd_for_the_answer(both_engines):
     game = _game(str(ROOT / "examples" / "example2.yaml"))            # 530 transitions
-    for strategy in (True, False):
-        choice = auto.choose_backend(game, strategy)
-        assert choice.solver == "explicit" and "530 transitions" in choice.reason
+    choice = auto.choose_backend(game, strategy=True)
+    assert choice.solver == "explicit" and "530 transitions" in choice.reason
+    answer = auto.choose_backend(game, strategy=False)
+    assert answer.solver == "oxidd" and "the answer only (13 state bits)" in answer.reason
 
 
 def test_large_game_answer_only_goes_to_oxidd_and_with_a_strategy_to_bdd(both_engines):
     """Example 1 interleaved (4.4M transitions, 16 bits): dense, too many to list."""
     game = _game(str(ROOT / "examples" / "example1.yaml"))
     answer = auto.choose_backend(game, strategy=False)
-    assert answer.solver == "oxidd"
-    assert "the answer only" in answer.reason and "OxiDD" in answer.reason
+    assert answer.solver == "oxidd" and "the answer only" in answer.reason
     wanted = auto.choose_backend(game, strategy=True)
     assert wanted.solver == "bdd" and "when a strategy is wanted" in wanted.reason
 
 
+def test_the_answer_only_lists_nothing(both_engines, monkeypatch):
+    """No listing is tried for the answer only: it would cost more than OxiDD's solve."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("listed")
+
+    monkeypatch.setattr(auto, "ExplicitBackend", refuse)
+    game = _game(str(ROOT / "examples" / "example2.yaml"))
+    assert auto.choose_backend(game, strategy=False).solver == "oxidd"
+    with pytest.raises(AssertionError, match="listed"):
+        auto.choose_backend(game, strategy=True)
+
+
 def test_sparse_game_is_explicit_for_a_strategy_and_oxidd_for_the_answer(both_engines,
                                                                         monkeypatch):
-    """The sparse extension is taken for a strategy only: its gain is in the extraction."""
     game = _game(str(ROOT / "examples" / "example2.yaml"))            # 530 transitions, 13 bits
     monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)
     monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)              # 1,024 >= 530: sparse
@@ -160,7 +171,11 @@ def test_without_cudd_oxidd_takes_the_large_games_strategy_or_not(monkeypatch):
     for strategy, why in ((True, "dd.cudd is not available"), (False, "the answer only")):
         choice = auto.choose_backend(large, strategy)
         assert choice.solver == "oxidd" and why in choice.reason
-    assert auto.choose_backend(_game(str(ROOT / "examples" / "example2.yaml"))).solver == "explicit"
+    small = _game(str(ROOT / "examples" / "example2.yaml"))
+    assert auto.choose_backend(small).solver == "explicit"
+    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)           # no sparse extension
+    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)              # without CUDD
+    assert auto.choose_backend(small).solver == "oxidd"
     monkeypatch.setattr(auto, "_oxidd_available", lambda: False)   # neither: the bits decide
     assert auto.choose_backend(large).solver == "explicit"             # 16 bits <= 20
     monkeypatch.setattr(auto, "EXPLICIT_BITS", 4)

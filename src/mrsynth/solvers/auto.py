@@ -19,15 +19,16 @@ reference while the game is small enough to list (:data:`EXPLICIT_BITS` state bi
 SAT back end otherwise.
 
 Whether a strategy (or counterstrategy) is wanted counts too.  With OxiDD installed (the
-``oxidd`` extra, found on disk as CUDD is), a game asked for its answer only (``synth
---realizability``) that is not small enough for the explicit reference goes to ``oxidd``: the
-same fixpoint on a multi-threaded engine, 1.5-2.5x faster to the answer than ``bdd`` on the
-3-robot patrols (``experiments/results/auto_rule.md``), and the sparse extension above is not
-taken then (the explicit reference's gain on those games is in building the strategy, not in
-the answer).  When a strategy is wanted ``bdd`` stays the BDD back end: OxiDD's explicit
-extraction is slower than bdd's on the large games, and only ``bdd`` makes symbolic controllers,
-which games past the explicit budget need.  Without CUDD, OxiDD takes the games that are too
-large to list, strategy or not, in place of the SAT back end.
+``oxidd`` extra, found on disk as CUDD is, not imported), a game asked for its answer only
+(``synth --realizability``) goes to ``oxidd`` at once, whatever its size: the same fixpoint on a
+multi-threaded engine, the fastest back end to the answer on every game of the benchmark
+(``experiments/results/auto_rule.md``: on small games as fast as the explicit reference, whose
+listing alone costs more than OxiDD's solve once the game has a few thousand transitions; on
+the 3-robot patrols 1.5-2.5x faster than ``bdd``), so no listing is tried.  When a strategy is
+wanted the rule above holds and ``bdd`` stays the BDD back end: OxiDD's explicit extraction is
+slower than bdd's on the large games (``oxidd_backend.md``), and only ``bdd`` makes symbolic
+controllers, which games past the explicit budget need.  Without CUDD, OxiDD takes the games
+that are too large to list, strategy or not, in place of the SAT back end.
 """
 
 from __future__ import annotations
@@ -122,10 +123,14 @@ def _choose(bitgame: BitGame, strategy: bool = True) -> tuple[Choice, Backend | 
     ``strategy``: whether a strategy or counterstrategy will be built."""
     bits = len(bitgame.state_bits)
     cudd, oxidd = _cudd_available(), _oxidd_available()
-    answer_on_oxidd = oxidd and (not strategy or not cudd)
+    if oxidd and not strategy:
+        return Choice("oxidd", f"the answer only ({bits} state bits): BDDs on OxiDD are the "
+                               "fastest back end to the answer, on small games as on large "
+                               "ones (a listing would cost more than the solve)"), None
+    answer_on_oxidd = oxidd and not cudd
     if cudd or oxidd:
         sparse = min(SPARSE_TRANSITIONS, int(SPARSE_FRACTION * 2 ** bits))
-        if answer_on_oxidd:        # the sparse games' gain is the strategy's: none for oxidd
+        if answer_on_oxidd:        # measured with CUDD only
             sparse = 0
         limit, work = ((sparse, SPARSE_LISTING_WORK) if sparse > EXPLICIT_TRANSITIONS
                        else (EXPLICIT_TRANSITIONS, EXPLICIT_LISTING_WORK))
@@ -134,11 +139,9 @@ def _choose(bitgame: BitGame, strategy: bool = True) -> tuple[Choice, Backend | 
         except GameTooLargeError as err:
             why = str(err).split(";")[0]
             if answer_on_oxidd:
-                wanted = ("the answer only" if not strategy else
-                          "dd.cudd is not available")
                 return Choice("oxidd", f"{bits} state bits, not for the explicit back end "
-                                       f"({why}), {wanted}: BDDs on OxiDD are the fastest "
-                                       "back end to the answer on such games"), None
+                                       f"({why}), and dd.cudd is not available: BDDs on "
+                                       "OxiDD"), None
             return Choice("bdd", f"{bits} state bits, not for the explicit back end ({why}): "
                                  "BDDs on CUDD are the fastest back end on such games"
                                  + (" when a strategy is wanted" if oxidd else "")), None
