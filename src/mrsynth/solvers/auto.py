@@ -21,10 +21,15 @@ SAT back end otherwise.
 Whether a strategy (or counterstrategy) is wanted counts too.  With OxiDD installed (the
 ``oxidd`` extra, found on disk as CUDD is, not imported), a game asked for its answer only
 (``synth --realizability``) goes to ``oxidd`` at once, whatever its size: the same fixpoint on a
-multi-threaded engine, the fastest back end to the answer on every game of the benchmark
+multi-threaded engine, the fastest back end to the answer on all but one game of the benchmark
 (``experiments/results/auto_rule.md``: on small games as fast as the explicit reference, whose
-listing alone costs more than OxiDD's solve once the game has a few thousand transitions; on
-the 3-robot patrols 1.5-2.5x faster than ``bdd``), so no listing is tried.  When a strategy is
+listing alone costs more than OxiDD's solve once the game has a few thousand transitions, e.g.
+0.4-0.9 s to give up listing Example 1 interleaved that OxiDD decides in 0.07 s; on the 3-robot
+patrols 1.5-3x faster than ``bdd``), so no listing is tried.  The exception is 4 robots on 2x3
+(51,624 transitions over 24 bits: explicit 5.1 s, oxidd 12.1 s), which no count known before
+listing tells from 3 robots on 3x3 (910,536 transitions over the same 24 bits, oxidd 2.4x
+faster than explicit's listing alone), and a listing attempt there costs as much as OxiDD's
+solve.  When a strategy is
 wanted the rule above holds and ``bdd`` stays the BDD back end: OxiDD's explicit extraction is
 slower than bdd's on the large games (``oxidd_backend.md``), and only ``bdd`` makes symbolic
 controllers, which games past the explicit budget need.  Without CUDD, OxiDD takes the games
