@@ -27,8 +27,8 @@ listing alone costs more than OxiDD's solve once the game has a few thousand tra
 0.4-0.9 s to give up listing Example 1 interleaved that OxiDD decides in 0.07 s; on the 3-robot
 patrols 1.5-3x faster than ``bdd``), so no listing is tried.  The exception is 4 robots on 2x3
 (51,624 transitions over 24 bits: explicit 5.1 s, oxidd 12.1 s), which no count known before
-listing tells from 3 robots on 3x3 (910,536 transitions over the same 24 bits, oxidd 2.4x
-faster than explicit's listing alone), and a listing attempt there costs as much as OxiDD's
+listing tells from 3 robots on 3x3 (910,536 transitions over the same 24 bits: explicit 51 s,
+oxidd 6.3 s), where an attempt to list 60,000 transitions costs 1.8 s, a third of OxiDD's
 solve.  When a strategy is
 wanted the rule above holds and ``bdd`` stays the BDD back end: OxiDD's explicit extraction is
 slower than bdd's on the large games (``oxidd_backend.md``), and only ``bdd`` makes symbolic
