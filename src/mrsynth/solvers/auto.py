@@ -14,9 +14,10 @@ bound what the attempt can cost, and keeps that back end when the game fits; oth
 of ``2**bits``), is listed up to :data:`SPARSE_TRANSITIONS` transitions and
 :data:`SPARSE_LISTING_WORK`: on 3 robots on 3x3 interleaved (per-region fairness, 910,536
 transitions over 24 bits) the explicit reference took 19.7 s and bdd 27.5 s, while on the denser
-games of more than 60,000 transitions bdd was the faster.  Both limits count the game, not the clock, so the choice is the same on every run.  Without CUDD (``dd.autoref`` is pure Python and slow) it takes the explicit
-reference while the game is small enough to list (:data:`EXPLICIT_BITS` state bits), and the
-SAT back end otherwise.
+games of more than 60,000 transitions bdd was the faster.  Both limits count the game, not the
+clock, so the choice is the same on every run.  Without CUDD (``dd.autoref`` is pure Python and
+slow) it takes the explicit reference while the game is small enough to list
+(:data:`EXPLICIT_BITS` state bits), and the SAT back end otherwise.
 
 Whether a strategy (or counterstrategy) is wanted counts too.  With OxiDD installed (the
 ``oxidd`` extra, found on disk as CUDD is, not imported), a game asked for its answer only

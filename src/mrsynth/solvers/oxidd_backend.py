@@ -103,8 +103,9 @@ class OxiddBackend(Backend):
     options = {"order": "structural | declaration", "threads": "OxiDD worker threads",
                "node_capacity": "most BDD nodes", "cache_size": "apply cache entries"}
 
-    def __init__(self, bitgame: BitGame, *, order: str = "structural", threads: int | None = None,
-                 node_capacity: int = 1 << 24, cache_size: int | None = None) -> None:
+    def __init__(self, bitgame: BitGame, *, order: str = "structural",
+                 threads: int | None = None, node_capacity: int = 1 << 24,
+                 cache_size: int | None = None) -> None:
         super().__init__(bitgame)
         threads = default_threads(len(bitgame.state_bits)) if threads is None else threads
         if cache_size is None:
