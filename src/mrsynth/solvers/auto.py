@@ -14,9 +14,27 @@ bound what the attempt can cost, and keeps that back end when the game fits; oth
 of ``2**bits``), is listed up to :data:`SPARSE_TRANSITIONS` transitions and
 :data:`SPARSE_LISTING_WORK`: on 3 robots on 3x3 interleaved (per-region fairness, 910,536
 transitions over 24 bits) the explicit reference took 19.7 s and bdd 27.5 s, while on the denser
-games of more than 60,000 transitions bdd was the faster.  Both limits count the game, not the clock, so the choice is the same on every run.  Without CUDD (``dd.autoref`` is pure Python and slow) it takes the explicit
-reference while the game is small enough to list (:data:`EXPLICIT_BITS` state bits), and the
-SAT back end otherwise.
+games of more than 60,000 transitions bdd was the faster.  Both limits count the game, not the
+clock, so the choice is the same on every run.  Without CUDD (``dd.autoref`` is pure Python and
+slow) it takes the explicit reference while the game is small enough to list
+(:data:`EXPLICIT_BITS` state bits), and the SAT back end otherwise.
+
+Whether a strategy (or counterstrategy) is wanted counts too.  With OxiDD installed (the
+``oxidd`` extra, found on disk as CUDD is, not imported), a game asked for its answer only
+(``synth --realizability``) goes to ``oxidd`` at once, whatever its size: the same fixpoint on a
+multi-threaded engine, the fastest back end to the answer on all but one game of the benchmark
+(``experiments/results/auto_rule.md``: on small games as fast as the explicit reference, whose
+listing alone costs more than OxiDD's solve once the game has a few thousand transitions, e.g.
+0.4-0.9 s to give up listing Example 1 interleaved that OxiDD decides in 0.07 s; on the 3-robot
+patrols 1.5-3x faster than ``bdd``), so no listing is tried.  The exception is 4 robots on 2x3
+(51,624 transitions over 24 bits: explicit 5.1 s, oxidd 12.1 s), which no count known before
+listing tells from 3 robots on 3x3 (910,536 transitions over the same 24 bits: explicit 51 s,
+oxidd 6.3 s), where an attempt to list 60,000 transitions costs 1.8 s, a third of OxiDD's
+solve.  When a strategy is
+wanted the rule above holds and ``bdd`` stays the BDD back end: OxiDD's explicit extraction is
+slower than bdd's on the large games (``oxidd_backend.md``), and only ``bdd`` makes symbolic
+controllers, which games past the explicit budget need.  Without CUDD, OxiDD takes the games
+that are too large to list, strategy or not, in place of the SAT back end.
 """
 
 from __future__ import annotations
@@ -90,20 +108,49 @@ def _cudd_available() -> bool:
                for suffix in importlib.machinery.EXTENSION_SUFFIXES)
 
 
-def _choose(bitgame: BitGame) -> tuple[Choice, Backend | None]:
-    """The choice, and the explicit back end when the choice listed the game already."""
-    bits = len(bitgame.state_bits)
-    if _cudd_available():
+def _oxidd_available() -> bool:
+    """Whether the oxidd package and its compiled core are installed: found on disk, not imported
+    (as :func:`_cudd_available`)."""
+    if "oxidd" in sys.modules:
+        return True
+    try:
+        spec = importlib.util.find_spec("oxidd")
+    except (ImportError, ValueError):
+        return False
+    if spec is None or not spec.submodule_search_locations:
+        return False
+    return any(os.path.isfile(os.path.join(folder, "_oxidd" + suffix))
+               for folder in spec.submodule_search_locations
+               for suffix in importlib.machinery.EXTENSION_SUFFIXES)
 
+
+def _choose(bitgame: BitGame, strategy: bool = True) -> tuple[Choice, Backend | None]:
+    """The choice, and the explicit back end when the choice listed the game already;
+    ``strategy``: whether a strategy or counterstrategy will be built."""
+    bits = len(bitgame.state_bits)
+    cudd, oxidd = _cudd_available(), _oxidd_available()
+    if oxidd and not strategy:
+        return Choice("oxidd", f"the answer only ({bits} state bits): BDDs on OxiDD are the "
+                               "fastest back end to the answer, on small games as on large "
+                               "ones (a listing would cost more than the solve)"), None
+    answer_on_oxidd = oxidd and not cudd
+    if cudd or oxidd:
         sparse = min(SPARSE_TRANSITIONS, int(SPARSE_FRACTION * 2 ** bits))
+        if answer_on_oxidd:        # measured with CUDD only
+            sparse = 0
         limit, work = ((sparse, SPARSE_LISTING_WORK) if sparse > EXPLICIT_TRANSITIONS
                        else (EXPLICIT_TRANSITIONS, EXPLICIT_LISTING_WORK))
         try:
             listed = ExplicitBackend(bitgame, max_transitions=limit, max_listing_work=work)
         except GameTooLargeError as err:
             why = str(err).split(";")[0]
+            if answer_on_oxidd:
+                return Choice("oxidd", f"{bits} state bits, not for the explicit back end "
+                                       f"({why}), and dd.cudd is not available: BDDs on "
+                                       "OxiDD"), None
             return Choice("bdd", f"{bits} state bits, not for the explicit back end ({why}): "
-                                 "BDDs on CUDD are the fastest back end on such games"), None
+                                 "BDDs on CUDD are the fastest back end on such games"
+                                 + (" when a strategy is wanted" if oxidd else "")), None
         transitions = len(listed.triple_pair)
         if transitions <= EXPLICIT_TRANSITIONS and listed.listing_work <= EXPLICIT_LISTING_WORK:
             return Choice("explicit", f"{transitions:,} transitions (at most "
@@ -120,33 +167,35 @@ def _choose(bitgame: BitGame) -> tuple[Choice, Backend | None]:
                            f"(> {EXPLICIT_BITS}) are too many to list"), None
 
 
-def choose_backend(bitgame: BitGame) -> Choice:
-    """The back end for ``bitgame`` (see the module docstring)."""
-    choice, _ = _choose(bitgame)
+def choose_backend(bitgame: BitGame, strategy: bool = True) -> Choice:
+    """The back end for ``bitgame`` (see the module docstring); ``strategy``: whether a strategy
+    or counterstrategy is wanted (``False``: the answer only)."""
+    choice, _ = _choose(bitgame, strategy)
     log.info("auto: %s (%s)", choice.solver, choice.reason)
     return choice
 
 
-def resolve(bitgame: BitGame, solver: str) -> tuple[str, Choice | None]:
+def resolve(bitgame: BitGame, solver: str, strategy: bool = True) -> tuple[str, Choice | None]:
     """``solver`` itself, or the back end ``auto`` picks for ``bitgame`` and its :class:`Choice`."""
     if solver != AUTO:
         return solver, None
-    choice = choose_backend(bitgame)
+    choice = choose_backend(bitgame, strategy)
     return choice.solver, choice
 
 
-def build(bitgame: BitGame, solver: str,
-          options: dict[str, Any] | None = None) -> tuple[Backend, str, Choice | None]:
+def build(bitgame: BitGame, solver: str, options: dict[str, Any] | None = None, *,
+          strategy: bool = True) -> tuple[Backend, str, Choice | None]:
     """The back end ``solver`` (or the one ``auto`` picks) built on ``bitgame``.
 
     Returns the back end, its registry name and, for ``auto``, the :class:`Choice`.  When
     ``auto`` listed the game to decide, that listing is the back end returned (unless
-    ``options`` ask for another configuration).
+    ``options`` ask for another configuration).  ``strategy``: whether a strategy or
+    counterstrategy will be built (``False``: the answer only), which ``auto`` counts.
     """
 
     choice, built = (None, None)
     if solver == AUTO:
-        choice, built = _choose(bitgame)
+        choice, built = _choose(bitgame, strategy)
         log.info("auto: %s (%s)", choice.solver, choice.reason)
         solver = choice.solver
     if built is None or options:
