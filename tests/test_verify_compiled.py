@@ -24,8 +24,8 @@ from mrsynth.errors import SpecError
 from mrsynth.game.bits import bit_blast
 from mrsynth.logic import ast
 from mrsynth.solvers import synthesize
-from mrsynth.verifier import checker, verify
-from mrsynth.verifier.compiled import assignment_at, compile_formula, index_of
+from mrsynth.verifier import checker, compiled as compiled_module, verify
+from mrsynth.verifier.compiled import Listing, assignment_at, compile_formula, index_of
 from mrsynth.verifier.three_valued import allowed_assignments
 
 KEYS = [("a", False), ("b", False), ("c", False), ("a", True), ("b", True), ("d", True)]
@@ -83,10 +83,35 @@ def test_listed_moves_are_those_of_the_kleene_search(f, values, free_at, exclude
     exclude = [t[: len(free)] for t in excluded if len(free) == 3]
     bits = checker.Checker.__new__(checker.Checker)
     bits.compiled, bits.listed, bits.max_listed_bits = {}, {}, 16
+    bits.listings, bits.listing_pieces = {}, True
     ours = [tuple(d[k] for k in free) for d in bits._gaps(f, fixed, free, exclude)]
     theirs = [tuple(d[k] for k in free)
               for d in allowed_assignments(f, fixed, free, exclude=exclude)]
     assert sorted(ours) == sorted(theirs)
+
+
+@settings(max_examples=300, deadline=None)
+@given(_formulas(), st.lists(st.lists(st.booleans(), min_size=len(KEYS), max_size=len(KEYS)),
+                             min_size=1, max_size=4),
+       st.sets(st.integers(0, len(KEYS) - 1)), st.integers(0, 3))
+def test_listing_by_pieces_is_the_whole_formulas(f, rows, free_at, leaf_reads):
+    """A :class:`Listing` (the formula cut into pieces of at most ``leaf_reads`` fixed bits,
+    their values kept) lists the same assignments as the whole compiled formula, for several
+    fixed assignments in turn (the kept values of the earlier ones reused)."""
+    free = [KEYS[i] for i in sorted(free_at)]
+    listing = Listing(f, free, leaf_reads)
+    whole = compile_formula(f)
+    for values in rows + rows[:1]:
+        fixed = {k: v for i, (k, v) in enumerate(zip(KEYS, values)) if i not in free_at}
+        assert listing.allowed(fixed).tolist() == whole.allowed(fixed, free).tolist()
+
+
+def test_listing_names_missing_bits():
+    f = ast.And((ast.Var("a"), ast.Var("b", True)))
+    with pytest.raises(SpecError, match="neither fixed nor free"):
+        Listing(f, [("b", True)]).allowed({})
+    with pytest.raises(ValueError):
+        Listing(f, [(f"x{k}", True) for k in range(17)])
 
 
 def test_compiled_refuses_non_boolean_formulas():
@@ -103,11 +128,17 @@ def test_wide_formulas_compile():
     assert not bool(compiled({**{k: True for k in compiled.keys}, ("x4999", False): False}))
 
 
-@pytest.fixture(params=["listed", "kleene"])
+@pytest.fixture(params=["listed", "whole", "pieces", "kleene"])
 def move_listing(request, monkeypatch):
-    """Each test below twice: moves listed from compiled formulas, and by the Kleene search."""
+    """Each test below four times: moves listed from compiled formulas by pieces (the default),
+    by the whole formula, by pieces cut at every connective that reads a fixed bit, and by the
+    Kleene search."""
     if request.param == "kleene":
         monkeypatch.setattr(checker, "MAX_LISTED_BITS", -1)
+    elif request.param == "whole":
+        monkeypatch.setattr(checker, "LISTING_PIECES", False)
+    elif request.param == "pieces":
+        monkeypatch.setattr(compiled_module, "LEAF_READS", 0)
     return request.param
 
 
@@ -144,8 +175,12 @@ def test_same_verdicts_with_both_listings(monkeypatch, game):
         with monkeypatch.context() as m:
             m.setattr(checker, "MAX_LISTED_BITS", -1)
             kleene = verify(bitgame, candidate)
+        with monkeypatch.context() as m:
+            m.setattr(compiled_module, "LEAF_READS", 0)
+            pieces = verify(bitgame, candidate)
         assert (listed.ok, listed.checked, len(listed.problems)) == \
-            (kleene.ok, kleene.checked, len(kleene.problems))
+            (kleene.ok, kleene.checked, len(kleene.problems)) == \
+            (pieces.ok, pieces.checked, len(pieces.problems))
     assert verify(bitgame, controller).ok
 
 
@@ -165,3 +200,30 @@ def test_verifier_shares_no_code_with_the_solvers():
         stack.extend(edges.get(m, ()))
     assert not {m for m in seen if m.startswith("mrsynth.solvers")
                 or m == "mrsynth.logic.predicate"}
+
+
+@pytest.mark.parametrize("leaf_reads", [0, compiled_module.LEAF_READS])
+def test_pieces_refuse_every_missing_move(monkeypatch, leaf_reads):
+    """Example 1 interleaved (env_safety a conjunction with a cardinality constraint, cut into
+    pieces): the strategy with any one environment move dropped at any of several nodes is
+    refused for that move, however the formula is cut (one node: each verification takes a second)."""
+    from pathlib import Path
+
+    from mrsynth.spec.loading import LoadOptions, load_bitgame
+
+    monkeypatch.setattr(compiled_module, "LEAF_READS", leaf_reads)
+    path = Path(__file__).resolve().parent.parent / "examples" / "example1.yaml"
+    bitgame = load_bitgame(path, LoadOptions(motion="interleaved"))
+    strategy = synthesize(bitgame, "bdd", reply="canonical", minimize=False).strategy
+    assert verify(bitgame, strategy).ok
+    nodes = [n for n in strategy.nodes.values() if len(n.successors) > 1][1::211][:1]
+    assert nodes
+    for node in nodes:
+        for k in range(len(node.successors)):
+            broken = dict(strategy.nodes)
+            broken[node.id] = replace(node, successors=node.successors[:k]
+                                      + node.successors[k + 1:])
+            report = verify(bitgame, replace(strategy, nodes=broken))
+            assert not report.ok
+            assert any(f"node {node.id} " in p and "no successor for the environment move" in p
+                       for p in report.problems), report.problems

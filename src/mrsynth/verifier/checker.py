@@ -27,7 +27,8 @@ from ..game.bits import BitGame
 from ..game.game import InitSemantics
 from ..game.words import Words
 from ..logic import ast
-from .compiled import MAX_LISTED_BITS, Compiled, assignment_at, compile_formula, index_of
+from .compiled import (MAX_LISTED_BITS, Compiled, Listing, assignment_at, compile_formula,
+                       index_of)
 from .report import Problems, Report
 from .three_valued import Key, allowed_assignments, short_text
 
@@ -39,6 +40,10 @@ logger = logging.getLogger(__name__)
 
 #: How many missing moves (or replies) are named per node.
 MISSING_PER_NODE = 3
+
+#: Whether a node's moves are listed by the pieces of the formula (the default) or by the whole
+#: compiled formula (the tests run the verifier's suite both ways).
+LISTING_PIECES = True
 
 #: The checks ask the deadline every this many nodes (or edges, or goals' components).
 CHECK_EVERY = 256
@@ -101,11 +106,15 @@ class Checker:
         self.rho_s_ok: dict[tuple[int, int], bool] = {}
         self.compiled: dict[int, Compiled] = {}        # id(formula) -> its compiled form
         self.listed: dict[tuple, list[int]] = {}       # memo of _gaps' allowed assignments
+        self.listings: dict[tuple, Listing] = {}       # (id(formula), free) -> its listing
         self._matrix = None                            # node states, one row per node
         self._row: dict[int, int] = {}
         self._last_edges: tuple | None = None
         #: the most free bits whose assignments a node's check lists at once
         self.max_listed_bits = MAX_LISTED_BITS
+        #: list them by the formula's pieces (:class:`~mrsynth.verifier.compiled.Listing`), not
+        #: by the whole compiled formula
+        self.listing_pieces = LISTING_PIECES
         #: the deadline: an object with ``check(stage, **info)`` that raises once out of time
         #: (a :class:`mrsynth.solvers.progress.Monitor`), or ``None``
         self.monitor = monitor
@@ -344,11 +353,14 @@ class Checker:
         """The assignments of ``free`` that satisfy ``formula`` with ``fixed``, except those of
         ``exclude`` (in ``free`` order).
 
-        Listed at once from the compiled formula, memoised by the fixed bits it reads, when
-        ``free`` has at most :attr:`max_listed_bits` bits (in the order of the assignments read
-        as binary words, the first free bit the most significant); else enumerated with the
-        Kleene search :func:`~mrsynth.verifier.three_valued.allowed_assignments`, which skips
-        the subtrees ``exclude`` covers.
+        Listed at once, memoised by the fixed bits the formula reads, when ``free`` has at most
+        :attr:`max_listed_bits` bits (in the order of the assignments read as binary words, the
+        first free bit the most significant): by the formula's
+        :class:`~mrsynth.verifier.compiled.Listing` (its pieces' values kept by the fixed bits
+        each reads), or, with :attr:`listing_pieces` off, by the whole compiled formula; else
+        enumerated with the Kleene search
+        :func:`~mrsynth.verifier.three_valued.allowed_assignments`, which skips the subtrees
+        ``exclude`` covers.
         """
         free = list(free)
         if len(free) > self.max_listed_bits:
@@ -358,7 +370,12 @@ class Checker:
         reads = tuple(k for k in compiled.keys if k in fixed)
         memo_key = (id(formula), tuple(free), reads, tuple(fixed[k] for k in reads))
         allowed = self.listed.get(memo_key)
-        if allowed is None:
+        if allowed is None and self.listing_pieces:
+            listing = self.listings.get(memo_key[:2])
+            if listing is None:
+                listing = self.listings[memo_key[:2]] = Listing(formula, free)
+            allowed = self.listed[memo_key] = listing.allowed(fixed).tolist()
+        elif allowed is None:
             allowed = self.listed[memo_key] = compiled.allowed(
                 {k: fixed[k] for k in reads}, free).tolist()
         covered = {index_of(t) for t in exclude if len(t) == len(free)}
@@ -460,6 +477,18 @@ class Checker:
             avoiding = [e for e in live if not values[k][e]]
             for nodes, internal in self._cyclic_components(avoiding):
                 yield k, goal, nodes, internal
+
+    @staticmethod
+    def _edge_masks(values: list[dict], edges: Sequence[tuple[int, int]]) -> dict:
+        """Per edge, the goals of ``values`` (one dict per goal) that hold on it, as a bit mask
+        (bit ``k`` for goal ``k``)."""
+        masks = dict.fromkeys(edges, 0)
+        for k, value in enumerate(values):
+            bit = 1 << k
+            for e in edges:
+                if value[e]:
+                    masks[e] |= bit
+        return masks
 
     @staticmethod
     def _meeting(internal: list[tuple[int, int]], values: list[dict]

@@ -116,11 +116,18 @@ class StrategyChecker(Checker):
     def _check_liveness(self) -> None:
         sys_goals = self.game.sys_goals
         live, je, js = self._live_goal_values(self.rho_e_ok)
+        masks = self._edge_masks(je, live)
+        every = (1 << len(je)) - 1
         components = 0
         for j, goal, nodes, internal in self._cycles_avoiding(sys_goals, js, live):
             components += 1
-            meeting = self._meeting(internal, je)
-            if all(e is not None for e in meeting):
+            met = 0
+            for e in internal:
+                met |= masks[e]
+                if met == every:
+                    break
+            if met == every:
+                meeting = self._meeting(internal, je)
                 self.problems.add("liveness", f"a cycle avoids {self._goal('system', j, goal)} "
                                   "while the environment meets all its goals: nodes "
                                   f"{self._ids(nodes)}; {self._witness(internal, meeting)}")
