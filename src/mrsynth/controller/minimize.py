@@ -234,6 +234,7 @@ class _Rewirer:
         self.masks: dict[tuple[int, int], tuple[int, int]] = {}
         self.n_sys = len(bitgame.game.sys_goals)
         self.n_env = len(bitgame.game.env_goals)
+        self.goal_order = list(range(self.n_sys))
         self.succ: dict[int, dict[tuple[int, ...], int]] = {
             n: {states[t][: self.n_in]: t for t in ts} for n, ts in succ.items()}
         self.pred: dict[int, set[int]] = {n: set() for n in states}
@@ -291,17 +292,31 @@ class _Rewirer:
             frontier ^= low
         return reached
 
-    def _reach(self, start: int, j: int, *, forward: bool) -> int | None:
+    def _reach(self, start: int, j: int, *, forward: bool, within: int = -1) -> int | None:
         """The positions (a bit set) of the nodes reachable from (``forward``) or reaching
-        ``start`` along edges that miss goal ``j``; None when the budget is spent."""
+        ``start`` along edges that miss goal ``j``, through the nodes of ``within`` only (a bit
+        set; all nodes by default); None when the budget is spent."""
         nbrs = (self.avoid_out if forward else self.avoid_in)[j]
         seen = frontier = 1 << self.bit[start]
         while frontier:
-            frontier = self._layer(frontier, nbrs) & ~seen
+            frontier = self._layer(frontier, nbrs) & within & ~seen
             if self.budget < 0:
                 return None
             seen |= frontier
         return seen
+
+    def _meets_every_env_goal(self, nodes: int, j: int) -> bool:
+        """Whether the edges that miss goal ``j`` between the nodes of the bit set ``nodes``
+        meet every environment goal (one unit per node looked at)."""
+        unmet = list(self.env_out[j])  # per env goal: its edges out of each node
+        rest = nodes
+        while rest and unmet:
+            low = rest & -rest
+            k = low.bit_length() - 1
+            unmet = [out for out in unmet if not out[k] & nodes]
+            rest ^= low
+            self.budget -= 1
+        return not unmet
 
     def _path(self, source: int, target: int, j: int) -> bool | None:
         """Whether ``target`` is reachable from ``source`` along edges that miss goal ``j``
@@ -328,7 +343,10 @@ class _Rewirer:
         """No cycle through the edge ``u -> b`` avoids a system goal while meeting every
         environment goal (the edge is in the graph)."""
         js_new, _ = self._masks(u, b)
-        for j in range(self.n_sys):
+        # the goals in the order of their last refusal, the latest first: a refused edge is
+        # mostly refused by the goal that refused the one before, and found so before the
+        # searches of the goals it meets (the answer does not depend on the order)
+        for j in list(self.goal_order):
             if js_new >> j & 1:
                 continue
             closes = self._path(b, u, j)
@@ -336,19 +354,21 @@ class _Rewirer:
                 return False
             if not closes:
                 continue  # the new edge closes no cycle that avoids goal j
-            backward = self._reach(u, j, forward=False)
-            forward = None if backward is None else self._reach(u, j, forward=True)
+            # the cycles through the new edge are those of the strongly connected component of
+            # u: the nodes u reaches that reach u.  Those u reaches first: when the edges among
+            # them miss an environment goal, so do the component's; else the nodes among them
+            # that reach u (a search that stays among them) make the component
+            forward = self._reach(u, j, forward=True)
             if forward is None:
                 return False
-            scc = forward & backward
-            unmet = list(self.env_out[j])  # per env goal: its edges out of each node
-            rest = scc
-            while rest and unmet:
-                low = rest & -rest
-                k = low.bit_length() - 1
-                unmet = [out for out in unmet if not out[k] & scc]
-                rest ^= low
-            if not unmet:
+            if not self._meets_every_env_goal(forward, j):
+                continue
+            backward = self._reach(u, j, forward=False, within=forward)
+            if backward is None:
+                return False
+            if self._meets_every_env_goal(backward, j):
+                self.goal_order.remove(j)
+                self.goal_order.insert(0, j)
                 return False
         return True
 
