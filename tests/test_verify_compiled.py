@@ -205,8 +205,9 @@ def test_verifier_shares_no_code_with_the_solvers():
 @pytest.mark.parametrize("leaf_reads", [0, compiled_module.LEAF_READS])
 def test_pieces_refuse_every_missing_move(monkeypatch, leaf_reads):
     """Example 1 interleaved (env_safety a conjunction with a cardinality constraint, cut into
-    pieces): the strategy with any one environment move dropped at any of several nodes is
-    refused for that move, however the formula is cut (one node: each verification takes a second)."""
+    pieces): the strategy with any one environment move dropped at a node is
+    refused for that move, however the formula is cut (one node: each verification takes about
+    a second)."""
     from pathlib import Path
 
     from mrsynth.spec.loading import LoadOptions, load_bitgame

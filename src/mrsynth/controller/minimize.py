@@ -38,7 +38,11 @@ reference semantics, compiled once per formula); every edge is counted in the li
 is conservative (the verifier leaves out edges violating rho_e).  The graphs are bit sets (one
 integer per node), and whether a new edge ``u -> b`` closes a cycle is searched from ``b`` and
 from ``u`` at once, so that the search stops when either side runs out; the strongly connected
-component is computed only when it does close one.  The second step is bounded by
+component is computed only when it does close one, and then from the nodes ``u`` reaches: when
+the edges among them miss an environment goal, so do the component's, and the edge passes without
+more search; else the component is those of them that reach ``u``, searched among them only.
+Goals are searched in the order of their last refusal (a refused edge is mostly refused by the
+goal that refused the one before); the answer does not depend on the order.  The second step is bounded by
 ``merge_budget`` work units, counted, not timed (the result depends on the strategy only): its
 set-up costs one unit per goal read on an edge and one per 64-bit word of each bit set an edge is
 entered into; each node a search expands, one per word of the bit sets.  It is skipped when the

@@ -7,9 +7,11 @@ and finds the cycles the liveness checks look at (check 4).  The kind-specific c
 :mod:`.strategy_checks` and :mod:`.counterstrategy_checks`; the numbering is the one of
 :mod:`mrsynth.verifier`.  Formulas are compiled once each (:mod:`.compiled`, the verifier's own
 compiler) and evaluated on all edges at once; the moves (or replies) of a node are listed at once
-from its compiled safety formula when they have at most
-:data:`~mrsynth.verifier.compiled.MAX_LISTED_BITS` bits, and enumerated with the Kleene search of
-:mod:`.three_valued` beyond.
+from its safety formula when they have at most :data:`~mrsynth.verifier.compiled.MAX_LISTED_BITS`
+bits (by the formula's pieces, :class:`~mrsynth.verifier.compiled.Listing`, each piece's values
+kept by the few fixed bits it reads, so that a node costs a few look-ups and one array operation
+per connective above the pieces), and enumerated with the Kleene search of :mod:`.three_valued`
+beyond.
 """
 
 from __future__ import annotations
