@@ -111,3 +111,4 @@ def test_grouped_answers_are_the_references_and_strategies_verify(solver, game):
         strategy = extract_strategy(backend, winning_region(backend))
         report = verify(bitgame, strategy)
         assert report.ok, report.problems
+

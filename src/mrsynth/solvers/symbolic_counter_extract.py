@@ -31,13 +31,14 @@ from ..controller.symbolic_counterstrategy import SymbolicCounterstrategy
 from ..errors import SolverError
 from ..game.game import InitSemantics
 from .fixpoint import EnvFixpoint, Fixpoint
+from .progress import Monitor, unlimited
 from .symbolic_extract import EXPLICIT_BUDGET, least
 
 log = logging.getLogger(__name__)
 
 
-def extract_symbolic_counterstrategy(backend, fp: Fixpoint, efp: EnvFixpoint
-                                     ) -> SymbolicCounterstrategy:
+def extract_symbolic_counterstrategy(backend, fp: Fixpoint, efp: EnvFixpoint, *,
+                                     monitor: Monitor | None = None) -> SymbolicCounterstrategy:
     """The symbolic counterstrategy of an unrealizable game solved by the bdd back end.
 
     Parameters
@@ -46,6 +47,9 @@ def extract_symbolic_counterstrategy(backend, fp: Fixpoint, efp: EnvFixpoint
         A :class:`~mrsynth.solvers.bdd_backend.BddBackend` after both fixpoints.
     fp, efp
         The system's fixpoint (for the initial input) and the environment's.
+    monitor
+        Asked between the BDD operations of every memory value; its deadline stops the
+        construction (:class:`~mrsynth.errors.SynthesisTimeout`).
 
     Raises
     ------
@@ -56,6 +60,7 @@ def extract_symbolic_counterstrategy(backend, fp: Fixpoint, efp: EnvFixpoint
         raise SolverError(f"symbolic counterstrategies come from the bdd back end, not "
                           f"{getattr(backend, 'name', backend)!r} (use --solver bdd, or "
                           f"--controller explicit)")
+    monitor = monitor or unlimited()
     b = backend.bdd
     bitgame, game = backend.bitgame, backend.game
     n, n_in = len(bitgame.state_bits), len(bitgame.input_bits)
@@ -97,6 +102,7 @@ def extract_symbolic_counterstrategy(backend, fp: Fixpoint, efp: EnvFixpoint
     moves = []
     for j in range(m):
         for i in range(ne):
+            monitor.check("symbolic counterstrategy", goal=j, env_goal=i)
             move = b.false
             covered = b.false             # states answered so far
             for lm, layer in zip(layer_sets, efp.layers):

@@ -39,6 +39,7 @@ from ..controller.symbolic import SymbolicController, current_name, next_name
 from ..errors import SolverError
 from ..game.game import InitSemantics
 from .fixpoint import Fixpoint
+from .progress import Monitor, unlimited
 
 log = logging.getLogger(__name__)
 
@@ -70,7 +71,8 @@ def _and_exists(bdd: Any) -> Any:
     return lambda u, v, qvars: bdd.exist(qvars, u & v)  # pragma: no cover
 
 
-def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
+def extract_symbolic_strategy(backend, fp: Fixpoint, *,
+                              monitor: Monitor | None = None) -> SymbolicController:
     """The symbolic strategy of a realizable game solved by the bdd back end.
 
     Parameters
@@ -80,11 +82,16 @@ def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
     fp
         Its complete fixpoint.
 
+    monitor
+        Asked between the BDD operations of every goal and rank; its deadline stops the
+        construction (:class:`~mrsynth.errors.SynthesisTimeout`).
+
     Raises
     ------
     SolverError
         Another back end, or an incomplete fixpoint.
     """
+    monitor = monitor or unlimited()
     if getattr(backend, "name", None) != "bdd":
         raise SolverError(f"symbolic controllers come from the bdd back end, not "
                           f"{getattr(backend, 'name', backend)!r} (use --solver bdd, or "
@@ -125,6 +132,7 @@ def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
         take(z_care & trans & goal & z_next)
         below = b.false
         for k, y in enumerate(ranks.y):
+            monitor.check("symbolic strategy", goal=j, rank=k)
             layer = y & ~below
             if k > 0:
                 take(layer & trans & primed(ranks.y[k - 1]))
@@ -139,6 +147,7 @@ def extract_symbolic_strategy(backend, fp: Fixpoint) -> SymbolicController:
         outside = z & ~fp.care
         if outside != b.false:
             take(outside & trans & z_next)
+        monitor.check("symbolic strategy", goal=j, step="least replies")
         relations.append(least(b, rel, yp))
         goals.append(goal)
         log.debug("symbolic strategy: goal %d relation %d nodes", j, relations[-1].dag_size)

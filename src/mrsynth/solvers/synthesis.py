@@ -197,7 +197,7 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
         form, reason, result.strategy = _choose(
             controller, backend.name, result.stats, explicit_budget, explicit, "strategy")
         if form == "symbolic":
-            result.symbolic = extract_symbolic_strategy(backend, fp)
+            result.symbolic = extract_symbolic_strategy(backend, fp, monitor=monitor)
         result.stats["controller"], result.stats["controller_reason"] = form, reason
     elif not realizable and counterstrategy:
         efp = env_winning_region(backend, monitor=monitor)
@@ -208,7 +208,7 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
                                                       max_moves=max_moves),
             "counterstrategy")
         if form == "symbolic":
-            result.symbolic = extract_symbolic_counterstrategy(backend, fp, efp)
+            result.symbolic = extract_symbolic_counterstrategy(backend, fp, efp, monitor=monitor)
         result.stats["controller"], result.stats["controller_reason"] = form, reason
     if result.symbolic is not None:
         result.symbolic.meta["solver"] = solver
