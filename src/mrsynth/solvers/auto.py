@@ -92,36 +92,32 @@ class Choice:
     reason: str
 
 
-def _cudd_available() -> bool:
-    """Whether dd's CUDD module is installed: found on disk, not imported (importing it loads dd
-    and networkx, a second's start-up on a small game that the explicit back end solves)."""
-    if "dd.cudd" in sys.modules:
+def _extension_installed(package: str, module: str, loaded: str) -> bool:
+    """Whether ``package`` and its compiled ``module`` are installed: found on disk, not imported
+    (importing dd or oxidd costs start-up on a small game that another back end solves); true at
+    once when ``loaded`` is imported already."""
+    if loaded in sys.modules:
         return True
     try:
-        spec = importlib.util.find_spec("dd")
+        spec = importlib.util.find_spec(package)
     except (ImportError, ValueError):
         return False
     if spec is None or not spec.submodule_search_locations:
         return False
-    return any(os.path.isfile(os.path.join(folder, "cudd" + suffix))
+    return any(os.path.isfile(os.path.join(folder, module + suffix))
                for folder in spec.submodule_search_locations
                for suffix in importlib.machinery.EXTENSION_SUFFIXES)
+
+
+def _cudd_available() -> bool:
+    """Whether dd's CUDD module is installed (dd.cudd), found on disk, not imported."""
+    return _extension_installed("dd", "cudd", "dd.cudd")
 
 
 def _oxidd_available() -> bool:
-    """Whether the oxidd package and its compiled core are installed: found on disk, not imported
-    (as :func:`_cudd_available`)."""
-    if "oxidd" in sys.modules:
-        return True
-    try:
-        spec = importlib.util.find_spec("oxidd")
-    except (ImportError, ValueError):
-        return False
-    if spec is None or not spec.submodule_search_locations:
-        return False
-    return any(os.path.isfile(os.path.join(folder, "_oxidd" + suffix))
-               for folder in spec.submodule_search_locations
-               for suffix in importlib.machinery.EXTENSION_SUFFIXES)
+    """Whether the oxidd package and its compiled core (oxidd._oxidd) are installed, found on
+    disk, not imported."""
+    return _extension_installed("oxidd", "_oxidd", "oxidd")
 
 
 def _choose(bitgame: BitGame, strategy: bool = True) -> tuple[Choice, Backend | None]:
