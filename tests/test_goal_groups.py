@@ -74,9 +74,12 @@ def test_groups_give_the_same_sets_rank_by_rank(solver, game):
     if solver == "oxidd":
         pytest.importorskip("oxidd")
     bitgame = bit_blast(game)
+    # asked of the explicit back end, before any BDD exists: a rejected example's frames must
+    # not hold BDDs of a manager that may be collected before them
+    listed = get_backend("explicit")(bitgame)
+    assume(any(g.joint for g in env_goal_groups(listed, listed.from_formula(
+        care_formula(bitgame.game)))))
     backend = get_backend(solver)(bitgame)
-    care = backend.from_formula(care_formula(bitgame.game))
-    assume(any(g.joint for g in env_goal_groups(backend, care)))
     grouped = winning_region(backend)
     plain = winning_region(backend, group_goals=False)
     assert backend.equal(grouped.z, plain.z)
