@@ -163,7 +163,6 @@ def winning_region(backend: Backend, *, recycle: bool = True,
     monitor = monitor or unlimited()
     game = backend.game
     sys_goals = game.sys_goals
-    env_goals = game.env_goals
     counts = {"z": 0, "y": 0, "x": 0}
     memo: dict[tuple[int, int, int], Any] = {}
     care = backend.from_formula(care_formula(game))
@@ -190,14 +189,8 @@ def winning_region(backend: Backend, *, recycle: bool = True,
                         x = z
                     counts["x"] += 1
                     monitor.check("fixpoint", z=counts["z"], goal=j, rank=k, env_goal=i)
-                    if group.joint:
-                        x, parts = group_nu(backend, group, stable, x,
-                                            family=(run, counts["z"], j, g))
-                        xs.extend(zip(group.members, parts))
-                    else:
-                        x = backend.nu(stable, ast.neg(env_goals[i]), x,
-                                       family=(run, counts["z"], j))
-                        xs.append((i, x))
+                    x, parts = group_nu(backend, group, stable, x, family=(run, counts["z"], j))
+                    xs.extend(zip(group.members, parts))
                     memo[(j, k, g)] = x
                     y_next = backend.disj(y_next, x)
                 if backend.equal(y_next, y):
@@ -285,14 +278,8 @@ def _winning_region_each_goal(backend: Backend, *, recycle: bool, lost, monitor,
                 # an X inside Y adds nothing: its nu may stop as soon as an iterate is inside Y
                 # (an over-approximation of X, which recycling may start from); the steps that
                 # grow Y run to the fixpoint
-                extra = {"bound": y} if bounded else {}
-                if group.joint:
-                    x, parts = group_nu(backend, group, stable, x,
-                                        family=(run, counts["z"], j, step % m), **extra)
-                else:
-                    x = backend.nu(stable, ast.neg(env_goals[i]), x, family=(run, counts["z"], j),
-                                   **extra)
-                    parts = [x]
+                x, parts = group_nu(backend, group, stable, x, family=(run, counts["z"], j),
+                                    bound=y if bounded else None)
                 memo[(j, step)] = x
                 step += 1
                 if backend.subset(x, y):

@@ -151,19 +151,24 @@ def env_goal_groups(backend: Backend, care: Any, order: Sequence[int] | None = N
 
 def group_nu(backend: Backend, group: GoalGroup, stable: ast.Formula, start: Any, *,
              family: Any = None, bound: Any = None) -> tuple[Any, list[Any]]:
-    """``(X*, [X_i for i in group.members])`` of a joint group (see the module docstring).
+    """``(X*, [X_i for i in group.members])``: the inner fixpoint of ``group`` (see the module
+    docstring); for a group of one, the goal's own ``nu X`` and ``[X]``.
 
-    ``start`` must contain every ``X_i`` (as the separate fixpoints' start does); ``bound`` is
-    passed on to back ends whose :meth:`~mrsynth.solvers.base.Backend.nu` takes it (the
-    iteration may then stop at an iterate inside ``bound``, and the ``X_i`` are
-    over-approximations inside ``bound`` as well).
+    ``start`` must contain every ``X_i`` (as the separate fixpoints' start does).  ``family`` is
+    the family of :meth:`~mrsynth.solvers.base.Backend.nu` calls of one goal alone; a joint group
+    has a family of its own within it (its stable target differs).  ``bound`` is passed on to
+    back ends whose ``nu`` takes it (the iteration may then stop at an iterate inside ``bound``,
+    and the ``X_i`` are over-approximations inside ``bound`` as well).
     """
     goals = backend.game.env_goals
+    extra = {} if bound is None else {"bound": bound}
+    if not group.joint:
+        x = backend.nu(stable, ast.neg(goals[group.members[0]]), start, family=family, **extra)
+        return x, [x]
     fails = [ast.neg(goals[i]) for i in group.members]
     c = backend.cpre(stable, within=start)
     joint_stable = ast.disj(stable, ast.conj(ast.disj(*fails), InSet(c)))
     # X' & P_i' with the guard's formula: every iterate lies inside the care set already
     joint_guard = ast.disj(*(ast.conj(f, ast.prime(p)) for f, p in zip(fails, group.guards)))
-    extra = {} if bound is None else {"bound": bound}
-    x = backend.nu(joint_stable, joint_guard, start, family=family, **extra)
+    x = backend.nu(joint_stable, joint_guard, start, family=(family, group.members), **extra)
     return x, [backend.disj(c, backend.conj(x, p)) for p in group.sets]
