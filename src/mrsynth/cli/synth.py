@@ -206,8 +206,9 @@ def run(args: argparse.Namespace) -> int:
         record["strategy_kind"] = controller.kind
     if args.bounded:
         record["memory_states"] = result.stats.get("memory_states")
-    found, seconds = synth_warnings(bitgame, solver=DEFAULT_SOLVER if args.bounded
-                                    else result.solver) if result.realizable else ([], 0.0)
+    # the warnings ask answers only, of games beside the one solved: auto's answer-only back end
+    found, seconds = synth_warnings(bitgame, solver=DEFAULT_SOLVER) if result.realizable \
+        else ([], 0.0)
     record["warnings"] = [w.to_json() for w in found]
     record["timings"]["warnings"] = round(seconds, 6)
     for w in found:

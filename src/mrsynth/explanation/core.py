@@ -53,8 +53,9 @@ def decide(bitgame: BitGame, solver: str = DEFAULT_SOLVER,
            options: dict[str, Any] | None = None, *, early: bool = True) -> bool:
     """Realizability of ``bitgame`` with back end ``solver``: the fixpoint only, keeping no
     strategy memory (no ranks), ended as soon as an initial state is lost when ``early``
-    (:func:`~mrsynth.solvers.synthesis.solve_fixpoint`)."""
-    backend = build(bitgame, solver, options)[0]
+    (:func:`~mrsynth.solvers.synthesis.solve_fixpoint`); ``auto`` picks its back end for the
+    answer only."""
+    backend = build(bitgame, solver, options, strategy=False)[0]
     try:
         fp = solve_fixpoint(backend, keep_ranks=False) if early else \
             winning_region(backend, keep_ranks=False)

@@ -125,6 +125,7 @@ class OxiddBackend(Backend):
         self._var = {name: m.var(name) for name in declared}
         self._true, self._false = m.true(), m.false()
         self._cur_names = [self._cur[b] for b in bits]            # state-bit order
+        self._cur_levels = [m.name_to_var(name) for name in self._cur_names]
         self._in_names = self._cur_names[: self.n_inputs]
         self._xp_names = [self._nxt[b] for b in bitgame.input_bits]
         self._yp_names = [self._nxt[b] for b in bitgame.output_bits]
@@ -397,7 +398,8 @@ class OxiddBackend(Backend):
         yield from self._assignments(a, self._cur_names)
 
     def contains(self, a, state) -> bool:
-        return self._at(a, state).valid()
+        # a set of states reads the current bits only: evaluated at the point, no BDD made
+        return a.eval(zip(self._cur_levels, map(bool, state)))
 
     def env_moves(self, state):
         yield from self._assignments(self._at(self.rho_e, state), self._xp_names)
