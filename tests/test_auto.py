@@ -10,6 +10,7 @@ from mrsynth.comparison.specs import Spec
 from mrsynth.spec.loading import LoadOptions
 from mrsynth.solvers import auto, synthesize
 from mrsynth.verifier import verify
+from mrsynth.verifier.symbolic import verify_symbolic
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -73,19 +74,28 @@ def test_auto_answers_and_records_its_choice(motion):
     assert verify(game, produced).ok
 
 
-def test_sparse_game_is_listed_beyond_the_small_limit(monkeypatch):
-    """A game over the small limit stays explicit when it is sparse for its state bits."""
+def test_a_symbolic_controller_goes_to_bdd_at_once(monkeypatch):
+    """``controller="symbolic"`` under auto: bdd, not the explicit listing that fits the game
+    (which could not make one: the run used to fail there)."""
+    game = _game(str(ROOT / "examples" / "example2.yaml"))      # 530 transitions: explicit
+    assert auto.choose_backend(game).solver == "explicit"
+    backend, name, choice = auto.build(game, "auto", symbolic=True)
+    assert name == "bdd" and "symbolic controller" in choice.reason
+    result = synthesize(game, "auto", controller="symbolic")
+    assert result.solver == "bdd" and result.symbolic is not None
+    assert result.stats["controller"] == "symbolic"
+    assert verify_symbolic(game, result.symbolic).ok
+    monkeypatch.setattr(auto, "_cudd_available", lambda: False)  # no CUDD: the usual rule
+    assert auto.build(game, "auto", symbolic=True)[1] == "explicit"
+
+
+def test_a_game_over_the_small_limit_is_not_listed_further(monkeypatch):
+    """No sparse extension: past the limit a game goes to bdd whatever its density."""
     game = _game(str(ROOT / "examples" / "example2.yaml"))      # 530 transitions, 13 bits
-    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)
-    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)         # 2**13 / 8 = 1,024 >= 530
-    backend, name, choice = auto.build(game, "auto")
-    assert name == "explicit" and "sparse" in choice.reason and "530 transitions" in choice.reason
-    assert len(backend.triple_pair) == 530
-    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 16)        # 512 < 530: dense, bdd
+    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 529)
     assert auto.choose_backend(game).solver == "bdd"
-    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)
-    monkeypatch.setattr(auto, "SPARSE_TRANSITIONS", 500)        # the cap bounds the listing
-    assert auto.choose_backend(game).solver == "bdd"
+    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 530)
+    assert auto.choose_backend(game).solver == "explicit"
 
 
 @pytest.mark.parametrize("spec, solver", [("patrol:2:4x4", "bdd"), ("patrol:2:5x5", "bdd"),
@@ -97,12 +107,13 @@ def test_benchmark_picks(spec, solver):
 
 
 @pytest.mark.slow
-def test_three_robots_on_3x3_per_region_is_explicit():
-    """910,536 transitions over 24 bits: sparse, explicit (19.7 s against bdd's 27.5 s)."""
+def test_three_robots_on_3x3_per_region_goes_to_bdd():
+    """910,536 transitions over 24 bits: bdd (21.9 s to a verified controller against the
+    explicit reference's 34.8 s, auto_rule.md)."""
     game = Spec.parse("patrol:3:3x3").bitgame("interleaved", "binary",
                                               LoadOptions(fairness="per-region"))
     choice = auto.choose_backend(game)
-    assert choice.solver == "explicit" and "910,536 transitions over 24 state bits" in choice.reason
+    assert choice.solver == "bdd" and "not for the explicit back end" in choice.reason
 
 
 # ---------------------------------------------------------------- the answer only: oxidd
@@ -142,15 +153,6 @@ def test_the_answer_only_lists_nothing(both_engines, monkeypatch):
         auto.choose_backend(game, strategy=True)
 
 
-def test_sparse_game_is_explicit_for_a_strategy_and_oxidd_for_the_answer(both_engines,
-                                                                        monkeypatch):
-    game = _game(str(ROOT / "examples" / "example2.yaml"))            # 530 transitions, 13 bits
-    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)
-    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)              # 1,024 >= 530: sparse
-    assert auto.choose_backend(game, strategy=True).solver == "explicit"
-    assert auto.choose_backend(game, strategy=False).solver == "oxidd"
-
-
 def test_without_oxidd_the_answer_only_follows_the_strategy_rule(monkeypatch):
     monkeypatch.setattr(auto, "_cudd_available", lambda: True)
     monkeypatch.setattr(auto, "_oxidd_available", lambda: False)
@@ -158,10 +160,8 @@ def test_without_oxidd_the_answer_only_follows_the_strategy_rule(monkeypatch):
     for strategy in (True, False):
         choice = auto.choose_backend(game, strategy)
         assert choice.solver == "bdd" and "when a strategy is wanted" not in choice.reason
-    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)           # sparse: explicit again
-    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)
-    sparse = _game(str(ROOT / "examples" / "example2.yaml"))
-    assert auto.choose_backend(sparse, strategy=False).solver == "explicit"
+    small = _game(str(ROOT / "examples" / "example2.yaml"))
+    assert auto.choose_backend(small, strategy=False).solver == "explicit"
 
 
 def test_without_cudd_oxidd_takes_the_large_games_strategy_or_not(monkeypatch):
@@ -173,8 +173,7 @@ def test_without_cudd_oxidd_takes_the_large_games_strategy_or_not(monkeypatch):
         assert choice.solver == "oxidd" and why in choice.reason
     small = _game(str(ROOT / "examples" / "example2.yaml"))
     assert auto.choose_backend(small).solver == "explicit"
-    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)           # no sparse extension
-    monkeypatch.setattr(auto, "SPARSE_FRACTION", 1 / 8)              # without CUDD
+    monkeypatch.setattr(auto, "EXPLICIT_TRANSITIONS", 100)           # past the limit
     assert auto.choose_backend(small).solver == "oxidd"
     monkeypatch.setattr(auto, "_oxidd_available", lambda: False)   # neither: the bits decide
     assert auto.choose_backend(large).solver == "explicit"             # 16 bits <= 20

@@ -10,12 +10,13 @@ first lists the game explicitly with a small transition limit (:data:`EXPLICIT_T
 and a limit on the work of listing (:data:`EXPLICIT_LISTING_WORK`: games with large formulas,
 such as big grids' topologies, are slow to list however few their transitions), which together
 bound what the attempt can cost, and keeps that back end when the game fits; otherwise it takes
-``bdd``.  A sparse game, with few transitions for its state bits (at most :data:`SPARSE_FRACTION`
-of ``2**bits``), is listed up to :data:`SPARSE_TRANSITIONS` transitions and
-:data:`SPARSE_LISTING_WORK`: on 3 robots on 3x3 interleaved (per-region fairness, 910,536
-transitions over 24 bits) the explicit reference took 19.7 s and bdd 27.5 s, while on the denser
-games of more than 60,000 transitions bdd was the faster.  Both limits count the game, not the
-clock, so the choice is the same on every run.  Without CUDD (``dd.autoref`` is pure Python and
+``bdd``.  Both limits count the game, not the clock, so the choice is the same on every run.
+(An earlier rule also listed sparse games, few transitions for their state bits, up to 1.5M
+transitions: 3 robots on 3x3 per-region, 910,536 transitions over 24 bits, was faster explicit
+than on bdd, 19.7 s against 27.5 s.  Since environment goals of disjoint guards are decided in
+one inner fixpoint (:mod:`~mrsynth.solvers.goal_groups`) bdd is the faster there, to a verified
+controller 21.9 s against 34.8 s and 15.5 against 22.0 s with per-robot fairness, to the answer
+15.0 against 51.2 s, so the rule is gone.)  Without CUDD (``dd.autoref`` is pure Python and
 slow) it takes the explicit reference while the game is small enough to list
 (:data:`EXPLICIT_BITS` state bits), and the SAT back end otherwise.
 
@@ -32,8 +33,10 @@ listing tells from 3 robots on 3x3 (910,536 transitions over the same 24 bits: e
 oxidd 6.3 s), where an attempt to list 60,000 transitions costs 1.8 s, a third of OxiDD's
 solve.  When a strategy is
 wanted the rule above holds and ``bdd`` stays the BDD back end: OxiDD's explicit extraction is
-slower than bdd's on the large games (``oxidd_backend.md``), and only ``bdd`` makes symbolic
-controllers, which games past the explicit budget need.  Without CUDD, OxiDD takes the games
+slower than bdd's on the large games (``auto_rule.md``: 3 robots on 3x3 per-region 27.0 s to a
+verified controller against bdd's 21.9 s, 2 robots on 4x5 7.4 against 4.4 s), and only ``bdd``
+makes symbolic controllers, which games past the explicit budget need; a symbolic controller
+asked for (``controller="symbolic"``) goes to ``bdd`` at once.  Without CUDD, OxiDD takes the games
 that are too large to list, strategy or not, in place of the SAT back end.
 """
 
@@ -68,21 +71,6 @@ EXPLICIT_TRANSITIONS = 60_000
 #: 0.13 s of CPU, 2 robots on 8x8 one at a time take 9.4e9 and 2.1 s, while bdd solves that game
 #: in 0.15 s
 EXPLICIT_LISTING_WORK = 300_000_000
-
-#: sparse games: the explicit back end also takes games of up to this many transitions when they
-#: have at most :data:`SPARSE_FRACTION` times ``2**bits`` (few transitions for their state bits):
-#: 3 robots on 3x3 interleaved with per-region fairness, 910,536 transitions over 24 bits (0.05
-#: per bit pattern), explicit 19.7 s against bdd 27.5 s, whereas the denser games bdd wins on
-#: (2 robots on 5x5: 426,688 over 20 bits, 0.41; Example 1 interleaved: 4.4M over 16 bits, 68)
-SPARSE_TRANSITIONS = 1_500_000
-
-#: ... the largest ratio of transitions to ``2**bits`` counted as sparse
-SPARSE_FRACTION = 1 / 16
-
-#: ... and their listing may evaluate this many formula nodes (3 robots on 3x3: 6.9e9, 6.9 s of
-#: CPU to list, a third of the explicit solve)
-SPARSE_LISTING_WORK = 10_000_000_000
-
 
 @dataclass(frozen=True)
 class Choice:
@@ -120,24 +108,25 @@ def _oxidd_available() -> bool:
     return _extension_installed("oxidd", "_oxidd", "oxidd")
 
 
-def _choose(bitgame: BitGame, strategy: bool = True) -> tuple[Choice, Backend | None]:
+def _choose(bitgame: BitGame, strategy: bool = True,
+            symbolic: bool = False) -> tuple[Choice, Backend | None]:
     """The choice, and the explicit back end when the choice listed the game already;
-    ``strategy``: whether a strategy or counterstrategy will be built."""
+    ``strategy``: whether a strategy or counterstrategy will be built; ``symbolic``: whether it
+    must be symbolic (BDDs of bdd)."""
     bits = len(bitgame.state_bits)
     cudd, oxidd = _cudd_available(), _oxidd_available()
+    if symbolic and strategy and cudd:
+        return Choice("bdd", "a symbolic controller: BDDs on CUDD, the back end it is made "
+                             "of"), None
     if oxidd and not strategy:
         return Choice("oxidd", f"the answer only ({bits} state bits): BDDs on OxiDD are the "
                                "fastest back end to the answer, on small games as on large "
                                "ones (a listing would cost more than the solve)"), None
     answer_on_oxidd = oxidd and not cudd
     if cudd or oxidd:
-        sparse = min(SPARSE_TRANSITIONS, int(SPARSE_FRACTION * 2 ** bits))
-        if answer_on_oxidd:        # measured with CUDD only
-            sparse = 0
-        limit, work = ((sparse, SPARSE_LISTING_WORK) if sparse > EXPLICIT_TRANSITIONS
-                       else (EXPLICIT_TRANSITIONS, EXPLICIT_LISTING_WORK))
         try:
-            listed = ExplicitBackend(bitgame, max_transitions=limit, max_listing_work=work)
+            listed = ExplicitBackend(bitgame, max_transitions=EXPLICIT_TRANSITIONS,
+                                     max_listing_work=EXPLICIT_LISTING_WORK)
         except GameTooLargeError as err:
             why = str(err).split(";")[0]
             if answer_on_oxidd:
@@ -147,15 +136,9 @@ def _choose(bitgame: BitGame, strategy: bool = True) -> tuple[Choice, Backend | 
             return Choice("bdd", f"{bits} state bits, not for the explicit back end ({why}): "
                                  "BDDs on CUDD are the fastest back end on such games"
                                  + (" when a strategy is wanted" if oxidd else "")), None
-        transitions = len(listed.triple_pair)
-        if transitions <= EXPLICIT_TRANSITIONS and listed.listing_work <= EXPLICIT_LISTING_WORK:
-            return Choice("explicit", f"{transitions:,} transitions (at most "
-                                      f"{EXPLICIT_TRANSITIONS:,}): the explicit reference is the "
-                                      "fastest back end on games this small"), listed
-        return Choice("explicit", f"{transitions:,} transitions over {bits} state bits (at most "
-                                  f"{limit:,}, 1/{round(1 / SPARSE_FRACTION)} of 2^{bits}): the "
-                                  "explicit reference is the fastest back end on games this "
-                                  "sparse"), listed
+        return Choice("explicit", f"{len(listed.triple_pair):,} transitions (at most "
+                                  f"{EXPLICIT_TRANSITIONS:,}): the explicit reference is the "
+                                  "fastest back end on games this small"), listed
     if bits <= EXPLICIT_BITS:
         return Choice("explicit", f"dd.cudd is not available and {bits} state bits "
                                   f"(<= {EXPLICIT_BITS}) can be listed"), None
@@ -180,7 +163,7 @@ def resolve(bitgame: BitGame, solver: str, strategy: bool = True) -> tuple[str, 
 
 
 def build(bitgame: BitGame, solver: str, options: dict[str, Any] | None = None, *,
-          strategy: bool = True) -> tuple[Backend, str, Choice | None]:
+          strategy: bool = True, symbolic: bool = False) -> tuple[Backend, str, Choice | None]:
     """The back end ``solver`` (or the one ``auto`` picks) built on ``bitgame``.
 
     Returns the back end, its registry name and, for ``auto``, the :class:`Choice`.  When
@@ -191,7 +174,7 @@ def build(bitgame: BitGame, solver: str, options: dict[str, Any] | None = None, 
 
     choice, built = (None, None)
     if solver == AUTO:
-        choice, built = _choose(bitgame, strategy)
+        choice, built = _choose(bitgame, strategy, symbolic)
         log.info("auto: %s (%s)", choice.solver, choice.reason)
         solver = choice.solver
     if built is None or options:

@@ -166,7 +166,8 @@ def synthesize(bitgame: BitGame, solver: str = DEFAULT_SOLVER, *, strategy: bool
                           f"{', '.join(CONTROLLERS)})")
     start = time.perf_counter()
     backend, solver, chosen = build(bitgame, solver, options,
-                                    strategy=bool(strategy or counterstrategy))
+                                    strategy=bool(strategy or counterstrategy),
+                                    symbolic=controller == "symbolic")
     if controller == "symbolic" and (strategy or counterstrategy) and backend.name != "bdd":
         raise SolverError(f"symbolic controllers need the bdd back end, not {backend.name} "
                           "(use --solver bdd or --controller explicit)")
