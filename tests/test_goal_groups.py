@@ -9,8 +9,8 @@ from hypothesis import HealthCheck, assume, given, settings
 
 from mrsynth.game.bits import bit_blast
 from mrsynth.logic import ast
-from mrsynth.solvers.extract import extract_strategy
-from mrsynth.solvers.fixpoint import care_formula, winning_region
+from mrsynth.solvers.extract import extract_counterstrategy, extract_strategy
+from mrsynth.solvers.fixpoint import care_formula, env_winning_region, winning_region
 from mrsynth.solvers.goal_groups import env_goal_groups, guard
 from mrsynth.solvers.registry import get_backend
 from mrsynth.solvers.synthesis import initial_states_win
@@ -115,3 +115,74 @@ def test_grouped_answers_are_the_references_and_strategies_verify(solver, game):
         report = verify(bitgame, strategy)
         assert report.ok, report.problems
 
+
+
+# ------------------------------------------------------------------ the environment's side
+def _env_sets(backend, efp):
+    return [(layer.below, layer.yb, layer.xb) for layer in efp.layers]
+
+
+@pytest.mark.parametrize("solver", ["explicit", "bdd", "oxidd"])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.filter_too_much])
+@given(game=gamegen.guarded_games())
+def test_env_groups_give_the_same_iterates(solver, game):
+    """The counterstrategy's fixpoint: every layer's Yb and every Xb iterate, goal by goal, the
+    same with groups as without (lengths included: a counterstrategy's ranks are these)."""
+    if solver == "oxidd":
+        pytest.importorskip("oxidd")
+    bitgame = bit_blast(game)
+    listed = get_backend("explicit")(bitgame)
+    assume(any(g.joint for g in env_goal_groups(listed, listed.from_formula(
+        care_formula(bitgame.game)))))
+    backend = get_backend(solver)(bitgame)
+    grouped = env_winning_region(backend)
+    plain = env_winning_region(backend, group_goals=False)
+    assert backend.equal(grouped.zb, plain.zb)
+    assert len(grouped.layers) == len(plain.layers)
+    for (below1, yb1, xb1), (below2, yb2, xb2) in zip(_env_sets(backend, grouped),
+                                                      _env_sets(backend, plain)):
+        assert backend.equal(below1, below2)
+        assert len(yb1) == len(yb2) and all(backend.equal(u, v) for u, v in zip(yb1, yb2))
+        for per_goal1, per_goal2 in zip(xb1, xb2):
+            assert len(per_goal1) == len(per_goal2)
+            for its1, its2 in zip(per_goal1, per_goal2):
+                assert len(its1) == len(its2), "the iterates of one env goal differ in number"
+                assert all(backend.equal(u, v) for u, v in zip(its1, its2))
+
+
+@pytest.mark.parametrize("solver", ["explicit", "bdd"])
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.filter_too_much])
+@given(game=gamegen.guarded_games(max_bools=1))
+def test_grouped_counterstrategies_verify(solver, game):
+    """Unrealizable guarded games: the counterstrategy from the grouped env fixpoint passes the
+    independent verifier, and the env's region is the complement of the reference's Z."""
+    bitgame = bit_blast(game)
+    reference = get_backend("explicit")(bitgame)
+    ref_fp = winning_region(reference, group_goals=False)
+    assume(not initial_states_win(reference, ref_fp.z))
+    backend = get_backend(solver)(bitgame)
+    fp = winning_region(backend)
+    efp = env_winning_region(backend)
+    care = backend.from_formula(care_formula(bitgame.game))
+    assert backend.equal(backend.conj(efp.zb, care), backend.conj(backend.neg(fp.z), care))
+    counter = extract_counterstrategy(backend, fp, efp)
+    report = verify(bitgame, counter)
+    assert report.ok, report.problems
+
+
+def test_env_groups_save_epre_on_a_per_region_patrol(tmp_path):
+    """An unrealizable per-region patrol (robot r0 may never enter r9, its goal): one ``epre``
+    per group and iterate instead of one per goal, the same counterstrategy's sets."""
+    bitgame = _patrol(tmp_path, 2, "per-region")
+    path = tmp_path / "patrol.yaml"
+    path.write_text(path.read_text() + "sys_safety:\n  - \"!r0.in(r9)'\"\n")
+    bitgame = load_bitgame(path, LoadOptions(fairness="per-region"))
+    backend = get_backend("bdd")(bitgame)
+    assert not initial_states_win(backend, winning_region(backend).z)
+    grouped = env_winning_region(backend)
+    plain = env_winning_region(backend, group_goals=False)
+    assert backend.equal(grouped.zb, plain.zb)
+    assert grouped.iterations["x"] < plain.iterations["x"] / 2, (grouped.iterations,
+                                                                 plain.iterations)

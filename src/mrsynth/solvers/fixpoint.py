@@ -24,7 +24,8 @@ only) the mu Y iteration takes in each env goal's ``nu X`` at once (``y_update="
 chaotic iteration to the same least fixpoint), so that the next env goal's ``nu X`` already
 targets it.  Env goals whose guards (what must hold now for the goal to fail) are pairwise
 disjoint, such as the per-region fairness goals of one robot, are decided in one ``nu X`` per
-group (:mod:`~mrsynth.solvers.goal_groups`), with the same sets as one per goal.
+group (:mod:`~mrsynth.solvers.goal_groups`), with the same sets as one per goal; on the
+environment's side in one ``mu Xb`` per group, with the same iterates.
 
 References
 ----------
@@ -42,7 +43,7 @@ from typing import Any, Callable
 
 from ..logic import ast
 from .base import Backend, InSet
-from .goal_groups import GoalGroup, env_goal_groups, group_nu
+from .goal_groups import GoalGroup, env_goal_groups, group_mu, group_nu
 from .progress import Monitor, unlimited
 
 log = logging.getLogger(__name__)
@@ -326,11 +327,30 @@ class EnvFixpoint:
     zb_care: Any = None
 
 
-def env_winning_region(backend: Backend, *, monitor: Monitor | None = None) -> EnvFixpoint:
+def _env_mu(backend: Backend, je: ast.Formula, escape: ast.Formula, yb: Any, care: Any,
+            step: Callable[[], None]) -> list[Any]:
+    """The distinct iterates of one env goal's ``mu Xb. care & epre(escape & Yb' & (J^e | Xb'))``
+    (the last the fixpoint; none when the first is empty)."""
+    xb = backend.false()
+    iterates = []
+    while True:
+        step()
+        xb_next = backend.conj(care, backend.epre(ast.conj(escape, InSet(yb),
+                                                           ast.disj(je, InSet(xb)))))
+        if backend.equal(xb_next, xb):
+            return iterates
+        xb = xb_next
+        iterates.append(xb)
+
+
+def env_winning_region(backend: Backend, *, monitor: Monitor | None = None,
+                       group_goals: bool = True) -> EnvFixpoint:
     """Compute the environment's winning region with the memory a counterstrategy needs.
 
     ``monitor`` is told each iteration and may stop the computation, as in
-    :func:`winning_region`.
+    :func:`winning_region`.  ``group_goals``: env goals of pairwise disjoint guards take one
+    ``mu Xb`` per group (:func:`~mrsynth.solvers.goal_groups.group_mu`), with the same iterates
+    as one per goal; ``False`` takes them one by one.
     """
     monitor = monitor or unlimited()
     game = backend.game
@@ -338,6 +358,7 @@ def env_winning_region(backend: Backend, *, monitor: Monitor | None = None) -> E
     env_goals = game.env_goals
     counts = {"z": 0, "y": 0, "x": 0}
     care = backend.from_formula(care_formula(game))
+    groups = _groups(backend, care, None, group_goals)
     zb = backend.false()
     layers: list[EnvLayer] = []
     while True:
@@ -350,22 +371,26 @@ def env_winning_region(backend: Backend, *, monitor: Monitor | None = None) -> E
             while True:
                 counts["y"] += 1
                 yb_next = yb
-                xb_all = []
-                for je in env_goals:
-                    xb = backend.false()
-                    iterates = []
-                    while True:
+                xb_all: list[list[Any]] = [[] for _ in env_goals]
+                reach = None                  # care & epre(escape & Yb'): joint groups' part
+                for group in groups:
+                    def step(first=group.members[0]) -> None:
                         counts["x"] += 1
                         monitor.check("env_fixpoint", z=counts["z"], goal=len(layer.yb),
-                                      env_goal=len(xb_all))
-                        target = ast.conj(escape, InSet(yb), ast.disj(je, InSet(xb)))
-                        xb_next = backend.conj(care, backend.epre(target))
-                        if backend.equal(xb_next, xb):
-                            break
-                        xb = xb_next
-                        iterates.append(xb)
-                    xb_all.append(iterates)
-                    yb_next = backend.conj(yb_next, xb)
+                                      env_goal=first)
+                    if group.joint:
+                        stable = ast.conj(escape, InSet(yb))
+                        if reach is None:
+                            step()
+                            reach = backend.conj(care, backend.epre(stable))
+                        found = group_mu(backend, group, stable, care, reach, step)
+                    else:
+                        found = [_env_mu(backend, env_goals[group.members[0]], escape, yb, care,
+                                         step)]
+                    for i, iterates in zip(group.members, found):
+                        xb_all[i] = iterates
+                        yb_next = backend.conj(yb_next, iterates[-1] if iterates
+                                               else backend.false())
                 if backend.equal(yb_next, yb):
                     break
                 yb = yb_next

@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from ..logic import ast
 from .base import Backend, InSet
@@ -172,3 +172,58 @@ def group_nu(backend: Backend, group: GoalGroup, stable: ast.Formula, start: Any
     joint_guard = ast.disj(*(ast.conj(f, ast.prime(p)) for f, p in zip(fails, group.guards)))
     x = backend.nu(joint_stable, joint_guard, start, family=(family, group.members), **extra)
     return x, [backend.disj(c, backend.conj(x, p)) for p in group.sets]
+
+
+def group_mu(backend: Backend, group: GoalGroup, stable: ast.Formula, care: Any, reach: Any,
+             step: Callable[[], None]) -> list[list[Any]]:
+    """The environment's ``mu Xb`` of every goal of a joint ``group``, iterate by iterate.
+
+    The dual of :func:`group_nu`, for the counterstrategy's fixpoint
+    (:func:`~mrsynth.solvers.fixpoint.env_winning_region`): with ``S = stable`` (the target all
+    env goals share, ``escape & Yb'``) each goal's iterates are
+
+        Xb_i^0 = false,   Xb_i^(m+1) = care & epre( S & (J^e_i | Xb_i^m') ).
+
+    Outside its guard ``P_i`` a goal holds on every step, so there ``Xb_i^m`` is
+    ``Q = care & epre(S)`` (``reach``) from ``m = 1`` on, and inside the guards, which are
+    disjoint, one ``epre`` serves the whole group:
+
+        W^(m+1) = care & \\/_i P_i & epre( S & \\/_i P_i & (J^e_i | Xb_i^m') ),
+        Xb_i^m  = (Q & !P_i) | (W^m & P_i)                   (m >= 1),
+
+    since in a state of ``P_i`` only the ``i``-th disjunct can hold.  Returns, per member in
+    the order of ``group.members``, the list of its distinct iterates ``Xb_i^1, Xb_i^2, ...``
+    (its last the fixpoint; empty when ``Xb_i^1`` is empty), exactly the lists one ``mu`` per
+    goal gives.  ``step()`` is called before every ``epre`` (the caller's monitor and count).
+    """
+    goals = backend.game.env_goals
+    members = group.members
+    false = backend.false()
+    outside = [backend.conj(reach, backend.neg(p)) for p in group.sets]
+    union = false
+    for p in group.sets:
+        union = backend.disj(union, p)
+    within = backend.conj(care, union)
+    iterates: list[list[Any]] = [[] for _ in members]
+    current = [false for _ in members]
+    w = None                                             # W^m; None while m = 0
+    while True:
+        step()
+        parts = []
+        for k, i in enumerate(members):
+            p = group.guards[k]
+            if w is None:
+                parts.append(ast.conj(p, goals[i]))
+            else:
+                nxt = ast.disj(ast.conj(InSet(reach), ast.neg(ast.prime(p))),
+                               ast.conj(InSet(w), ast.prime(p)))
+                parts.append(ast.conj(p, ast.disj(goals[i], nxt)))
+        w_next = backend.conj(within, backend.epre(ast.conj(stable, ast.disj(*parts))))
+        if w is not None and backend.equal(w_next, w):
+            return iterates
+        w = w_next
+        for k, p in enumerate(group.sets):
+            x = backend.disj(outside[k], backend.conj(w, p))
+            if not backend.equal(x, current[k]):
+                current[k] = x
+                iterates[k].append(x)
