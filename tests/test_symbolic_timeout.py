@@ -30,3 +30,25 @@ def test_symbolic_extraction_stops_at_the_deadline(tmp_path):
     with pytest.raises(SynthesisTimeout, match="symbolic strategy"):
         extract_symbolic_strategy(backend, fp, monitor=monitor)
     assert extract_symbolic_strategy(backend, fp).relations        # no monitor: no limit
+
+
+def test_the_least_replies_ask_the_deadline_per_variable(tmp_path):
+    """The least-reply step (one relational product per output bit, the longest single step on
+    3 robots on 4x4) asks before each bit: a deadline passed inside it stops it there."""
+    backend = get_backend("bdd")(_patrol(tmp_path))
+    fp = winning_region(backend)
+    asked = []
+
+    class Counting(Monitor):
+        def check(self, stage, **info):
+            asked.append(info.get("step"))
+            super().check(stage, **info)
+
+    extract_symbolic_strategy(backend, fp, monitor=Counting())
+    outputs = len(backend.bitgame.output_bits)
+    assert asked.count("least replies") == outputs * len(backend.game.sys_goals)
+    ticks = iter(range(10_000))
+    stop_at = len(asked) - 2                        # inside the last goal's least replies
+    monitor = Monitor(timeout=stop_at, clock=lambda: float(next(ticks)))
+    with pytest.raises(SynthesisTimeout, match="least replies"):
+        extract_symbolic_strategy(backend, fp, monitor=monitor)

@@ -119,7 +119,8 @@ def extract_symbolic_counterstrategy(backend, fp: Fixpoint, efp: EnvFixpoint, *,
                     lower = x
             if j == 0 and i == 0 and outside != b.false:
                 move |= outside & forcing(primed(zb_care))
-            moves.append(least(b, move, xp))
+            moves.append(least(b, move, xp, lambda: monitor.check(
+                "symbolic counterstrategy", goal=j, env_goal=i, step="least moves")))
     relations = [u & rho_s for u in moves]
     theta_e = backend.from_formula(game.theta_e)
     theta_s = backend.from_formula(game.theta_s)

@@ -33,7 +33,7 @@ number of states or moves.
 from __future__ import annotations
 
 import logging
-from typing import Any
+from typing import Any, Callable
 
 from ..controller.symbolic import SymbolicController, current_name, next_name
 from ..errors import SolverError
@@ -44,15 +44,17 @@ from .progress import Monitor, unlimited
 log = logging.getLogger(__name__)
 
 
-def least(bdd: Any, u: Any, names: list[str]) -> Any:
+def least(bdd: Any, u: Any, names: list[str], check: Callable[[], None] | None = None) -> Any:
     """``u`` with, for every assignment of the other variables, only its least assignment of
     ``names`` (in that order, 0 before 1).
 
     Per variable one relational product (``exists names. u & !v``, CUDD's and-abstraction in one
-    pass on dd.cudd) and one conjunction.
+    pass on dd.cudd) and one conjunction; ``check`` is called before each (a deadline's).
     """
     and_exists = _and_exists(bdd)
     for v in names:
+        if check is not None:
+            check()
         not_var = ~bdd.var(v)
         can_zero = and_exists(u, not_var, names)
         u &= not_var | ~can_zero
@@ -147,8 +149,8 @@ def extract_symbolic_strategy(backend, fp: Fixpoint, *,
         outside = z & ~fp.care
         if outside != b.false:
             take(outside & trans & z_next)
-        monitor.check("symbolic strategy", goal=j, step="least replies")
-        relations.append(least(b, rel, yp))
+        relations.append(least(b, rel, yp, lambda: monitor.check(
+            "symbolic strategy", goal=j, step="least replies")))
         goals.append(goal)
         log.debug("symbolic strategy: goal %d relation %d nodes", j, relations[-1].dag_size)
     theta_s = backend.from_formula(game.theta_s)
