@@ -69,7 +69,9 @@ def test_auto_answers_and_records_its_choice(motion):
     game = _game(str(ROOT / "examples" / "example2.yaml"), motion)
     result = synthesize(game, "auto")
     assert result.realizable is (motion == "interleaved")
-    assert result.stats["auto"]["solver"] == result.solver == "explicit"
+    # one at a time: 40 transitions over 7 bits, dense (more than 1/4 of 2^7): bdd
+    expected = "explicit" if motion == "interleaved" else "bdd"
+    assert result.stats["auto"]["solver"] == result.solver == expected
     produced = result.strategy or result.counterstrategy
     assert verify(game, produced).ok
 
@@ -98,8 +100,19 @@ def test_a_game_over_the_small_limit_is_not_listed_further(monkeypatch):
     assert auto.choose_backend(game).solver == "explicit"
 
 
+def test_a_dense_game_goes_to_bdd(monkeypatch):
+    """Few transitions but many for the state's bits: bdd, the listing stopped at the fraction."""
+    game = _game(str(ROOT / "examples" / "example2.yaml"))      # 530 transitions, 13 bits
+    monkeypatch.setattr(auto, "DENSE_FRACTION", 1 / 16)         # 512 < 530
+    choice = auto.choose_backend(game)
+    assert choice.solver == "bdd" and "1/16 of 2^13: a dense game" in choice.reason
+    monkeypatch.setattr(auto, "DENSE_FRACTION", 1 / 8)          # 1,024 >= 530
+    assert auto.choose_backend(game).solver == "explicit"
+
+
 @pytest.mark.parametrize("spec, solver", [("patrol:2:4x4", "bdd"), ("patrol:2:5x5", "bdd"),
-                                          ("patrol:3:2x3", "explicit")])
+                                          ("patrol:3:2x3", "explicit"), ("patrol:2:3x4", "bdd"),
+                                          ("patrol:4:2x3", "explicit")])
 def test_benchmark_picks(spec, solver):
     """The per-region benchmark's picks (auto_rule.md) that do not take long to decide."""
     game = Spec.parse(spec).bitgame("interleaved", "binary", LoadOptions(fairness="per-region"))

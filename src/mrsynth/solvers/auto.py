@@ -10,7 +10,11 @@ first lists the game explicitly with a small transition limit (:data:`EXPLICIT_T
 and a limit on the work of listing (:data:`EXPLICIT_LISTING_WORK`: games with large formulas,
 such as big grids' topologies, are slow to list however few their transitions), which together
 bound what the attempt can cost, and keeps that back end when the game fits; otherwise it takes
-``bdd``.  Both limits count the game, not the clock, so the choice is the same on every run.
+``bdd``.  The transition limit is also at most :data:`DENSE_FRACTION` of the ``2**bits`` bit
+patterns: on dense games (2 robots on 3x4 per-region, 52,968 transitions over 16 bits) bdd is
+the faster even when they are small, on sparse ones (4 robots on 2x3, 51,624 over 24 bits)
+the explicit reference, 2.3x.  The limits count the game, not the clock, so the choice is the
+same on every run.
 (An earlier rule also listed sparse games, few transitions for their state bits, up to 1.5M
 transitions: 3 robots on 3x3 per-region, 910,536 transitions over 24 bits, was faster explicit
 than on bdd, 19.7 s against 27.5 s.  Since environment goals of disjoint guards are decided in
@@ -66,11 +70,18 @@ EXPLICIT_BITS = 20
 #: with CUDD, games with at most this many reachable transitions go to the explicit back end
 EXPLICIT_TRANSITIONS = 60_000
 
+#: ... and at most this fraction of the ``2**bits`` bit patterns of the state: on dense games
+#: the BDDs are small for what the listing enumerates (``auto_rule_controller/auto_rule.md``, to a
+#: verified controller: 2 robots on 3x4 per-region, 52,968 transitions over 16 bits, 0.81 of
+#: 2^16, bdd 1.46 s against explicit 2.68 s; 4 robots on 2x3, 51,624 over 24 bits, 0.003,
+#: explicit 6.2 s against bdd 14.1 s); the listing attempt stops there too, sooner on dense games
+DENSE_FRACTION = 1 / 4
+
 #: ... and only when listing them evaluates at most this many formula nodes
 #: (:attr:`ExplicitBackend.listing_work`): 3 robots on 2x3 interleaved take 1.2e8 and list in
-#: 0.13 s of CPU, 2 robots on 8x8 one at a time take 9.4e9 and 2.1 s, while bdd solves that game
-#: in 0.15 s
-EXPLICIT_LISTING_WORK = 300_000_000
+#: 0.27 s, 4 robots on 2x3 3.6e8 and 0.9 s; 2 robots on 8x8 one at a time take 9.4e9 and 2.1 s
+#: of CPU, while bdd solves that game in 0.15 s
+EXPLICIT_LISTING_WORK = 1_000_000_000
 
 @dataclass(frozen=True)
 class Choice:
@@ -124,11 +135,14 @@ def _choose(bitgame: BitGame, strategy: bool = True,
                                "ones (a listing would cost more than the solve)"), None
     answer_on_oxidd = oxidd and not cudd
     if cudd or oxidd:
+        limit = min(EXPLICIT_TRANSITIONS, int(DENSE_FRACTION * 2 ** bits))
         try:
-            listed = ExplicitBackend(bitgame, max_transitions=EXPLICIT_TRANSITIONS,
+            listed = ExplicitBackend(bitgame, max_transitions=limit,
                                      max_listing_work=EXPLICIT_LISTING_WORK)
         except GameTooLargeError as err:
             why = str(err).split(";")[0]
+            if limit < EXPLICIT_TRANSITIONS and "transitions" in why:
+                why += f" (1/{round(1 / DENSE_FRACTION)} of 2^{bits}: a dense game)"
             if answer_on_oxidd:
                 return Choice("oxidd", f"{bits} state bits, not for the explicit back end "
                                        f"({why}), and dd.cudd is not available: BDDs on "
@@ -137,8 +151,10 @@ def _choose(bitgame: BitGame, strategy: bool = True,
                                  "BDDs on CUDD are the fastest back end on such games"
                                  + (" when a strategy is wanted" if oxidd else "")), None
         return Choice("explicit", f"{len(listed.triple_pair):,} transitions (at most "
-                                  f"{EXPLICIT_TRANSITIONS:,}): the explicit reference is the "
-                                  "fastest back end on games this small"), listed
+                                  f"{limit:,}, the lesser of {EXPLICIT_TRANSITIONS:,} and 1/"
+                                  f"{round(1 / DENSE_FRACTION)} of 2^{bits}): the explicit "
+                                  "reference is the fastest back end on games this small and "
+                                  "sparse"), listed
     if bits <= EXPLICIT_BITS:
         return Choice("explicit", f"dd.cudd is not available and {bits} state bits "
                                   f"(<= {EXPLICIT_BITS}) can be listed"), None
