@@ -60,6 +60,19 @@ def test_per_robot_fairness_has_no_joint_group(tmp_path):
     assert not any(g.joint for g in groups) and len(groups) == 2
 
 
+def _grouped_backend(solver, game):
+    """``solver``'s back end on ``game``, which has a joint group of env goals (else rejected)."""
+    if solver == "oxidd":
+        pytest.importorskip("oxidd")
+    bitgame = bit_blast(game)
+    # asked of the explicit back end, before any BDD exists: a rejected example's frames must
+    # not hold BDDs of a manager that may be collected before them
+    listed = get_backend("explicit")(bitgame)
+    assume(any(g.joint for g in env_goal_groups(listed, listed.from_formula(
+        care_formula(bitgame.game)))))
+    return get_backend(solver)(bitgame)
+
+
 def _ranks(backend, fp):
     return [[(y, xs) for y, xs in zip(r.y, r.x)] for r in fp.goals]
 
@@ -71,15 +84,7 @@ def _ranks(backend, fp):
 def test_groups_give_the_same_sets_rank_by_rank(solver, game):
     """Rounds iteration: every Y and X set with groups equals the one without; each-goal
     iteration (another chaotic order): the same winning region."""
-    if solver == "oxidd":
-        pytest.importorskip("oxidd")
-    bitgame = bit_blast(game)
-    # asked of the explicit back end, before any BDD exists: a rejected example's frames must
-    # not hold BDDs of a manager that may be collected before them
-    listed = get_backend("explicit")(bitgame)
-    assume(any(g.joint for g in env_goal_groups(listed, listed.from_formula(
-        care_formula(bitgame.game)))))
-    backend = get_backend(solver)(bitgame)
+    backend = _grouped_backend(solver, game)
     grouped = winning_region(backend)
     plain = winning_region(backend, group_goals=False)
     assert backend.equal(grouped.z, plain.z)
@@ -129,13 +134,7 @@ def _env_sets(backend, efp):
 def test_env_groups_give_the_same_iterates(solver, game):
     """The counterstrategy's fixpoint: every layer's Yb and every Xb iterate, goal by goal, the
     same with groups as without (lengths included: a counterstrategy's ranks are these)."""
-    if solver == "oxidd":
-        pytest.importorskip("oxidd")
-    bitgame = bit_blast(game)
-    listed = get_backend("explicit")(bitgame)
-    assume(any(g.joint for g in env_goal_groups(listed, listed.from_formula(
-        care_formula(bitgame.game)))))
-    backend = get_backend(solver)(bitgame)
+    backend = _grouped_backend(solver, game)
     grouped = env_winning_region(backend)
     plain = env_winning_region(backend, group_goals=False)
     assert backend.equal(grouped.zb, plain.zb)
