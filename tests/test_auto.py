@@ -69,9 +69,8 @@ def test_auto_answers_and_records_its_choice(motion):
     game = _game(str(ROOT / "examples" / "example2.yaml"), motion)
     result = synthesize(game, "auto")
     assert result.realizable is (motion == "interleaved")
-    # one at a time: 40 transitions over 7 bits, dense (more than 1/4 of 2^7): bdd
-    expected = "explicit" if motion == "interleaved" else "bdd"
-    assert result.stats["auto"]["solver"] == result.solver == expected
+    # one at a time: 40 transitions over 7 bits, dense, but under SMALL_TRANSITIONS: listed
+    assert result.stats["auto"]["solver"] == result.solver == "explicit"
     produced = result.strategy or result.counterstrategy
     assert verify(game, produced).ok
 
@@ -104,6 +103,8 @@ def test_a_dense_game_goes_to_bdd(monkeypatch):
     """Few transitions but many for the state's bits: bdd, the listing stopped at the fraction."""
     game = _game(str(ROOT / "examples" / "example2.yaml"))      # 530 transitions, 13 bits
     monkeypatch.setattr(auto, "DENSE_FRACTION", 1 / 16)         # 512 < 530
+    assert auto.choose_backend(game).solver == "explicit"      # small: listed all the same
+    monkeypatch.setattr(auto, "SMALL_TRANSITIONS", 100)
     choice = auto.choose_backend(game)
     assert choice.solver == "bdd" and "1/16 of 2^13: a dense game" in choice.reason
     monkeypatch.setattr(auto, "DENSE_FRACTION", 1 / 8)          # 1,024 >= 530

@@ -11,9 +11,10 @@ and a limit on the work of listing (:data:`EXPLICIT_LISTING_WORK`: games with la
 such as big grids' topologies, are slow to list however few their transitions), which together
 bound what the attempt can cost, and keeps that back end when the game fits; otherwise it takes
 ``bdd``.  The transition limit is also at most :data:`DENSE_FRACTION` of the ``2**bits`` bit
-patterns: on dense games (2 robots on 3x4 per-region, 52,968 transitions over 16 bits) bdd is
-the faster even when they are small, on sparse ones (4 robots on 2x3, 51,624 over 24 bits)
-the explicit reference, 2.3x.  The limits count the game, not the clock, so the choice is the
+patterns (games of at most :data:`SMALL_TRANSITIONS` are listed whatever their density): on
+dense games (2 robots on 3x4 per-region, 52,968 transitions over 16 bits) bdd is the faster
+even when they are small, on sparse ones (4 robots on 2x3, 51,624 over 24 bits) the explicit
+reference, 2.3x.  The limits count the game, not the clock, so the choice is the
 same on every run.
 (An earlier rule also listed sparse games, few transitions for their state bits, up to 1.5M
 transitions: 3 robots on 3x3 per-region, 910,536 transitions over 24 bits, was faster explicit
@@ -77,6 +78,12 @@ EXPLICIT_TRANSITIONS = 60_000
 #: explicit 6.2 s against bdd 14.1 s); the listing attempt stops there too, sooner on dense games
 DENSE_FRACTION = 1 / 4
 
+#: ... except that games of at most this many transitions are listed whatever their density:
+#: sub-second on every back end (``auto_rule_controller/auto_rule.md``: Example 2 one at a time,
+#: 40 transitions over 7 bits, explicit 0.18 s, bdd 0.20; 2 robots on 2x3, 4,302 over 12 bits,
+#: 0.35 and 0.38), and a listing loads no BDD library
+SMALL_TRANSITIONS = 5_000
+
 #: ... and only when listing them evaluates at most this many formula nodes
 #: (:attr:`ExplicitBackend.listing_work`): 3 robots on 2x3 interleaved take 1.2e8 and list in
 #: 0.27 s, 4 robots on 2x3 3.6e8 and 0.9 s; 2 robots on 8x8 one at a time take 9.4e9 and 2.1 s
@@ -135,7 +142,8 @@ def _choose(bitgame: BitGame, strategy: bool = True,
                                "ones (a listing would cost more than the solve)"), None
     answer_on_oxidd = oxidd and not cudd
     if cudd or oxidd:
-        limit = min(EXPLICIT_TRANSITIONS, int(DENSE_FRACTION * 2 ** bits))
+        limit = min(EXPLICIT_TRANSITIONS,
+                    max(SMALL_TRANSITIONS, int(DENSE_FRACTION * 2 ** bits)))
         try:
             listed = ExplicitBackend(bitgame, max_transitions=limit,
                                      max_listing_work=EXPLICIT_LISTING_WORK)
@@ -151,10 +159,9 @@ def _choose(bitgame: BitGame, strategy: bool = True,
                                  "BDDs on CUDD are the fastest back end on such games"
                                  + (" when a strategy is wanted" if oxidd else "")), None
         return Choice("explicit", f"{len(listed.triple_pair):,} transitions (at most "
-                                  f"{limit:,}, the lesser of {EXPLICIT_TRANSITIONS:,} and 1/"
-                                  f"{round(1 / DENSE_FRACTION)} of 2^{bits}): the explicit "
-                                  "reference is the fastest back end on games this small and "
-                                  "sparse"), listed
+                                  f"{limit:,}, the listing limit of a game of {bits} state "
+                                  "bits): the explicit reference is the fastest back end on "
+                                  "games this small"), listed
     if bits <= EXPLICIT_BITS:
         return Choice("explicit", f"dd.cudd is not available and {bits} state bits "
                                   f"(<= {EXPLICIT_BITS}) can be listed"), None
