@@ -38,6 +38,7 @@ synthesis and verification. IWLS 1995.
 
 from __future__ import annotations
 
+import itertools
 import logging
 import operator
 import warnings
@@ -48,6 +49,7 @@ from ..logic import ast
 from ..game.bits import BitGame
 from .base import Backend, InSet, State
 from .bdd_order import bit_order
+from .restriction import PartRestriction
 
 log = logging.getLogger(__name__)
 
@@ -62,6 +64,12 @@ except ImportError:  # pragma: no cover
     log.warning("dd.cudd does not import; the bdd back end runs on dd.autoref (pure Python, slower)")
 
 RELATIONS = ("monolithic", "partitioned")
+
+#: rank sets kept primed for the extraction's targets (:meth:`BddBackend._primed_set`)
+PRIMED_SETS = 2048
+#: extraction targets kept split and compiled (:meth:`BddBackend._extraction_target`), the oldest
+#: half dropped when full
+SPLIT_TARGETS = 4096
 
 
 class BddBackend(Backend):
@@ -120,6 +128,7 @@ class BddBackend(Backend):
         self._compiled: dict[int, tuple[ast.Formula, Any]] = {}
         self._targets: dict[int, tuple[ast.Formula, Any]] = {}
         self._primed: dict[int, tuple[Any, Any]] = {}
+        self._primed_sets: dict[int, tuple[Any, Any]] = {}
         self._split_targets: dict[int, tuple[ast.Formula, Any, Any]] = {}
         self._restricted: dict[tuple[int, Any], tuple[ast.Formula, Any]] = {}
         self._cur_set = frozenset(self._cur_names)
@@ -127,6 +136,7 @@ class BddBackend(Backend):
         self._counts = {"cpre": 0, "nu_iterations": 0}
         self._last_state: tuple[State | None, dict[str, bool]] = (None, {})
         self._state_cube: tuple[State | None, Any] = (None, None)
+        self._replies_at: PartRestriction | None = None  # rho_s state by state, made when first asked
         g = self.game
         self._env_parts = [self._compile(f) for f in ast.split_conjuncts(g.env_safety)]
         self._sys_parts = [self._compile(f) for f in ast.split_conjuncts(g.sys_safety)]
@@ -214,6 +224,21 @@ class BddBackend(Backend):
             self._primed.clear()
         v = self.bdd.let(self._prime_map, u)
         self._primed[id(u)] = (u, v)
+        return v
+
+    def _primed_set(self, u: Any) -> Any:
+        """``u`` primed, for an extraction target: cached apart from :meth:`_prime` (whose
+        cache the fixpoint's iterates pass through), up to :data:`PRIMED_SETS` sets, the oldest
+        half dropped when full: the same rank set (Z, a ``Y`` rank) is the target of many
+        (goal, rank, env goal) triples and would otherwise be primed once for each."""
+        hit = self._primed_sets.get(id(u))
+        if hit is not None and hit[0] is u:
+            return hit[1]
+        if len(self._primed_sets) >= PRIMED_SETS:
+            for key in list(itertools.islice(self._primed_sets, PRIMED_SETS // 2)):
+                del self._primed_sets[key]
+        v = self.bdd.let(self._prime_map, u)
+        self._primed_sets[id(u)] = (u, v)
         return v
 
     def _target(self, target: ast.Formula) -> Any:
@@ -419,11 +444,22 @@ class BddBackend(Backend):
     def env_moves(self, state):
         yield from self._assignments(self._restrict(self.rho_e, state), self._xp_names)
 
+    def _replies(self, state) -> Any:
+        """``rho_s`` restricted to ``state``, conjunct cluster by cluster
+        (:class:`~mrsynth.solvers.restriction.PartRestriction`: the same BDD as restricting
+        ``rho_s``, made of cached pieces)."""
+        if self._replies_at is None:
+            self._replies_at = PartRestriction(
+                self.bdd, self._sys_parts, {n: k for k, n in enumerate(self._cur_names)})
+        return self._replies_at.at(state)
+
     def sys_replies(self, state, x_next):
-        yield from self._assignments(self._restrict(self.rho_s, state, x_next), self._yp_names)
+        replies = self._replies(state)
+        yield from self._assignments(self._let(self._assign(x_next, self._xp_names), replies),
+                                     self._yp_names)
 
     def sys_reply(self, state, x_next, target):
-        u = self._restrict(self.rho_s, state, x_next) & \
+        u = self._let(self._assign(x_next, self._xp_names), self._replies(state)) & \
             self._restrict(self._target(target), state, x_next)
         return next(self._assignments(u, self._yp_names), None)
 
@@ -438,12 +474,12 @@ class BddBackend(Backend):
 
         Only the conjuncts of a target that read the current state (goals, inertia: small BDDs)
         are restricted to it, not the rank sets over the next state (large; see
-        :meth:`_extraction_target`).  The (move, reply) pairs of an option are read off its
-        least-reply BDD in one walk (:meth:`_function_minterms`).
+        :meth:`_extraction_target`), and they are conjoined last, after the state's few moves.
+        Each move of an option gets its least reply (:meth:`_least_reply_per_move`).
         """
         values = self._state_values(state)
         let, true, false, exist = self.bdd.let, self.bdd.true, self.bdd.false, self.bdd.exist
-        replies = let(values, self.rho_s)
+        replies = self._replies(state)
         remaining = let(values, self.rho_e)
         restricted: dict[int, tuple[ast.Formula, Any]] = {}
 
@@ -461,13 +497,14 @@ class BddBackend(Backend):
             return hit[1]
 
         yp = self._yp_names
-        n_x = len(self._xp_names)
-        names = self._xp_names + yp
         found = []
+        # the replies to the state's moves (rho_s does not read the state in a task's game:
+        # conjoined with the few moves first, the large rank sets last)
+        replies &= remaining
         for k, (target, groups) in enumerate(options):
             if remaining == false:
                 break
-            b = replies & here(target) & remaining
+            b = (replies & remaining) & here(target)
             if b == false:
                 continue
             moves = exist(yp, b)
@@ -477,17 +514,42 @@ class BddBackend(Backend):
                 for extra in group:
                     if undecided == false:
                         break
-                    c = b & here(extra) & undecided
+                    c = (b & undecided) & here(extra)
                     if c == false:
                         continue
                     chosen |= c
                     undecided &= ~exist(yp, c)
                 b = chosen | (b & undecided)
-            for bits in self._function_minterms(self._least_replies(b), names):
-                found.append((bits[:n_x], bits[n_x:], k))
+            found.extend((x, y, k) for x, y in self._least_reply_per_move(b, moves))
         found.extend((x, None, None) for x in self._assignments(remaining, self._xp_names))
         found.sort(key=lambda t: t[0])
         return found
+
+    def _least_reply_per_move(self, b: Any, moves: Any) -> list[tuple[tuple[int, ...],
+                                                                        tuple[int, ...]]]:
+        """Each move ``x'`` of ``moves`` (``exists y'. b``) with its least reply ``y'`` in ``b``
+        (over x', y'; least in the game's bit order: the first output bit at 0 if some reply has
+        it, and so on): ``b`` restricted to the move, then one output bit after another at 0
+        where that leaves a reply (a few cofactors of a small BDD per move, not a relational
+        product per output bit)."""
+        let, true, false = self.bdd.let, self.bdd.true, self.bdd.false
+        xp, yp = self._xp_names, self._yp_names
+        n_y = len(yp)
+        out = []
+        for x in self._function_minterms(moves, xp):
+            c = let(dict(zip(xp, map(bool, x))), b) if xp else b
+            ys = [0] * n_y
+            for k, v in enumerate(yp):
+                if c == true:
+                    break
+                c0 = let({v: False}, c)
+                if c0 == false:
+                    ys[k] = 1
+                    c = let({v: True}, c)
+                else:
+                    c = c0
+            out.append((x, tuple(ys)))
+        return out
 
     def _extraction_target(self, target: ast.Formula) -> tuple[Any, Any]:
         """An extraction target as ``(fixed, reading)``: the conjunction of its conjuncts that do
@@ -498,11 +560,13 @@ class BddBackend(Backend):
         hit = self._split_targets.get(id(target))
         if hit is not None and hit[0] is target:
             return hit[1], hit[2]
-        if len(self._split_targets) > 4096:
-            self._split_targets.clear()
+        if len(self._split_targets) >= SPLIT_TARGETS:
+            for key in list(itertools.islice(self._split_targets, SPLIT_TARGETS // 2)):
+                del self._split_targets[key]
         fixed, reading = self.bdd.true, None
         for part in ast.split_conjuncts([target]):
-            u = self._compile(part)
+            u = self._primed_set(part.set) if isinstance(part, InSet) and part.primed else \
+                self._compile(part)
             if self._cur_set.isdisjoint(u.support):
                 fixed &= u
             else:
@@ -567,14 +631,6 @@ class BddBackend(Backend):
             return found
         pick = operator.itemgetter(*back)
         return [pick(t) for t in found]
-
-    def _least_replies(self, b: Any) -> Any:
-        """``b`` (over x', y') with, for every x', only its least y' in the game's bit order."""
-        yp = self._yp_names
-        for lit in self._yp_vars:
-            can_zero = self._and_exists(b, ~lit, yp)
-            b &= ~lit | ~can_zero
-        return b
 
     def env_choice(self, state, target):
         replies_ok = ~self._restrict(self.rho_s, state) | self._restrict(self._target(target), state)
