@@ -129,7 +129,7 @@ class BddBackend(Backend):
         self._targets: dict[int, tuple[ast.Formula, Any]] = {}
         self._primed: dict[int, tuple[Any, Any]] = {}
         self._primed_sets: dict[int, tuple[Any, Any]] = {}
-        self._split_targets: dict[int, tuple[ast.Formula, Any, Any]] = {}
+        self._split_targets: dict[int, _SplitTarget] = {}
         self._restricted: dict[tuple[int, Any], tuple[ast.Formula, Any]] = {}
         self._cur_set = frozenset(self._cur_names)
         self._yp_vars = [self.bdd.var(v) for v in self._yp_names]
@@ -486,12 +486,14 @@ class BddBackend(Backend):
         def here(f: ast.Formula) -> Any:
             hit = restricted.get(id(f))
             if hit is None:
-                fixed, reading = self._extraction_target(f)
-                if reading is None:
-                    u = fixed
+                split = self._extraction_target(f)
+                reading = split.reading
+                r = true if reading is None else let(values, reading)
+                if r == false:      # the rank sets are not primed for a target empty here
+                    u = false
                 else:
-                    r = let(values, reading)
-                    u = fixed if r == true else r if fixed == true or r == false else \
+                    fixed = split.fixed()
+                    u = fixed if r == true else r if fixed == true else \
                         self._conj_restricted(f, r, fixed)
                 hit = restricted[id(f)] = (f, u)
             return hit[1]
@@ -551,28 +553,32 @@ class BddBackend(Backend):
             out.append((x, tuple(ys)))
         return out
 
-    def _extraction_target(self, target: ast.Formula) -> tuple[Any, Any]:
-        """An extraction target as ``(fixed, reading)``: the conjunction of its conjuncts that do
-        not read the current state (the rank sets, primed: large) and that of those that do
-        (goals, inertia: small), ``None`` when none does; cached by the target object, as
-        :meth:`_target`.  The target restricted to a state is ``fixed & reading|state``: only
-        the small part is restricted, state by state."""
+    def _extraction_target(self, target: ast.Formula) -> _SplitTarget:
+        """An extraction target split in two (:class:`_SplitTarget`): the conjunction of its
+        conjuncts that read the current state (goals, inertia: small), compiled at once, and
+        that of those that do not (the rank sets, primed: large), made when first asked; cached
+        by the target object, as :meth:`_target`.  The target restricted to a state is
+        ``fixed & reading|state``: only the small part is restricted, state by state, and a
+        target whose small part is false at every state it is asked at never has its rank sets
+        primed (an env goal's option at a state where its guard fails)."""
         hit = self._split_targets.get(id(target))
-        if hit is not None and hit[0] is target:
-            return hit[1], hit[2]
+        if hit is not None and hit.target is target:
+            return hit
         if len(self._split_targets) >= SPLIT_TARGETS:
             for key in list(itertools.islice(self._split_targets, SPLIT_TARGETS // 2)):
                 del self._split_targets[key]
-        fixed, reading = self.bdd.true, None
+        sets, reading = [], None
         for part in ast.split_conjuncts([target]):
-            u = self._primed_set(part.set) if isinstance(part, InSet) and part.primed else \
-                self._compile(part)
+            if isinstance(part, InSet) and part.primed:
+                sets.append((True, part.set))
+                continue
+            u = self._compile(part)
             if self._cur_set.isdisjoint(u.support):
-                fixed &= u
+                sets.append((False, u))     # compiled, already over the next state
             else:
                 reading = u if reading is None else reading & u
-        self._split_targets[id(target)] = (target, fixed, reading)
-        return fixed, reading
+        split = self._split_targets[id(target)] = _SplitTarget(self, target, reading, sets)
+        return split
 
     def _conj_restricted(self, target: ast.Formula, r: Any, fixed: Any) -> Any:
         """``r & fixed`` for the restricted reading part ``r`` of ``target``, cached by both:
@@ -663,3 +669,29 @@ def _unscheduled(qvars: list[str], schedule: list[tuple[Any, list[str]]]) -> lis
     """The variables of ``qvars`` that no cluster of ``schedule`` quantifies."""
     scheduled = {v for _, qv in schedule for v in qv}
     return [v for v in qvars if v not in scheduled]
+
+
+class _SplitTarget:
+    """An extraction target of :class:`BddBackend` as its small part over the current state
+    (``reading``, ``None`` when no conjunct reads it) and its large part over the next state
+    (:meth:`fixed`: the primed rank sets and the compiled conjuncts over the next step, made
+    on first use)."""
+
+    __slots__ = ("backend", "target", "reading", "_pieces", "_fixed")
+
+    def __init__(self, backend: BddBackend, target: ast.Formula, reading: Any,
+                 pieces: list[tuple[bool, Any]]) -> None:
+        self.backend = backend
+        self.target = target
+        self.reading = reading
+        self._pieces = pieces   # (a rank set to prime?, BDD), in the target's order
+        self._fixed: Any = None
+
+    def fixed(self) -> Any:
+        if self._fixed is None:
+            b = self.backend
+            u = b.bdd.true
+            for rank_set, piece in self._pieces:
+                u &= b._primed_set(piece) if rank_set else piece
+            self._fixed, self._pieces = u, []
+        return self._fixed
