@@ -237,7 +237,10 @@ class SymbolicController:
             keep.append(node)
             return below
 
-        table = rows(u, 0)[:, [where[v] for v in names]]
+        try:
+            table = rows(u, 0)[:, [where[v] for v in names]]
+        finally:
+            del rows    # a recursive closure is a cycle: holding BDDs, it outlives CUDD's manager
         if len(table):
             table = table[np.lexsort(table.T[::-1])]
         return table

@@ -492,7 +492,7 @@ class BddBackend(Backend):
                 if r == false:      # the rank sets are not primed for a target empty here
                     u = false
                 else:
-                    fixed = split.fixed()
+                    fixed = split.fixed(self)
                     u = fixed if r == true else r if fixed == true else \
                         self._conj_restricted(f, r, fixed)
                 hit = restricted[id(f)] = (f, u)
@@ -577,7 +577,7 @@ class BddBackend(Backend):
                 sets.append((False, u))     # compiled, already over the next state
             else:
                 reading = u if reading is None else reading & u
-        split = self._split_targets[id(target)] = _SplitTarget(self, target, reading, sets)
+        split = self._split_targets[id(target)] = _SplitTarget(target, reading, sets)
         return split
 
     def _conj_restricted(self, target: ast.Formula, r: Any, fixed: Any) -> Any:
@@ -631,7 +631,10 @@ class BddBackend(Backend):
                 vals[i] = 1
                 walk(high, flip, i + 1)
 
-        walk(u, False, 0)
+        try:
+            walk(u, False, 0)
+        finally:
+            del walk    # a recursive closure is a cycle: holding BDDs, it outlives CUDD's manager
         back = sorted(range(n), key=lambda k: by_level[k])   # level position of each name
         if n == 1:
             return found
@@ -677,19 +680,18 @@ class _SplitTarget:
     (:meth:`fixed`: the primed rank sets and the compiled conjuncts over the next step, made
     on first use)."""
 
-    __slots__ = ("backend", "target", "reading", "_pieces", "_fixed")
+    __slots__ = ("target", "reading", "_pieces", "_fixed")
 
-    def __init__(self, backend: BddBackend, target: ast.Formula, reading: Any,
-                 pieces: list[tuple[bool, Any]]) -> None:
-        self.backend = backend
+    def __init__(self, target: ast.Formula, reading: Any, pieces: list[tuple[bool, Any]]) -> None:
         self.target = target
         self.reading = reading
         self._pieces = pieces   # (a rank set to prime?, BDD), in the target's order
         self._fixed: Any = None
 
-    def fixed(self) -> Any:
+    def fixed(self, b: BddBackend) -> Any:
+        """The large part, made with ``b``'s primed-set cache (the back end is not held: a
+        cycle through it would keep CUDD's nodes alive past the manager)."""
         if self._fixed is None:
-            b = self.backend
             u = b.bdd.true
             for rank_set, piece in self._pieces:
                 u &= b._primed_set(piece) if rank_set else piece

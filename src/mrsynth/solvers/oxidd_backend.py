@@ -366,7 +366,10 @@ class OxiddBackend(Backend):
             values[by_level[i]] = 1
             walk(high, i + 1)
 
-        walk(u, 0)
+        try:
+            walk(u, 0)
+        finally:
+            del walk    # a recursive closure is a cycle: freed now, not by the collector
         out.sort()
         return out
 
