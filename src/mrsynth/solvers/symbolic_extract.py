@@ -178,11 +178,16 @@ EXPLICIT_BUDGET = 20_000
 #: (:func:`mrsynth.solvers.synthesis.synthesize`) keeps it, counted on the machine as the
 #: explicit extraction builds it (its own reply rule: ``progress`` replies move several robots
 #: at once and make more moves than the canonical replies :data:`EXPLICIT_BUDGET` counts on the
-#: BDDs).  100,000 keeps the forms the former count chose on the paper's Example 1 interleaved
-#: (88,240 moves built, 16,384 counted on the symbolic controller: explicit) and on 3 robots on
-#: 3x3 (9,904 built: explicit); passing it costs at most this many moves of extraction before
-#: the symbolic controller is built.
-EXPLICIT_BUILT_BUDGET = 100_000
+#: BDDs).  Past it the symbolic controller is built, which is far slower to make than the
+#: explicit machine where both can be made: on 3 robots on 4x4 per-region the explicit
+#: extraction passed 100,000 moves after 28,540 of its 28,751 states and the symbolic
+#: construction then ran out of 180 s, while the explicit machine (103,066 moves) was made,
+#: minimised and verified in 74 s in all; 4 robots on 3x3 (98,807 moves) in 160 s.  An explicit
+#: machine of this many moves is tens of MB in memory and verifies in well under a minute;
+#: passing the budget costs at most this many moves of extraction before the symbolic
+#: controller is built.  Example 1 interleaved (88,240 moves) and 3 robots on 3x3 (9,904) stay
+#: explicit.
+EXPLICIT_BUILT_BUDGET = 250_000
 
 
 def choose_controller(controller: SymbolicController, stats: dict | None = None,
