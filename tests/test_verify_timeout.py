@@ -122,7 +122,9 @@ def _cut_on_the_command_line(tmp_path, spec: Path, limit: str) -> None:
 
 
 def test_cli_verify_cut_by_timeout_exits_124_with_one_line(tmp_path):
-    _cut_on_the_command_line(tmp_path, ROOT / "examples" / "corridor.yaml", "0.02")
+    # a limit no check can meet (the corridor's 34 nodes verify in under 0.02 s on a fast
+    # machine): the cut must not depend on the machine's speed
+    _cut_on_the_command_line(tmp_path, ROOT / "examples" / "corridor.yaml", "1e-06")
 
 
 @pytest.mark.slow
