@@ -132,7 +132,6 @@ class BddBackend(Backend):
         self._split_targets: dict[int, _SplitTarget] = {}
         self._restricted: dict[tuple[int, Any], tuple[ast.Formula, Any]] = {}
         self._cur_set = frozenset(self._cur_names)
-        self._yp_vars = [self.bdd.var(v) for v in self._yp_names]
         self._counts = {"cpre": 0, "nu_iterations": 0}
         self._last_state: tuple[State | None, dict[str, bool]] = (None, {})
         self._state_cube: tuple[State | None, Any] = (None, None)
@@ -234,9 +233,7 @@ class BddBackend(Backend):
         hit = self._primed_sets.get(id(u))
         if hit is not None and hit[0] is u:
             return hit[1]
-        if len(self._primed_sets) >= PRIMED_SETS:
-            for key in list(itertools.islice(self._primed_sets, PRIMED_SETS // 2)):
-                del self._primed_sets[key]
+        _drop_oldest_half(self._primed_sets, PRIMED_SETS)
         v = self.bdd.let(self._prime_map, u)
         self._primed_sets[id(u)] = (u, v)
         return v
@@ -444,23 +441,21 @@ class BddBackend(Backend):
     def env_moves(self, state):
         yield from self._assignments(self._restrict(self.rho_e, state), self._xp_names)
 
-    def _replies(self, state) -> Any:
-        """``rho_s`` restricted to ``state``, conjunct cluster by cluster
-        (:class:`~mrsynth.solvers.restriction.PartRestriction`: the same BDD as restricting
-        ``rho_s``, made of cached pieces)."""
+    def _replies(self, state, x_next: tuple[int, ...] | None = None) -> Any:
+        """``rho_s`` restricted to ``state`` (and to the move ``x_next`` when given), conjunct
+        cluster by cluster (:class:`~mrsynth.solvers.restriction.PartRestriction`: the same BDD
+        as restricting ``rho_s``, made of cached pieces)."""
         if self._replies_at is None:
             self._replies_at = PartRestriction(
                 self.bdd, self._sys_parts, {n: k for k, n in enumerate(self._cur_names)})
-        return self._replies_at.at(state)
+        u = self._replies_at.at(state)
+        return u if x_next is None else self._let(self._assign(x_next, self._xp_names), u)
 
     def sys_replies(self, state, x_next):
-        replies = self._replies(state)
-        yield from self._assignments(self._let(self._assign(x_next, self._xp_names), replies),
-                                     self._yp_names)
+        yield from self._assignments(self._replies(state, x_next), self._yp_names)
 
     def sys_reply(self, state, x_next, target):
-        u = self._let(self._assign(x_next, self._xp_names), self._replies(state)) & \
-            self._restrict(self._target(target), state, x_next)
+        u = self._replies(state, x_next) & self._restrict(self._target(target), state, x_next)
         return next(self._assignments(u, self._yp_names), None)
 
     def answer_moves(self, state, options):
@@ -564,9 +559,7 @@ class BddBackend(Backend):
         hit = self._split_targets.get(id(target))
         if hit is not None and hit.target is target:
             return hit
-        if len(self._split_targets) >= SPLIT_TARGETS:
-            for key in list(itertools.islice(self._split_targets, SPLIT_TARGETS // 2)):
-                del self._split_targets[key]
+        _drop_oldest_half(self._split_targets, SPLIT_TARGETS)
         sets, reading = [], None
         for part in ast.split_conjuncts([target]):
             if isinstance(part, InSet) and part.primed:
@@ -672,6 +665,14 @@ def _unscheduled(qvars: list[str], schedule: list[tuple[Any, list[str]]]) -> lis
     """The variables of ``qvars`` that no cluster of ``schedule`` quantifies."""
     scheduled = {v for _, qv in schedule for v in qv}
     return [v for v in qvars if v not in scheduled]
+
+
+def _drop_oldest_half(cache: dict, limit: int) -> None:
+    """Make room in a cache of at most ``limit`` entries: once full, its oldest half goes
+    (dicts keep insertion order)."""
+    if len(cache) >= limit:
+        for key in list(itertools.islice(cache, limit // 2)):
+            del cache[key]
 
 
 class _SplitTarget:
