@@ -29,7 +29,7 @@ configuration.  Peers: ``slugs --fixedPointRecycling`` (realizability only) and 
 same bit-level game.  Each run is its own process with a wall-clock limit; one run per cell,
 one at a time.
 
-Usage: ``python experiments/heuristics.py [--timeout 60] [--match TEXT]``; writes
+Usage: ``python experiments/heuristics.py [--timeout 60] [--match TEXT ...]``; writes
 ``experiments/results/heuristics.md`` and ``heuristics.csv``.
 """
 
@@ -171,11 +171,12 @@ def main(argv=None) -> int:
         return _child(argv[1:])
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
-    parser.add_argument("--match", default="", help="only games whose label contains this")
+    parser.add_argument("--match", nargs="+", default=[""], metavar="TEXT",
+                        help="only games whose label contains one of these")
     parser.add_argument("--configs", nargs="+", choices=list(CONFIGS), default=list(CONFIGS))
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args(argv)
-    games = [g for g in GAMES if args.match in g[0]]
+    games = [g for g in GAMES if any(m in g[0] for m in args.match)]
     rows: list[dict] = []
     for n, game in enumerate(games):
         for config in args.configs:
